@@ -1,0 +1,2 @@
+//! The `pitsil` command-line tool (being written).
+fn main() {}

@@ -1,0 +1,127 @@
+//! Point inversions about a viewpoint (paper Eq. 1 and Katz 2007's spherical flipping).
+//!
+//! Both maps move the viewpoint `C` to the origin and keep each point on its ray from `C`;
+//! they differ only in the new distance from `C`:
+//!
+//! * [`Inversion::Exponential`]: `F_γ(p) = (p−C)·‖p−C‖^(γ−1)`, so the new distance is `‖p−C‖^γ`.
+//!   `γ < 0` gives HPR, `0 < γ < 1` gives TPO.
+//! * [`Inversion::SphericalFlip`]: `p + 2(R−‖p‖)·p/‖p‖` (with `p` relative to `C`), new distance
+//!   `2R − ‖p−C‖`: what Open3D's `hidden_point_removal` and CloudCompare use.
+//!
+//! Norms are computed with power-of-two rescaling, so coordinates from 1e−300 to 1e300 neither
+//! overflow nor underflow, and `F(C) = C` (the origin after translation).
+
+use glam::DVec3;
+
+/// How points are mapped before the hull is taken.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Inversion {
+    /// The paper's exponential inversion with exponent `gamma`.
+    Exponential {
+        /// `γ < 0` for HPR, `0 < γ < 1` for TPO.
+        gamma: f64,
+    },
+    /// Katz 2007 spherical flipping about a sphere of this radius centred at the viewpoint.
+    SphericalFlip {
+        /// Flipping radius `R > 0`; Katz 2007 requires it to exceed every distance to `C`.
+        radius: f64,
+    },
+}
+
+/// Euclidean norm of `v` without spurious overflow or underflow.
+///
+/// ```
+/// use pitsil_core::{inversion::robust_norm, DVec3};
+/// assert_eq!(robust_norm(DVec3::new(3e300, 4e300, 0.0)), 5e300);
+/// assert_eq!(robust_norm(DVec3::new(3e-300, 4e-300, 0.0)), 5e-300);
+/// ```
+#[inline]
+pub fn robust_norm(v: DVec3) -> f64 {
+    let m = v.x.abs().max(v.y.abs()).max(v.z.abs());
+    if (1e-140..=1e140).contains(&m) || m == 0.0 {
+        return v.length();
+    }
+    if !m.is_finite() {
+        return m;
+    }
+    // Scale by a power of two (exact) so the largest component is near 1.
+    let e = m.log2().floor() as i32;
+    let s = 2f64.powi(-e);
+    (v * s).length() / s
+}
+
+/// Image of one point under `inversion` about `center`.
+///
+/// ```
+/// use pitsil_core::{inversion::invert_point, DVec3, Inversion};
+/// let q = invert_point(DVec3::new(4.0, 0.0, 0.0), DVec3::ZERO, Inversion::Exponential { gamma: 0.5 });
+/// assert!((q.x - 2.0).abs() < 1e-15);
+/// let f = invert_point(DVec3::new(1.0, 0.0, 0.0), DVec3::ZERO, Inversion::SphericalFlip { radius: 10.0 });
+/// assert_eq!(f.x, 19.0);
+/// ```
+#[inline]
+pub fn invert_point(p: DVec3, center: DVec3, inversion: Inversion) -> DVec3 {
+    let d = p - center;
+    let r = robust_norm(d);
+    if r == 0.0 {
+        return DVec3::ZERO;
+    }
+    // Unit direction, computed from the rescaled vector so that tiny or huge d stay accurate.
+    let u = d / r;
+    let new_r = match inversion {
+        Inversion::Exponential { gamma } => radial_power(r, gamma),
+        Inversion::SphericalFlip { radius } => 2.0 * radius - r,
+    };
+    u * new_r
+}
+
+/// `r^gamma` for `r > 0`, via `exp(γ ln r)` (no intermediate overflow for any finite `r`).
+#[inline]
+fn radial_power(r: f64, gamma: f64) -> f64 {
+    (gamma * r.ln()).exp()
+}
+
+/// Maps every point of `points` about `center`, writing the images to `out` (cleared first).
+///
+/// ```
+/// use pitsil_core::{inversion::invert_all, DVec3, Inversion};
+/// let mut out = Vec::new();
+/// invert_all(&[DVec3::new(0.0, 2.0, 0.0)], DVec3::ZERO, Inversion::Exponential { gamma: -1.0 }, &mut out);
+/// assert!((out[0].y - 0.5).abs() < 1e-15);
+/// ```
+pub fn invert_all(points: &[DVec3], center: DVec3, inversion: Inversion, out: &mut Vec<DVec3>) {
+    out.clear();
+    out.reserve(points.len());
+    out.extend(points.iter().map(|&p| invert_point(p, center, inversion)));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn norms_at_extremes() {
+        for &s in &[1e-300, 1e-200, 1e-150, 1.0, 1e150, 1e200, 1e300] {
+            let v = DVec3::new(3.0 * s, 0.0, 4.0 * s);
+            let n = robust_norm(v);
+            assert!((n / (5.0 * s) - 1.0).abs() < 4e-16, "{s}: {n}");
+        }
+    }
+
+    #[test]
+    fn exponential_keeps_direction_and_maps_radius() {
+        let c = DVec3::new(1.0, -2.0, 0.5);
+        for &s in &[1e-300, 1e-9, 1.0, 1e9, 1e300] {
+            let p = c + DVec3::new(s, 2.0 * s, -2.0 * s);
+            let q = invert_point(p, c, Inversion::Exponential { gamma: -1e-5 });
+            let r = 3.0 * s;
+            let expect = (-1e-5 * r.ln()).exp();
+            assert!((q.length() / expect - 1.0).abs() < 1e-14, "{s}");
+            assert!((q.normalize() - DVec3::new(1.0, 2.0, -2.0) / 3.0).length() < 1e-15);
+        }
+        assert_eq!(
+            invert_point(c, c, Inversion::Exponential { gamma: -1e-5 }),
+            DVec3::ZERO
+        );
+    }
+}

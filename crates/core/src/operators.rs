@@ -1,0 +1,159 @@
+//! The two visibility operators of Katz & Tal, built on one convex hull.
+//!
+//! * HPR (hidden point removal, Katz 2007 / paper Eq. 2): the points whose images under a
+//!   γ < 0 inversion (or spherical flipping) are vertices of `conv(F(P) ∪ {C})` are visible from `C`.
+//! * TPO (target point occlusion, paper Eq. 3): the same hull with `0 < γ < 1`; its vertices are
+//!   the points that occlude `C` from observers at infinity.
+//!
+//! A point equal to `C` is never selected. Results are indices in input order, ascending.
+
+use crate::hull::{HullBuilder, HullError};
+use crate::inversion::{invert_point, Inversion};
+use glam::DVec3;
+use std::fmt;
+
+/// Why an operator could not run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OperatorError {
+    /// The parameter is outside its range (the message says which and why).
+    BadParameter(String),
+    /// The viewpoint has a NaN or infinite coordinate.
+    NonFiniteViewpoint,
+    /// The hull of the mapped points could not be built (degenerate or non-finite input).
+    Hull(HullError),
+}
+
+impl fmt::Display for OperatorError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            OperatorError::BadParameter(m) => write!(f, "{m}"),
+            OperatorError::NonFiniteViewpoint => write!(f, "the viewpoint has a non-finite coordinate"),
+            OperatorError::Hull(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for OperatorError {}
+
+impl From<HullError> for OperatorError {
+    fn from(e: HullError) -> Self {
+        OperatorError::Hull(e)
+    }
+}
+
+/// Checks an inversion for HPR: exponential with `γ < 0`, or spherical flipping with `R > 0`.
+pub(crate) fn check_hpr(inversion: Inversion) -> Result<(), OperatorError> {
+    match inversion {
+        Inversion::Exponential { gamma } if gamma < 0.0 && gamma.is_finite() => Ok(()),
+        Inversion::Exponential { gamma } => Err(OperatorError::BadParameter(format!(
+            "HPR needs gamma < 0 (finite), got {gamma}"
+        ))),
+        Inversion::SphericalFlip { radius } if radius > 0.0 && radius.is_finite() => Ok(()),
+        Inversion::SphericalFlip { radius } => Err(OperatorError::BadParameter(format!(
+            "spherical flipping needs a finite radius > 0, got {radius}"
+        ))),
+    }
+}
+
+/// Checks a TPO exponent: `0 < γ < 1`.
+pub(crate) fn check_tpo(gamma: f64) -> Result<(), OperatorError> {
+    if gamma > 0.0 && gamma < 1.0 {
+        Ok(())
+    } else {
+        Err(OperatorError::BadParameter(format!(
+            "TPO needs 0 < gamma < 1, got {gamma}"
+        )))
+    }
+}
+
+/// Reusable buffers for running operators many times (the cascade runs seven hulls).
+#[derive(Default)]
+pub struct OperatorContext {
+    images: Vec<DVec3>,
+    builder: HullBuilder,
+}
+
+impl OperatorContext {
+    /// A context with empty buffers.
+    ///
+    /// ```
+    /// let _ctx = pitsil_core::operators::OperatorContext::new();
+    /// ```
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Indices (into `points`, ascending) of the points whose images under `inversion` about
+    /// `center` are vertices of `conv(F(P) ∪ {C})`. No parameter checks: see [`hpr`] and [`tpo`].
+    ///
+    /// ```
+    /// use pitsil_core::{operators::OperatorContext, DVec3, Inversion};
+    /// let pts: Vec<DVec3> = (0..8)
+    ///     .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
+    ///     .collect();
+    /// let mut ctx = OperatorContext::new();
+    /// let v = ctx.hull_of_images(&pts, DVec3::new(0.5, 0.5, -9.0), Inversion::Exponential { gamma: -1e-2 }).unwrap();
+    /// assert_eq!(v, vec![0, 1, 2, 3]);
+    /// ```
+    pub fn hull_of_images(
+        &mut self,
+        points: &[DVec3],
+        center: DVec3,
+        inversion: Inversion,
+    ) -> Result<Vec<u32>, OperatorError> {
+        if !center.is_finite() {
+            return Err(OperatorError::NonFiniteViewpoint);
+        }
+        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
+            return Err(OperatorError::Hull(HullError::NonFinite { index: i }));
+        }
+        self.images.clear();
+        self.images.reserve(points.len() + 1);
+        self.images
+            .extend(points.iter().map(|&p| invert_point(p, center, inversion)));
+        // The viewpoint itself, at the origin after translation, is the last hull input.
+        self.images.push(DVec3::ZERO);
+        let n = points.len() as u32;
+        let verts = self.builder.vertices(&self.images)?;
+        Ok(verts
+            .into_iter()
+            .filter(|&i| i < n && points[i as usize] != center)
+            .collect())
+    }
+}
+
+/// Hidden point removal: the indices of the points visible from `viewpoint`.
+///
+/// `inversion` is [`Inversion::Exponential`] with `γ < 0` (the paper) or
+/// [`Inversion::SphericalFlip`] (Katz 2007).
+///
+/// ```
+/// use pitsil_core::{hpr, DVec3, Inversion};
+/// // Two points on one ray from the viewpoint: only the nearer one is visible.
+/// let pts = vec![
+///     DVec3::new(1.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0),
+///     DVec3::new(1.5, 1.0, 0.0), DVec3::new(1.5, -1.0, 0.3), DVec3::new(1.5, 0.0, 1.0),
+/// ];
+/// let v = hpr(&pts, DVec3::ZERO, Inversion::Exponential { gamma: -0.1 }).unwrap();
+/// assert!(v.contains(&0) && !v.contains(&1));
+/// ```
+pub fn hpr(points: &[DVec3], viewpoint: DVec3, inversion: Inversion) -> Result<Vec<u32>, OperatorError> {
+    check_hpr(inversion)?;
+    OperatorContext::new().hull_of_images(points, viewpoint, inversion)
+}
+
+/// Target point occlusion: the indices of the points that occlude `target` from observers at
+/// infinity, with the exponential inversion `0 < γ < 1`.
+///
+/// ```
+/// use pitsil_core::{tpo, DVec3};
+/// // A target surrounded by a shell of 6 points: all of them occlude it.
+/// let pts = vec![
+///     DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y, DVec3::Z, -DVec3::Z,
+/// ];
+/// assert_eq!(tpo(&pts, DVec3::ZERO, 0.5).unwrap(), vec![0, 1, 2, 3, 4, 5]);
+/// ```
+pub fn tpo(points: &[DVec3], target: DVec3, gamma: f64) -> Result<Vec<u32>, OperatorError> {
+    check_tpo(gamma)?;
+    OperatorContext::new().hull_of_images(points, target, Inversion::Exponential { gamma })
+}

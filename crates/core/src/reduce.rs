@@ -1,0 +1,504 @@
+//! The Katz & Tal reduction: pits, silhouettes and the tone cascade (paper §4–5).
+//!
+//! Generic clouds (paper Eq. 4–6):
+//! `V = HPR_γv(P)`, pit level j `V \ HPR_{γv/e_j}(P)`, silhouette level j `V \ TPO_{−γv/s_j}(V)`.
+//! Range data (one scan from one sensor, paper §5): `V = P`, pits `P \ HPR_{γv/e_j}(P)`,
+//! silhouettes `P \ TPO_{−γv/s_j}(P)`.
+//!
+//! Selection: point `i` has the seeded draw `t_i` ([`crate::rng::uniform`]); it is kept when for
+//! some level j it is in pit level j with `t_i ≤ pit_tone_j`, or in silhouette level j with
+//! `t_i ≤ sil_tone_j`. Levels need not be nested: every level is tested.
+
+use crate::gamma::auto_gamma;
+use crate::inversion::Inversion;
+use crate::operators::{OperatorContext, OperatorError};
+use crate::rng::uniform;
+use glam::DVec3;
+use std::fmt;
+
+/// One level of the cascade: the divisor `e` (pits) or `s` (silhouettes) and its tone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Level {
+    /// Divisor of γv: pits use `γv / e`, silhouettes `−γv / s`; `0 < e ≤ 1`.
+    pub e: f64,
+    /// Fraction of this level's points kept, `0 ≤ tone ≤ 1`.
+    pub tone: f64,
+}
+
+impl Level {
+    /// A level with divisor `e` and tone `tone`.
+    ///
+    /// ```
+    /// let l = pitsil_core::Level::new(0.01, 1.0);
+    /// assert_eq!(l.e, 0.01);
+    /// ```
+    pub const fn new(e: f64, tone: f64) -> Self {
+        Level { e, tone }
+    }
+}
+
+/// How γv is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GammaChoice {
+    /// Derived from the angular sampling density seen from the viewpoint ([`crate::gamma`]).
+    Auto,
+    /// This value (must be < 0).
+    Fixed(f64),
+}
+
+/// The paper's pit cascade: e = (0.01, 0.002, 0.001), tones (1, 0.5, 0.25).
+pub const PAPER_PIT_LEVELS: [Level; 3] = [
+    Level::new(0.01, 1.0),
+    Level::new(0.002, 0.5),
+    Level::new(0.001, 0.25),
+];
+
+/// The paper's γv.
+pub const PAPER_GAMMA_V: f64 = -1e-5;
+
+/// Default silhouette cascade (the paper gives no numbers; chosen so that rims stay thin:
+/// see the README's gallery and `ARCHITECTURE.md`).
+pub const DEFAULT_SIL_LEVELS: [Level; 3] = [
+    Level::new(0.5, 1.0),
+    Level::new(0.25, 0.5),
+    Level::new(0.125, 0.25),
+];
+
+/// Options of [`reduce`], with builder-style setters.
+///
+/// ```
+/// use pitsil_core::{GammaChoice, Level, ReduceOptions};
+/// let o = ReduceOptions::default()
+///     .with_gamma_v(GammaChoice::Fixed(-1e-4))
+///     .with_seed(3)
+///     .with_pit_levels(vec![Level::new(0.01, 1.0)]);
+/// assert!(o.validate().is_ok());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReduceOptions {
+    /// γv of the visible set (`Auto` by default).
+    pub gamma_v: GammaChoice,
+    /// Pit levels (e_j, tone_j).
+    pub pit_levels: Vec<Level>,
+    /// Silhouette levels (s_j, tone_j).
+    pub sil_levels: Vec<Level>,
+    /// Seed of the per-point draws.
+    pub seed: u64,
+    /// Range-data mode: `V = P` (one scan from one sensor at the viewpoint).
+    pub range: bool,
+    /// Run the independent level hulls in parallel (needs the `parallel` feature; same result).
+    pub parallel: bool,
+}
+
+impl Default for ReduceOptions {
+    fn default() -> Self {
+        ReduceOptions {
+            gamma_v: GammaChoice::Auto,
+            pit_levels: PAPER_PIT_LEVELS.to_vec(),
+            sil_levels: DEFAULT_SIL_LEVELS.to_vec(),
+            seed: 0,
+            range: false,
+            parallel: true,
+        }
+    }
+}
+
+impl ReduceOptions {
+    /// The paper's literal settings: γv = −1e−5, its pit cascade, the default silhouettes.
+    ///
+    /// ```
+    /// let o = pitsil_core::ReduceOptions::paper();
+    /// assert_eq!(o.gamma_v, pitsil_core::GammaChoice::Fixed(-1e-5));
+    /// ```
+    pub fn paper() -> Self {
+        ReduceOptions {
+            gamma_v: GammaChoice::Fixed(PAPER_GAMMA_V),
+            ..Default::default()
+        }
+    }
+    /// Sets γv.
+    pub fn with_gamma_v(mut self, g: GammaChoice) -> Self {
+        self.gamma_v = g;
+        self
+    }
+    /// Sets the pit levels.
+    pub fn with_pit_levels(mut self, l: Vec<Level>) -> Self {
+        self.pit_levels = l;
+        self
+    }
+    /// Sets the silhouette levels.
+    pub fn with_sil_levels(mut self, l: Vec<Level>) -> Self {
+        self.sil_levels = l;
+        self
+    }
+    /// Sets the seed.
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+    /// Sets range-data mode.
+    pub fn with_range(mut self, range: bool) -> Self {
+        self.range = range;
+        self
+    }
+    /// Enables or disables parallel levels.
+    pub fn with_parallel(mut self, parallel: bool) -> Self {
+        self.parallel = parallel;
+        self
+    }
+
+    /// Checks every parameter: γv < 0, 0 < e, s ≤ 1, 0 ≤ tone ≤ 1, at most 255 levels each.
+    ///
+    /// ```
+    /// use pitsil_core::{Level, ReduceOptions};
+    /// let bad = ReduceOptions::default().with_pit_levels(vec![Level::new(2.0, 1.0)]);
+    /// assert!(bad.validate().is_err());
+    /// ```
+    pub fn validate(&self) -> Result<(), ReduceError> {
+        if let GammaChoice::Fixed(g) = self.gamma_v {
+            if !(g < 0.0 && g.is_finite()) {
+                return Err(ReduceError::BadOption(format!(
+                    "gamma-v must be a finite number < 0, got {g}"
+                )));
+            }
+        }
+        for (kind, levels) in [("pit", &self.pit_levels), ("silhouette", &self.sil_levels)] {
+            if levels.len() > 255 {
+                return Err(ReduceError::BadOption(format!(
+                    "at most 255 {kind} levels, got {}",
+                    levels.len()
+                )));
+            }
+            for (j, l) in levels.iter().enumerate() {
+                if !(l.e > 0.0 && l.e <= 1.0) {
+                    return Err(ReduceError::BadOption(format!(
+                        "{kind} level {} has divisor {}; it must satisfy 0 < e <= 1",
+                        j + 1,
+                        l.e
+                    )));
+                }
+                if !(0.0..=1.0).contains(&l.tone) {
+                    return Err(ReduceError::BadOption(format!(
+                        "{kind} level {} has tone {}; it must satisfy 0 <= tone <= 1",
+                        j + 1,
+                        l.tone
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Why [`reduce`] failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ReduceError {
+    /// An option is out of range (bad input).
+    BadOption(String),
+    /// An operator failed (degenerate or non-finite input, or an internal hull failure).
+    Operator(OperatorError),
+}
+
+impl fmt::Display for ReduceError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ReduceError::BadOption(m) => write!(f, "{m}"),
+            ReduceError::Operator(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for ReduceError {}
+
+impl From<OperatorError> for ReduceError {
+    fn from(e: OperatorError) -> Self {
+        ReduceError::Operator(e)
+    }
+}
+
+/// The result of [`reduce`]: per-point labels and the selection.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Reduction {
+    /// γv actually used (the automatic choice when `Auto`).
+    pub gamma_v: f64,
+    /// Point i is in `V` (always true in range mode).
+    pub visible: Vec<bool>,
+    /// Smallest j (1-based) whose pit set holds point i, 0 if none.
+    pub pit_level: Vec<u8>,
+    /// Smallest j (1-based) whose silhouette set holds point i, 0 if none.
+    pub sil_level: Vec<u8>,
+    /// Point i is kept.
+    pub selected: Vec<bool>,
+    /// Indices of the kept points, ascending.
+    pub selected_indices: Vec<u32>,
+    /// Size of each pit level's set (before tones).
+    pub pit_counts: Vec<usize>,
+    /// Size of each silhouette level's set (before tones).
+    pub sil_counts: Vec<usize>,
+    /// Kept points per pit level (points counted at each level whose tone admits them).
+    pub pit_kept: Vec<usize>,
+    /// Kept points per silhouette level.
+    pub sil_kept: Vec<usize>,
+}
+
+impl Reduction {
+    /// Number of points in `V`.
+    pub fn visible_count(&self) -> usize {
+        self.visible.iter().filter(|&&v| v).count()
+    }
+}
+
+/// One hull of the cascade after `V` is known.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CascadeJob {
+    /// Pit level j (0-based): `HPR_{γv/e_j}(P)`.
+    Pit(usize),
+    /// Silhouette level j (0-based): `TPO_{−γv/s_j}(V)` (of `P` in range mode).
+    Sil(usize),
+}
+
+/// The jobs of a cascade, pits first: one per level.
+///
+/// ```
+/// use pitsil_core::reduce::{cascade_jobs, CascadeJob};
+/// let jobs = cascade_jobs(&pitsil_core::ReduceOptions::default());
+/// assert_eq!(jobs[0], CascadeJob::Pit(0));
+/// assert_eq!(jobs.len(), 6);
+/// ```
+pub fn cascade_jobs(options: &ReduceOptions) -> Vec<CascadeJob> {
+    (0..options.pit_levels.len())
+        .map(CascadeJob::Pit)
+        .chain((0..options.sil_levels.len()).map(CascadeJob::Sil))
+        .collect()
+}
+
+/// The exponent of a job's inversion: `γv/e_j` (HPR) or `−γv/s_j` (TPO).
+///
+/// ```
+/// use pitsil_core::reduce::{job_gamma, CascadeJob};
+/// let o = pitsil_core::ReduceOptions::paper();
+/// assert_eq!(job_gamma(-1e-5, &o, CascadeJob::Pit(0)), -1e-3);
+/// ```
+pub fn job_gamma(gamma_v: f64, options: &ReduceOptions, job: CascadeJob) -> f64 {
+    match job {
+        CascadeJob::Pit(j) => gamma_v / options.pit_levels[j].e,
+        CascadeJob::Sil(j) => -gamma_v / options.sil_levels[j].e,
+    }
+}
+
+/// The γv that `options` asks for on these points.
+///
+/// ```
+/// let g = pitsil_core::reduce::resolve_gamma(&[], pitsil_core::DVec3::ZERO, &pitsil_core::ReduceOptions::paper());
+/// assert_eq!(g, -1e-5);
+/// ```
+pub fn resolve_gamma(points: &[DVec3], viewpoint: DVec3, options: &ReduceOptions) -> f64 {
+    match options.gamma_v {
+        GammaChoice::Fixed(g) => g,
+        GammaChoice::Auto => auto_gamma(points, viewpoint),
+    }
+}
+
+/// `V` as a mask: `HPR_γv(P)`, or every point in range mode.
+///
+/// ```
+/// use pitsil_core::{reduce::visible_mask, operators::OperatorContext, DVec3, ReduceOptions};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let v = visible_mask(&mut OperatorContext::new(), &pts, DVec3::splat(3.0), -0.1, &ReduceOptions::default()).unwrap();
+/// assert_eq!(v.len(), 4);
+/// ```
+pub fn visible_mask(
+    ctx: &mut OperatorContext,
+    points: &[DVec3],
+    viewpoint: DVec3,
+    gamma_v: f64,
+    options: &ReduceOptions,
+) -> Result<Vec<bool>, OperatorError> {
+    if options.range {
+        return Ok(vec![true; points.len()]);
+    }
+    let v = ctx.hull_of_images(points, viewpoint, Inversion::Exponential { gamma: gamma_v })?;
+    let mut mask = vec![false; points.len()];
+    for i in v {
+        mask[i as usize] = true;
+    }
+    Ok(mask)
+}
+
+/// Runs one job: the indices (into `points`, ascending) of its operator's hull set.
+/// `visible` is `V` from [`visible_mask`]; silhouette jobs take their hull of `V` only.
+///
+/// ```
+/// use pitsil_core::{reduce::*, operators::OperatorContext, DVec3, ReduceOptions};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let o = ReduceOptions::default();
+/// let mut ctx = OperatorContext::new();
+/// let set = run_job(&mut ctx, &pts, DVec3::splat(3.0), -0.1, &[true; 4], &o, CascadeJob::Pit(0)).unwrap();
+/// assert!(set.len() <= 4);
+/// ```
+pub fn run_job(
+    ctx: &mut OperatorContext,
+    points: &[DVec3],
+    viewpoint: DVec3,
+    gamma_v: f64,
+    visible: &[bool],
+    options: &ReduceOptions,
+    job: CascadeJob,
+) -> Result<Vec<u32>, OperatorError> {
+    let g = job_gamma(gamma_v, options, job);
+    match job {
+        CascadeJob::Pit(_) => ctx.hull_of_images(points, viewpoint, Inversion::Exponential { gamma: g }),
+        CascadeJob::Sil(j) => {
+            if !(g > 0.0 && g < 1.0) {
+                return Err(OperatorError::BadParameter(format!(
+                    "silhouette level {} gives TPO gamma {g}, outside (0, 1)",
+                    j + 1
+                )));
+            }
+            if options.range {
+                return ctx.hull_of_images(points, viewpoint, Inversion::Exponential { gamma: g });
+            }
+            let v_index: Vec<u32> = (0..points.len() as u32)
+                .filter(|&i| visible[i as usize])
+                .collect();
+            let v_points: Vec<DVec3> = v_index.iter().map(|&i| points[i as usize]).collect();
+            let local = ctx.hull_of_images(&v_points, viewpoint, Inversion::Exponential { gamma: g })?;
+            Ok(local.into_iter().map(|k| v_index[k as usize]).collect())
+        }
+    }
+}
+
+/// Combines `V` and the jobs' hull sets (in [`cascade_jobs`] order) into labels and the selection.
+///
+/// ```
+/// use pitsil_core::{reduce::combine, ReduceOptions, Level};
+/// let o = ReduceOptions::default().with_pit_levels(vec![Level::new(0.5, 1.0)]).with_sil_levels(vec![]);
+/// // Three visible points; the pit hull keeps point 0, so points 1 and 2 are pits.
+/// let r = combine(&o, -1e-4, vec![true, true, true, false], &[vec![0]]);
+/// assert_eq!(r.pit_level, vec![0, 1, 1, 0]);
+/// assert_eq!(r.selected_indices, vec![1, 2]);
+/// ```
+pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: &[Vec<u32>]) -> Reduction {
+    let n = visible.len();
+    let jobs = cascade_jobs(options);
+    let mut out = Reduction {
+        gamma_v,
+        pit_level: vec![0; n],
+        sil_level: vec![0; n],
+        selected: vec![false; n],
+        pit_counts: vec![0; options.pit_levels.len()],
+        sil_counts: vec![0; options.sil_levels.len()],
+        pit_kept: vec![0; options.pit_levels.len()],
+        sil_kept: vec![0; options.sil_levels.len()],
+        ..Default::default()
+    };
+    let draws: Vec<f64> = (0..n as u64).map(|i| uniform(options.seed, i)).collect();
+    let mut member = vec![false; n];
+    for (job, set) in jobs.iter().zip(sets) {
+        member.iter_mut().for_each(|m| *m = false);
+        for &i in set {
+            if let Some(m) = member.get_mut(i as usize) {
+                *m = true;
+            }
+        }
+        let (levels, labels, counts, kept, j) = match *job {
+            CascadeJob::Pit(j) => (
+                &options.pit_levels,
+                &mut out.pit_level,
+                &mut out.pit_counts,
+                &mut out.pit_kept,
+                j,
+            ),
+            CascadeJob::Sil(j) => (
+                &options.sil_levels,
+                &mut out.sil_level,
+                &mut out.sil_counts,
+                &mut out.sil_kept,
+                j,
+            ),
+        };
+        let tone = levels[j].tone;
+        for i in 0..n {
+            if !visible[i] || member[i] {
+                continue;
+            }
+            counts[j] += 1;
+            if labels[i] == 0 {
+                labels[i] = (j + 1) as u8;
+            }
+            if draws[i] <= tone {
+                kept[j] += 1;
+                out.selected[i] = true;
+            }
+        }
+    }
+    out.selected_indices = (0..n as u32).filter(|&i| out.selected[i as usize]).collect();
+    out.visible = visible;
+    out
+}
+
+/// Runs the reduction of `points` seen from `viewpoint`.
+///
+/// All points must be finite (readers drop invalid pixels before calling this).
+///
+/// ```
+/// use pitsil_core::{reduce, DVec3, ReduceOptions};
+/// // A small bumpy sphere seen from outside.
+/// let pts: Vec<DVec3> = (0..2000)
+///     .map(|i| {
+///         let t = i as f64 * 2.399963;
+///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+///         DVec3::new(r * t.cos(), r * t.sin(), z)
+///     })
+///     .collect();
+/// let out = reduce(&pts, DVec3::new(0.0, 0.0, 5.0), &ReduceOptions::default()).unwrap();
+/// assert_eq!(out.selected.len(), pts.len());
+/// assert!(out.selected_indices.len() < out.visible_count());
+/// ```
+pub fn reduce(points: &[DVec3], viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
+    options.validate()?;
+    let gamma_v = resolve_gamma(points, viewpoint, options);
+    let mut ctx = OperatorContext::new();
+    let visible = visible_mask(&mut ctx, points, viewpoint, gamma_v, options)?;
+    let jobs = cascade_jobs(options);
+    let run = |ctx: &mut OperatorContext, job: CascadeJob| {
+        run_job(ctx, points, viewpoint, gamma_v, &visible, options, job)
+    };
+    let results = run_jobs(&jobs, options.parallel, &mut ctx, &run);
+    let sets = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    Ok(combine(options, gamma_v, visible, &sets))
+}
+
+#[cfg(feature = "parallel")]
+fn run_jobs<F>(
+    jobs: &[CascadeJob],
+    parallel: bool,
+    ctx: &mut OperatorContext,
+    run: &F,
+) -> Vec<Result<Vec<u32>, OperatorError>>
+where
+    F: Fn(&mut OperatorContext, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
+{
+    use rayon::prelude::*;
+    if parallel && rayon::current_num_threads() > 1 {
+        jobs.par_iter()
+            .map_init(OperatorContext::new, |c, &job| run(c, job))
+            .collect()
+    } else {
+        jobs.iter().map(|&job| run(ctx, job)).collect()
+    }
+}
+
+#[cfg(not(feature = "parallel"))]
+fn run_jobs<F>(
+    jobs: &[CascadeJob],
+    _parallel: bool,
+    ctx: &mut OperatorContext,
+    run: &F,
+) -> Vec<Result<Vec<u32>, OperatorError>>
+where
+    F: Fn(&mut OperatorContext, CascadeJob) -> Result<Vec<u32>, OperatorError>,
+{
+    jobs.iter().map(|&job| run(ctx, job)).collect()
+}

@@ -1,0 +1,1 @@
+//! The hull validator (stub: being written).

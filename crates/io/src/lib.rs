@@ -1,0 +1,1 @@
+//! Point-cloud file formats for pitsil (being written).
