@@ -1,2 +1,6 @@
-//! The `pitsil` command-line tool (being written).
-fn main() {}
+//! The `pitsil` binary: everything lives in the library side (`pitsil::app`).
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    pitsil::app::main()
+}

@@ -1,8 +1,156 @@
-//! Automatic choice of γv from the cloud's angular sampling density (see `ARCHITECTURE.md`).
+//! Automatic choice of γv from the cloud's angular sampling density as seen from the viewpoint.
+//!
+//! # Why a fixed γv fails
+//!
+//! HPR maps every point to `F(p) = u·r^γ` (`u` the unit direction from `C`, `r = ‖p − C‖`), so the
+//! images of all points lie near the unit sphere, at radius `ρ = e^{γ ln r} ≈ 1 − |γ| ln r`. A
+//! point is kept when its image is a vertex of `conv(F(P) ∪ {C})`.
+//!
+//! * **False positives (hidden points kept).** Take front-surface samples with angular spacing
+//!   `δ` (radians between neighbouring directions). Between them the hull is made of flat facets,
+//!   which cut below the sphere of the front images by a sagitta of order `δ²/8`. A back point
+//!   behind that surface, at a log-depth gap `Δ = ln(r_back / r_front)`, is pulled inside by
+//!   `|γ|·Δ` only; it is hidden by the facets only when `|γ|·Δ ≳ δ²/8`. So every back point with
+//!   `Δ < δ²/(8|γ|)` leaks into the visible set. Such points sit along the silhouettes (where
+//!   front and back surfaces meet and `Δ → 0`) and in thin parts; the leaking band grows like
+//!   `(δ²/|γ|)²`. With the paper's `γ = −1e−5` and a 36k-point bunny seen from 2.5 diagonals
+//!   (`δ ≈ 1.7e−3`, `Δ` up to ~0.2), the band covers most of the back side.
+//! * **False negatives (visible points dropped).** The image surface of a front surface with
+//!   log-depth `g(θ)` is locally convex only while `g'' > −1/|γ|`: concave places sharper than
+//!   `~|γ|·r` in radius of curvature, and small-scale roughness, are dropped. This grows with
+//!   `|γ|` and does not depend on the sampling.
+//!
+//! So `|γ|` must scale with the sampling density of the *front* surface in direction space, with
+//! an exponent below 2 because the concavity loss pushes the best value down as `|γ|` grows.
+//!
+//! # The estimate
+//!
+//! 1. Directions `u_i = (p_i − C)/‖p_i − C‖` are put on a cube map whose central face looks along
+//!    the mean direction, and binned into square cells of side `h` (gnomonic coordinates), with
+//!    `h` adjusted so that occupied cells hold [`POINTS_PER_CELL`] points on average.
+//! 2. The solid angle covered is `Ω = Σ_occupied h² (1 + x² + y²)^{−3/2}` (exact area element of
+//!    the gnomonic map at the cell centre).
+//! 3. A depth buffer per cell counts the front layer: the points whose distance is within a factor
+//!    `1 + α·h_θ` of the cell's nearest one (`h_θ` the cell's angular size, `α =`
+//!    [`FRONT_SLOPE`], i.e. surfaces up to ~63° from facing the viewer count as front). This count
+//!    `n_f` follows the ray-cast visible count within ~20% on the benchmark meshes.
+//! 4. The front angular spacing is `δ = √(Ω / n_f)` and
+//!
+//!    `γv = −K · δ^{5/3}`, with `K =` [`AUTO_K`] `= 7`,
+//!
+//!    clamped to [[`GAMMA_MIN`], [`GAMMA_MAX`]].
+//!
+//! `K` and the exponent were fitted on a dense γ sweep (17 values, −1e−6…−1e−2) of visibility F1
+//! against ray-cast ground truth: 10 meshes (10k–437k vertices) × 4 views, plus a random quarter
+//! of each (80 cases; `benches/ACCURACY.md`). Every exponent from ~1.45 to ~1.85 admits a `K`
+//! putting all 80 cases within 0.02 F1 of the best of the sweep {−1e−5, −3e−5, −1e−4, −3e−4,
+//! −1e−3}; 5/3 is near the middle, and `K ∈ [5.9, 8.0]` works for it. Dividing by the log-depth
+//! range `ln(r_max/r_min)` (suggested by `Δ` above) did not improve the fit: the depth gaps that
+//! matter are local (rims, thin parts), not the overall range.
+//!
+//! The cost is O(n log n) (a few sorts of `n` cell keys); the result is deterministic and
+//! invariant to the order of the points.
+//!
+//! ```
+//! use pitsil_core::{gamma::auto_gamma, DVec3};
+//! // 20,000 points on a unit sphere seen from 5 units away.
+//! let pts: Vec<DVec3> = (0..20_000)
+//!     .map(|i| {
+//!         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 20_000.0;
+//!         let t = i as f64 * 2.399963;
+//!         let r = (1.0 - z * z).sqrt();
+//!         DVec3::new(r * t.cos(), r * t.sin(), z)
+//!     })
+//!     .collect();
+//! let g = auto_gamma(&pts, DVec3::new(0.0, 0.0, 5.0));
+//! assert!(g < -1e-4 && g > -1e-3, "{g}");
+//! // Four times the points: the spacing halves and |γ| drops by about 2^(5/3).
+//! let dense: Vec<DVec3> = (0..80_000)
+//!     .map(|i| {
+//!         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 80_000.0;
+//!         let t = i as f64 * 2.399963;
+//!         let r = (1.0 - z * z).sqrt();
+//!         DVec3::new(r * t.cos(), r * t.sin(), z)
+//!     })
+//!     .collect();
+//! let ratio = g / auto_gamma(&dense, DVec3::new(0.0, 0.0, 5.0));
+//! assert!((ratio - 2f64.powf(5.0 / 3.0)).abs() < 0.5, "{ratio}");
+//! // Degenerate input does not panic.
+//! assert!(auto_gamma(&[], DVec3::ZERO) < 0.0);
+//! assert!(auto_gamma(&[DVec3::ONE; 10], DVec3::ONE) < 0.0);
+//! ```
 
 use glam::DVec3;
 
-/// The automatic γv for `points` seen from `viewpoint` (always < 0).
+/// The constant `K` of `γv = −K·δ^{5/3}`.
+pub const AUTO_K: f64 = 7.0;
+
+/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}`.
+pub const AUTO_EXPONENT: f64 = 5.0 / 3.0;
+
+/// Most negative γv that [`auto_gamma`] returns.
+pub const GAMMA_MIN: f64 = -1e-1;
+
+/// Least negative γv that [`auto_gamma`] returns.
+pub const GAMMA_MAX: f64 = -1e-6;
+
+/// γv returned when fewer than 4 points differ from the viewpoint (no hull can be built anyway).
+pub const GAMMA_FALLBACK: f64 = -1e-4;
+
+/// Target mean number of points per occupied direction cell.
+pub const POINTS_PER_CELL: f64 = 16.0;
+
+/// A point is in its cell's front layer when its distance is within `1 + FRONT_SLOPE·h_θ` of the
+/// cell's nearest point (`h_θ` the cell's angular size).
+pub const FRONT_SLOPE: f64 = 2.0;
+
+/// One point in the cube-map frame: face, gnomonic coordinates and distance.
+#[derive(Clone, Copy)]
+struct Dir {
+    face: u8,
+    x: f64,
+    y: f64,
+    r: f64,
+}
+
+/// Orthonormal frame whose third axis is `axis` (a unit vector).
+fn frame(axis: DVec3) -> [DVec3; 3] {
+    let helper = if axis.x.abs() < 0.6 { DVec3::X } else { DVec3::Y };
+    let e1 = axis.cross(helper).normalize();
+    let e2 = axis.cross(e1);
+    [e1, e2, axis]
+}
+
+/// Cube-map coordinates of the direction `v` (any length > 0) in `frame`.
+fn cube_map(v: DVec3, f: &[DVec3; 3]) -> (u8, f64, f64) {
+    let a = [v.dot(f[0]), v.dot(f[1]), v.dot(f[2])];
+    // Dominant axis k and its sign pick the face; the other two give the gnomonic coordinates.
+    let k = if a[2].abs() >= a[0].abs() && a[2].abs() >= a[1].abs() {
+        2
+    } else if a[0].abs() >= a[1].abs() {
+        0
+    } else {
+        1
+    };
+    let (i, j) = [(1, 2), (2, 0), (0, 1)][k];
+    let face = (2 * k + (a[k] < 0.0) as usize) as u8;
+    (face, a[i] / a[k].abs(), a[j] / a[k].abs())
+}
+
+/// Cell key of a direction for cell size `h`.
+#[inline]
+fn cell_key(d: &Dir, h: f64) -> u64 {
+    // |x|, |y| ≤ 1 and h ≥ 1e−7, so the cell indices fit in 28 bits after the offset.
+    let i = ((d.x / h).floor() as i64 + (1 << 27)) as u64;
+    let j = ((d.y / h).floor() as i64 + (1 << 27)) as u64;
+    ((d.face as u64) << 56) | (i << 28) | j
+}
+
+/// The automatic γv for `points` seen from `viewpoint` (always in [[`GAMMA_MIN`], [`GAMMA_MAX`]]).
+///
+/// See the module documentation for the derivation. Points equal to the viewpoint and
+/// non-finite points are ignored; with fewer than 4 usable points the result is
+/// [`GAMMA_FALLBACK`].
 ///
 /// ```
 /// use pitsil_core::{gamma::auto_gamma, DVec3};
@@ -10,6 +158,163 @@ use glam::DVec3;
 /// assert!(auto_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
 /// ```
 pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
-    let _ = (points, viewpoint);
-    crate::reduce::PAPER_GAMMA_V
+    if !viewpoint.is_finite() {
+        return GAMMA_FALLBACK;
+    }
+    // Relative vectors, their mean direction.
+    let mut mean = DVec3::ZERO;
+    let mut count = 0usize;
+    for &p in points {
+        let v = p - viewpoint;
+        let r = v.length();
+        if r > 0.0 && r.is_finite() {
+            mean += v / r;
+            count += 1;
+        }
+    }
+    if count < 4 {
+        return GAMMA_FALLBACK;
+    }
+    let axis = if mean.length() > 1e-3 * count as f64 {
+        mean.normalize()
+    } else {
+        DVec3::Z
+    };
+    let f = frame(axis);
+    let dirs: Vec<Dir> = points
+        .iter()
+        .filter_map(|&p| {
+            let v = p - viewpoint;
+            let r = v.length();
+            (r > 0.0 && r.is_finite()).then(|| {
+                let (face, x, y) = cube_map(v, &f);
+                Dir { face, x, y, r }
+            })
+        })
+        .collect();
+    let n = dirs.len() as f64;
+
+    // Initial cell size from the cone the cloud fills (solid angle 2π(1 − cos θmax)), refined so
+    // that occupied cells hold POINTS_PER_CELL points on average.
+    let cos_max = points
+        .iter()
+        .filter_map(|&p| {
+            let v = p - viewpoint;
+            let r = v.length();
+            (r > 0.0 && r.is_finite()).then(|| v.dot(axis) / r)
+        })
+        .fold(1.0f64, f64::min);
+    let cone = (2.0 * std::f64::consts::PI * (1.0 - cos_max)).max(1e-12);
+    let mut h = (cone * POINTS_PER_CELL / n).sqrt().clamp(1e-7, 0.5);
+    let mut keys: Vec<u64> = Vec::with_capacity(dirs.len());
+    for _ in 0..6 {
+        keys.clear();
+        keys.extend(dirs.iter().map(|d| cell_key(d, h)));
+        keys.sort_unstable();
+        let mut cells = 1usize;
+        for w in keys.windows(2) {
+            cells += (w[0] != w[1]) as usize;
+        }
+        let avg = n / cells as f64;
+        let ratio = POINTS_PER_CELL / avg;
+        if (ratio - 1.0).abs() < 0.1 {
+            break;
+        }
+        h = (h * ratio.sqrt().clamp(0.25, 4.0)).clamp(1e-7, 0.5);
+    }
+
+    // Depth buffer per cell: sort by (cell, distance); the first point of a cell is its nearest.
+    let mut order: Vec<(u64, f64, u32)> = dirs
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (cell_key(d, h), d.r, i as u32))
+        .collect();
+    order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut solid_angle = 0.0;
+    let mut front = 0usize;
+    let mut start = 0;
+    while start < order.len() {
+        let key = order[start].0;
+        let mut end = start + 1;
+        while end < order.len() && order[end].0 == key {
+            end += 1;
+        }
+        // Cell centre in gnomonic coordinates.
+        let ci = ((key >> 28) & ((1 << 28) - 1)) as i64 - (1 << 27);
+        let cj = (key & ((1 << 28) - 1)) as i64 - (1 << 27);
+        let (cx, cy) = ((ci as f64 + 0.5) * h, (cj as f64 + 0.5) * h);
+        let s = 1.0 + cx * cx + cy * cy;
+        solid_angle += h * h / (s * s.sqrt());
+        let h_theta = h / s.powf(0.75);
+        let limit = order[start].1 * (1.0 + FRONT_SLOPE * h_theta);
+        front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
+        start = end;
+    }
+    let delta = (solid_angle / front.max(1) as f64).sqrt();
+    let g = -AUTO_K * delta.powf(AUTO_EXPONENT);
+    if g.is_finite() {
+        g.clamp(GAMMA_MIN, GAMMA_MAX)
+    } else {
+        GAMMA_FALLBACK
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn degenerate_inputs() {
+        assert_eq!(auto_gamma(&[], DVec3::ZERO), GAMMA_FALLBACK);
+        assert_eq!(auto_gamma(&[DVec3::ZERO; 100], DVec3::ZERO), GAMMA_FALLBACK);
+        assert_eq!(auto_gamma(&[DVec3::X, DVec3::Y], DVec3::ZERO), GAMMA_FALLBACK);
+        let nan = [DVec3::NAN, DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+        assert!(auto_gamma(&nan, DVec3::ZERO).is_finite());
+        assert_eq!(
+            auto_gamma(&[DVec3::X; 4], DVec3::new(f64::NAN, 0.0, 0.0)),
+            GAMMA_FALLBACK
+        );
+        // All points on one ray, or identical: still a clamped, finite value.
+        let ray: Vec<DVec3> = (1..100).map(|i| DVec3::X * i as f64).collect();
+        let g = auto_gamma(&ray, DVec3::ZERO);
+        assert!((GAMMA_MIN..=GAMMA_MAX).contains(&g), "{g}");
+        let g = auto_gamma(&[DVec3::ONE; 50], DVec3::ZERO);
+        assert!((GAMMA_MIN..=GAMMA_MAX).contains(&g), "{g}");
+    }
+
+    #[test]
+    fn surrounding_cloud_and_order_invariance() {
+        // Points all around the viewpoint (a room scan): the cube map covers every face.
+        let mut pts: Vec<DVec3> = (0..5000)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / 5000.0;
+                let t = i as f64 * 2.399963;
+                let r = (1.0 - z * z).sqrt();
+                DVec3::new(r * t.cos(), r * t.sin(), z) * (3.0 + (i % 7) as f64 * 0.01)
+            })
+            .collect();
+        let g = auto_gamma(&pts, DVec3::ZERO);
+        // Ω = 4π over ~5000 front points: δ ≈ 0.05.
+        let expect = -AUTO_K * (4.0 * std::f64::consts::PI / 5000.0).sqrt().powf(AUTO_EXPONENT);
+        assert!((g / expect - 1.0).abs() < 0.3, "{g} vs {expect}");
+        pts.reverse();
+        assert_eq!(g, auto_gamma(&pts, DVec3::ZERO));
+    }
+
+    #[test]
+    fn invariant_to_scale_and_translation() {
+        let pts: Vec<DVec3> = (0..3000)
+            .map(|i| {
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / 3000.0;
+                let t = i as f64 * 2.399963;
+                let r = (1.0 - z * z).sqrt();
+                DVec3::new(r * t.cos(), r * t.sin(), z)
+            })
+            .collect();
+        let c = DVec3::new(0.5, 1.0, 4.0);
+        let g = auto_gamma(&pts, c);
+        let moved: Vec<DVec3> = pts.iter().map(|&p| p * 8.0 + DVec3::splat(100.0)).collect();
+        let g2 = auto_gamma(&moved, c * 8.0 + DVec3::splat(100.0));
+        assert!((g / g2 - 1.0).abs() < 1e-3, "{g} {g2}");
+    }
 }

@@ -1,7 +1,22 @@
-//! Exact incremental 3D quickhull (stub: being written).
+//! Exact incremental 3D quickhull.
+//!
+//! A point is a hull vertex exactly when it is an extreme point of the convex hull of the
+//! input, decided with exact orientation signs ([`crate::predicates`]) on the given f64
+//! coordinates: no epsilons, no facet merging, no rescaling. Points inside a face or an edge
+//! are not vertices; every exact duplicate of an extreme point is reported too.
+//!
+//! Layout (see `ARCHITECTURE.md`): triangles in flat index arrays (three vertex indices and three
+//! twin half-edges per face, half-edge `3f + i` runs from vertex `i` to vertex `i + 1` of face
+//! `f`), a free list of dead faces, conflict lists as segments of one contiguous arena that is
+//! compacted when garbage dominates, and visit epochs instead of cleared marks. Nothing is
+//! allocated per point: all scratch buffers live in a reusable [`HullBuilder`].
 
+use crate::predicates::{above, collinear, Plane, TINY};
 use glam::DVec3;
+use std::cmp::Ordering;
 use std::fmt;
+
+const NONE: u32 = u32::MAX;
 
 /// Why a hull could not be built.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -13,7 +28,7 @@ pub enum HullError {
     },
     /// Fewer than 4 distinct points.
     TooFewPoints {
-        /// Number of distinct points.
+        /// Number of distinct points (0 to 3).
         distinct: usize,
     },
     /// All points lie on one line.
@@ -51,38 +66,817 @@ impl fmt::Display for HullError {
 
 impl std::error::Error for HullError {}
 
-/// Reusable hull workspace.
-#[derive(Default)]
-pub struct HullBuilder {}
+/// `Face::mark` of a dead face (visit epochs are even and at least 2).
+const DEAD: u32 = 1;
 
-impl HullBuilder {
-    /// Extreme points.
-    pub fn vertices(&mut self, points: &[DVec3]) -> Result<Vec<u32>, HullError> {
-        let _ = points;
-        Err(HullError::Internal("not yet".into()))
-    }
+/// One triangle of the hull under construction: 72 bytes.
+#[derive(Clone, Copy)]
+struct Face {
+    /// Corners, counter-clockwise seen from outside.
+    v: [u32; 3],
+    /// Twin half-edge of each edge `v[i] -> v[i+1]`, as `3 * face + edge`.
+    twin: [u32; 3],
+    /// Plane normal `(v1 − v0)×(v2 − v0)` in f64 (the filter's first vertex is `v0`).
+    n: DVec3,
+    /// Filter error scale, see [`Plane`].
+    err: f64,
+    /// Conflict segment in the arena.
+    conf_start: u32,
+    conf_len: u32,
+    /// Conflict point farthest from the plane (next apex).
+    furthest: u32,
+    /// Visit epoch, or [`DEAD`].
+    mark: u32,
 }
 
-/// A convex hull.
+/// Four planes in structure-of-arrays form, so one point is tested against four at once.
+#[derive(Clone, Copy, Default)]
+struct PlaneChunk {
+    ax: [f64; 4],
+    ay: [f64; 4],
+    az: [f64; 4],
+    nx: [f64; 4],
+    ny: [f64; 4],
+    nz: [f64; 4],
+    err: [f64; 4],
+}
+
+/// A plane together with its first vertex, for the hot reassignment loop.
+#[derive(Clone, Copy)]
+struct HotPlane {
+    plane: Plane,
+    verts: [u32; 3],
+}
+
+/// Reusable hull workspace: build many hulls without reallocating.
+///
+/// ```
+/// use pitsil_core::{hull::HullBuilder, DVec3};
+/// let mut b = HullBuilder::new();
+/// let cube: Vec<DVec3> = (0..8)
+///     .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
+///     .collect();
+/// assert_eq!(b.vertices(&cube).unwrap(), (0..8).collect::<Vec<u32>>());
+/// let mut with_centre = cube.clone();
+/// with_centre.push(DVec3::splat(0.5));
+/// assert_eq!(b.vertices(&with_centre).unwrap().len(), 8);
+/// ```
+#[derive(Default)]
+pub struct HullBuilder {
+    // Faces (array of structs: a visibility test touches one or two cache lines).
+    faces: Vec<Face>,
+    free: Vec<u32>,
+    epoch: u32,
+    // Conflict arena.
+    arena: Vec<u32>,
+    arena_spare: Vec<u32>,
+    live_conflicts: usize,
+    // Scratch.
+    work: Vec<u32>,
+    bfs: Vec<u32>,
+    visible: Vec<u32>,
+    horizon: Vec<[u32; 3]>,
+    segments: Vec<(u32, u32)>,
+    new_faces: Vec<u32>,
+    hot: Vec<HotPlane>,
+    chunks: Vec<PlaneChunk>,
+    uncertain: Vec<u32>,
+    best: Vec<f64>,
+    pending: Vec<(u32, u32)>,
+    counts: Vec<u32>,
+    start_face: Vec<u32>,
+    candidates: Vec<u32>,
+    last_hit: usize,
+    // Spatial presort.
+    sorted: Vec<DVec3>,
+    perm: Vec<u32>,
+    keys: Vec<(u32, u32)>,
+    keys_spare: Vec<(u32, u32)>,
+}
+
+/// Inputs at least this large are first put in Morton order, so that conflict lists, faces and
+/// points that are close in space are close in memory.
+const PRESORT_MIN: usize = 4096;
+
+/// The hull of a point set: its vertices and, on request, its triangles.
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ConvexHull {
-    /// Vertex indices.
+    /// Indices of the extreme points (and their exact duplicates), ascending.
     pub vertices: Vec<u32>,
-    /// Triangles.
+    /// Outward-oriented (counter-clockwise seen from outside) triangles, as point indices.
+    /// Empty unless asked for. Triangles may have non-extreme points (on an edge or inside a
+    /// face) as corners: they triangulate the boundary exactly, without merging coplanar facets.
     pub triangles: Vec<[u32; 3]>,
 }
 
 impl ConvexHull {
-    /// Builds the hull of `points`.
+    /// The hull of `points`, with its triangles.
+    ///
+    /// ```
+    /// use pitsil_core::{ConvexHull, DVec3};
+    /// let pts = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::splat(0.1)];
+    /// let h = ConvexHull::new(&pts).unwrap();
+    /// assert_eq!(h.vertices, vec![0, 1, 2, 3]);
+    /// assert_eq!(h.triangles.len(), 4);
+    /// ```
     pub fn new(points: &[DVec3]) -> Result<Self, HullError> {
-        let vertices = HullBuilder::default().vertices(points)?;
-        Ok(ConvexHull {
-            vertices,
-            triangles: Vec::new(),
-        })
+        HullBuilder::new().build(points, true)
     }
 }
 
-/// Indices of the extreme points.
+/// Indices (ascending) of the extreme points of `points`, with exact duplicates.
+///
+/// ```
+/// use pitsil_core::{hull_vertices, DVec3, HullError};
+/// let pts = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::X];
+/// assert_eq!(hull_vertices(&pts).unwrap(), vec![0, 1, 2, 3, 4]);
+/// assert_eq!(hull_vertices(&pts[..3]), Err(HullError::TooFewPoints { distinct: 3 }));
+/// ```
 pub fn hull_vertices(points: &[DVec3]) -> Result<Vec<u32>, HullError> {
-    HullBuilder::default().vertices(points)
+    HullBuilder::new().vertices(points)
+}
+
+impl HullBuilder {
+    /// An empty workspace.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Indices (ascending) of the extreme points of `points`, with exact duplicates.
+    pub fn vertices(&mut self, points: &[DVec3]) -> Result<Vec<u32>, HullError> {
+        Ok(self.build(points, false)?.vertices)
+    }
+
+    /// Builds the hull of `points`; `triangles` asks for the triangulated boundary too.
+    ///
+    /// ```
+    /// use pitsil_core::{hull::HullBuilder, DVec3};
+    /// let pts = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z];
+    /// let h = HullBuilder::new().build(&pts, true).unwrap();
+    /// assert_eq!(h.triangles.len(), 4);
+    /// ```
+    pub fn build(&mut self, points: &[DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
+        if points.len() >= NONE as usize {
+            return Err(HullError::TooManyPoints { count: points.len() });
+        }
+        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
+            return Err(HullError::NonFinite { index });
+        }
+        if points.len() < PRESORT_MIN {
+            return self.build_in_order(points, triangles);
+        }
+        self.presort(points);
+        let sorted = std::mem::take(&mut self.sorted);
+        let result = self.build_in_order(&sorted, triangles);
+        self.sorted = sorted;
+        let mut hull = result?;
+        for v in &mut hull.vertices {
+            *v = self.perm[*v as usize];
+        }
+        hull.vertices.sort_unstable();
+        for t in &mut hull.triangles {
+            *t = t.map(|v| self.perm[v as usize]);
+        }
+        Ok(hull)
+    }
+
+    fn build_in_order(&mut self, points: &[DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
+        self.reset(points.len());
+        let simplex = initial_simplex(points)?;
+        self.start(points, simplex);
+        self.run(points)?;
+        Ok(self.finish(points, triangles))
+    }
+
+    /// Puts the points in Morton order (10 bits per axis over the bounding box, LSD radix sort
+    /// in two 15-bit passes; stable, so ties keep input order) into `self.sorted`, with
+    /// `self.perm[i]` the input index of sorted point `i`.
+    fn presort(&mut self, points: &[DVec3]) {
+        let (mut lo, mut hi) = (points[0], points[0]);
+        for &p in points {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        let ext = hi - lo;
+        let scale = DVec3::new(
+            if ext.x > 0.0 { 1023.0 / ext.x } else { 0.0 },
+            if ext.y > 0.0 { 1023.0 / ext.y } else { 0.0 },
+            if ext.z > 0.0 { 1023.0 / ext.z } else { 0.0 },
+        );
+        let spread = |v: u32| -> u32 {
+            let mut x = v & 0x3ff;
+            x = (x | (x << 16)) & 0x0300_00ff;
+            x = (x | (x << 8)) & 0x0300_f00f;
+            x = (x | (x << 4)) & 0x030c_30c3;
+            x = (x | (x << 2)) & 0x0924_9249;
+            x
+        };
+        self.keys.clear();
+        self.keys.extend(points.iter().enumerate().map(|(i, &p)| {
+            let q = ((p - lo) * scale).min(DVec3::splat(1023.0)).max(DVec3::ZERO);
+            let code = spread(q.x as u32) | (spread(q.y as u32) << 1) | (spread(q.z as u32) << 2);
+            (code, i as u32)
+        }));
+        let mut counts = vec![0usize; 1 << 15];
+        for pass in 0..2 {
+            let shift = 15 * pass;
+            counts.iter_mut().for_each(|c| *c = 0);
+            for &(k, _) in &self.keys {
+                counts[((k >> shift) & 0x7fff) as usize] += 1;
+            }
+            let mut sum = 0;
+            for c in counts.iter_mut() {
+                let t = *c;
+                *c = sum;
+                sum += t;
+            }
+            self.keys_spare.clear();
+            self.keys_spare.resize(self.keys.len(), (0, 0));
+            for &(k, i) in &self.keys {
+                let slot = &mut counts[((k >> shift) & 0x7fff) as usize];
+                self.keys_spare[*slot] = (k, i);
+                *slot += 1;
+            }
+            std::mem::swap(&mut self.keys, &mut self.keys_spare);
+        }
+        self.perm.clear();
+        self.perm.extend(self.keys.iter().map(|&(_, i)| i));
+        self.sorted.clear();
+        self.sorted.extend(self.perm.iter().map(|&i| points[i as usize]));
+        // Release the sort buffers: they are as large as the input.
+        self.keys = Vec::new();
+        self.keys_spare = Vec::new();
+    }
+
+    fn reset(&mut self, n: usize) {
+        self.faces.clear();
+        self.free.clear();
+        self.epoch = 0;
+        self.arena.clear();
+        self.arena_spare.clear();
+        self.live_conflicts = 0;
+        self.work.clear();
+        self.candidates.clear();
+        self.start_face.clear();
+        self.start_face.resize(n, NONE);
+    }
+
+    #[inline]
+    fn vert(&self, f: u32, i: usize) -> u32 {
+        self.faces[f as usize].v[i]
+    }
+
+    #[inline]
+    fn alive(&self, f: u32) -> bool {
+        self.faces[f as usize].mark != DEAD
+    }
+
+    fn alloc_face(&mut self, points: &[DVec3], v: [u32; 3]) -> u32 {
+        let p = Plane::new(
+            points[v[0] as usize],
+            points[v[1] as usize],
+            points[v[2] as usize],
+        );
+        let face = Face {
+            v,
+            twin: [NONE; 3],
+            n: p.n,
+            err: p.err,
+            conf_start: 0,
+            conf_len: 0,
+            furthest: NONE,
+            mark: 0,
+        };
+        if let Some(f) = self.free.pop() {
+            self.faces[f as usize] = face;
+            f
+        } else {
+            self.faces.push(face);
+            (self.faces.len() - 1) as u32
+        }
+    }
+
+    /// Exact sign of `point` against face `f`'s plane, through the filter.
+    #[inline]
+    fn side(&self, points: &[DVec3], f: u32, p: DVec3) -> Ordering {
+        let face = &self.faces[f as usize];
+        let a = points[face.v[0] as usize];
+        let plane = Plane {
+            a,
+            n: face.n,
+            err: face.err,
+        };
+        match plane.test(p).certain {
+            Some(s) => s,
+            None => above(a, points[face.v[1] as usize], points[face.v[2] as usize], p),
+        }
+    }
+
+    #[inline]
+    fn set_twin(&mut self, h: u32, t: u32) {
+        self.faces[(h / 3) as usize].twin[(h % 3) as usize] = t;
+    }
+
+    fn start(&mut self, points: &[DVec3], s: [u32; 4]) {
+        let [a, b, c, d] = s;
+        // Orient so that d is below (a, b, c).
+        let (b, c) = match above(
+            points[a as usize],
+            points[b as usize],
+            points[c as usize],
+            points[d as usize],
+        ) {
+            Ordering::Greater => (c, b),
+            _ => (b, c),
+        };
+        let tris = [[a, b, c], [a, d, b], [b, d, c], [c, d, a]];
+        let faces: Vec<u32> = tris.iter().map(|&t| self.alloc_face(points, t)).collect();
+        // Link twins by matching reversed directed edges.
+        for &f in &faces {
+            for i in 0..3 {
+                let (u, v) = (self.vert(f, i), self.vert(f, (i + 1) % 3));
+                for &g in &faces {
+                    for j in 0..3 {
+                        if self.vert(g, j) == v && self.vert(g, (j + 1) % 3) == u {
+                            self.set_twin(3 * f + i as u32, 3 * g + j as u32);
+                        }
+                    }
+                }
+            }
+        }
+        self.new_faces.clear();
+        self.new_faces.extend_from_slice(&faces);
+        self.prepare_hot(points);
+        let n = points.len() as u32;
+        self.pending.clear();
+        for p in 0..n {
+            if s.contains(&p) {
+                continue;
+            }
+            self.classify(points, p);
+        }
+        self.distribute();
+    }
+
+    fn prepare_hot(&mut self, points: &[DVec3]) {
+        self.hot.clear();
+        self.best.clear();
+        for &f in &self.new_faces {
+            let face = &self.faces[f as usize];
+            let v = face.v;
+            self.hot.push(HotPlane {
+                plane: Plane {
+                    a: points[v[0] as usize],
+                    n: face.n,
+                    err: face.err,
+                },
+                verts: v,
+            });
+            self.best.push(f64::NEG_INFINITY);
+        }
+        self.chunks.clear();
+        let k_n = self.hot.len();
+        for c in 0..k_n.div_ceil(4) {
+            let mut ch = PlaneChunk::default();
+            for l in 0..4 {
+                // Pad the last chunk with copies of its first plane: same answers, found earlier.
+                let k = if 4 * c + l < k_n { 4 * c + l } else { 4 * c };
+                let pl = &self.hot[k].plane;
+                ch.ax[l] = pl.a.x;
+                ch.ay[l] = pl.a.y;
+                ch.az[l] = pl.a.z;
+                ch.nx[l] = pl.n.x;
+                ch.ny[l] = pl.n.y;
+                ch.nz[l] = pl.n.z;
+                ch.err[l] = pl.err;
+            }
+            self.chunks.push(ch);
+        }
+        self.last_hit = 0;
+    }
+
+    #[inline]
+    fn assign(&mut self, p: u32, k: usize, value: f64) {
+        self.pending.push((p, k as u32));
+        self.last_hit = k / 4;
+        if value > self.best[k] {
+            self.best[k] = value;
+            let f = self.new_faces[k] as usize;
+            self.faces[f].furthest = p;
+        }
+    }
+
+    /// Finds a new face that `p` is strictly above and queues the assignment; a point above
+    /// none is inside the new hull and dropped. Four planes are filtered at a time; only the
+    /// uncertain ones go to the exact predicate. Consecutive points are close in space (Morton
+    /// order), so the search starts at the chunk of the last hit.
+    #[inline]
+    fn classify(&mut self, points: &[DVec3], p: u32) {
+        let q = points[p as usize];
+        let n_chunks = self.chunks.len();
+        let k_n = self.hot.len();
+        let mut c = self.last_hit;
+        self.uncertain.clear();
+        for _ in 0..n_chunks {
+            let ch = &self.chunks[c];
+            let mut val = [0.0; 4];
+            let mut bnd = [0.0; 4];
+            for l in 0..4 {
+                let wx = q.x - ch.ax[l];
+                let wy = q.y - ch.ay[l];
+                let wz = q.z - ch.az[l];
+                val[l] = ch.nx[l] * wx + ch.ny[l] * wy + ch.nz[l] * wz;
+                bnd[l] = ch.err[l] * (wx.abs() + wy.abs() + wz.abs());
+            }
+            let mut hit = usize::MAX;
+            let mut unsure = 0u32;
+            for l in (0..4).rev() {
+                let certain = bnd[l] > TINY;
+                if val[l] > bnd[l] && certain {
+                    hit = l;
+                } else if !(val[l] < -bnd[l] && certain) {
+                    unsure |= 1 << l;
+                }
+            }
+            if hit != usize::MAX {
+                self.assign(p, 4 * c + hit, val[hit]);
+                return;
+            }
+            while unsure != 0 {
+                let l = unsure.trailing_zeros();
+                unsure &= unsure - 1;
+                let k = 4 * c + l as usize;
+                if k < k_n {
+                    self.uncertain.push(k as u32);
+                }
+            }
+            c += 1;
+            if c == n_chunks {
+                c = 0;
+            }
+        }
+        let mut zero = false;
+        for u in 0..self.uncertain.len() {
+            let k = self.uncertain[u] as usize;
+            let h = &self.hot[k];
+            match above(
+                h.plane.a,
+                points[h.verts[1] as usize],
+                points[h.verts[2] as usize],
+                q,
+            ) {
+                Ordering::Greater => {
+                    let value = h.plane.n.dot(q - h.plane.a);
+                    self.assign(p, k, value);
+                    return;
+                }
+                Ordering::Equal => zero = true,
+                Ordering::Less => {}
+            }
+        }
+        if zero {
+            self.candidates.push(p);
+        }
+    }
+
+    /// Moves the queued assignments into fresh arena segments of the new faces.
+    fn distribute(&mut self) {
+        let k = self.new_faces.len();
+        self.counts.clear();
+        self.counts.resize(k + 1, 0);
+        for &(_, f) in &self.pending {
+            self.counts[f as usize + 1] += 1;
+        }
+        let base = self.arena.len() as u32;
+        for i in 0..k {
+            self.counts[i + 1] += self.counts[i];
+        }
+        for (i, &f) in self.new_faces.iter().enumerate() {
+            let face = &mut self.faces[f as usize];
+            face.conf_start = base + self.counts[i];
+            face.conf_len = self.counts[i + 1] - self.counts[i];
+            if face.conf_len > 0 {
+                self.work.push(f);
+            }
+        }
+        self.arena.resize(self.arena.len() + self.pending.len(), 0);
+        for &(p, f) in &self.pending {
+            let slot = &mut self.counts[f as usize];
+            self.arena[(base + *slot) as usize] = p;
+            *slot += 1;
+        }
+        self.live_conflicts += self.pending.len();
+        self.pending.clear();
+    }
+
+    fn run(&mut self, points: &[DVec3]) -> Result<(), HullError> {
+        while let Some(f) = self.work.pop() {
+            let face = &self.faces[f as usize];
+            if face.mark == DEAD || face.conf_len == 0 {
+                continue;
+            }
+            let apex = face.furthest;
+            self.add_point(points, f, apex)?;
+            let garbage = self.arena.len() - self.live_conflicts;
+            if garbage > self.live_conflicts && garbage > points.len() / 2 + 1024 {
+                self.compact();
+            }
+        }
+        Ok(())
+    }
+
+    fn add_point(&mut self, points: &[DVec3], f0: u32, apex: u32) -> Result<(), HullError> {
+        let q = points[apex as usize];
+        self.next_epoch();
+        let vis = self.epoch;
+        let not_vis = self.epoch + 1;
+        // Depth-first search of the faces the apex sees.
+        self.visible.clear();
+        self.horizon.clear();
+        self.bfs.clear();
+        self.faces[f0 as usize].mark = vis;
+        self.bfs.push(f0);
+        while let Some(f) = self.bfs.pop() {
+            self.visible.push(f);
+            for i in 0..3 {
+                let face = &self.faces[f as usize];
+                let t = face.twin[i];
+                let (a, b) = (face.v[i], face.v[(i + 1) % 3]);
+                let g = t / 3;
+                let m = self.faces[g as usize].mark;
+                if m == vis {
+                    continue;
+                }
+                if m != not_vis {
+                    if self.side(points, g, q) == Ordering::Greater {
+                        self.faces[g as usize].mark = vis;
+                        self.bfs.push(g);
+                        continue;
+                    }
+                    self.faces[g as usize].mark = not_vis;
+                }
+                self.horizon.push([a, b, t]);
+            }
+        }
+        // Remember the conflict segments, then free the visible faces.
+        self.segments.clear();
+        for idx in 0..self.visible.len() {
+            let f = self.visible[idx];
+            let face = &mut self.faces[f as usize];
+            if face.conf_len > 0 {
+                self.segments.push((face.conf_start, face.conf_len));
+                self.live_conflicts -= face.conf_len as usize;
+            }
+            face.mark = DEAD;
+            face.conf_len = 0;
+            self.free.push(f);
+        }
+        // The cone of new faces from the apex to the horizon.
+        self.new_faces.clear();
+        for idx in 0..self.horizon.len() {
+            let [a, b, t] = self.horizon[idx];
+            let nf = self.alloc_face(points, [a, b, apex]);
+            self.set_twin(3 * nf, t);
+            self.set_twin(t, 3 * nf);
+            self.start_face[a as usize] = nf;
+            self.new_faces.push(nf);
+        }
+        for idx in 0..self.new_faces.len() {
+            let nf = self.new_faces[idx];
+            let a = self.vert(nf, 0);
+            let b = self.vert(nf, 1);
+            if self.start_face[a as usize] != nf {
+                return Err(HullError::Internal(format!(
+                    "horizon is not a simple cycle at point {a}"
+                )));
+            }
+            let next = self.start_face[b as usize];
+            if next == NONE
+                || (next as usize) >= self.faces.len()
+                || !self.alive(next)
+                || self.vert(next, 0) != b
+            {
+                return Err(HullError::Internal(format!("horizon is not closed at point {b}")));
+            }
+            self.set_twin(3 * nf + 1, 3 * next + 2);
+            self.set_twin(3 * next + 2, 3 * nf + 1);
+        }
+        // Reassign the orphaned conflict points.
+        self.prepare_hot(points);
+        self.pending.clear();
+        for s in 0..self.segments.len() {
+            let (start, len) = self.segments[s];
+            for k in start..start + len {
+                let p = self.arena[k as usize];
+                if p != apex {
+                    self.classify(points, p);
+                }
+            }
+        }
+        self.distribute();
+        Ok(())
+    }
+
+    fn next_epoch(&mut self) {
+        self.epoch = self.epoch.wrapping_add(2);
+        if self.epoch < 2 {
+            for f in &mut self.faces {
+                if f.mark != DEAD {
+                    f.mark = 0;
+                }
+            }
+            self.epoch = 2;
+        }
+    }
+
+    fn compact(&mut self) {
+        let mut out = std::mem::take(&mut self.arena_spare);
+        out.clear();
+        out.reserve(self.live_conflicts);
+        self.next_epoch();
+        let stamp = self.epoch;
+        for &f in &self.work {
+            let face = &mut self.faces[f as usize];
+            if face.mark == DEAD || face.conf_len == 0 || face.mark == stamp {
+                continue;
+            }
+            face.mark = stamp;
+            let s = face.conf_start as usize;
+            let l = face.conf_len as usize;
+            face.conf_start = out.len() as u32;
+            out.extend_from_slice(&self.arena[s..s + l]);
+        }
+        self.arena_spare = std::mem::replace(&mut self.arena, out);
+        // Keep the spare buffer no larger than twice what is live.
+        if self.arena_spare.capacity() > 2 * self.live_conflicts + 4096 {
+            self.arena_spare = Vec::new();
+        }
+    }
+
+    fn finish(&mut self, points: &[DVec3], want_triangles: bool) -> ConvexHull {
+        let n = points.len();
+        // Creases: edges whose two triangles are not coplanar. A point is extreme exactly when
+        // at least three creases meet at it (one: impossible; two: inside an edge; none: inside a face).
+        let mut creases = vec![0u8; n];
+        let mut triangles = Vec::new();
+        for f in 0..self.faces.len() {
+            let face = self.faces[f];
+            if face.mark == DEAD {
+                continue;
+            }
+            if want_triangles {
+                triangles.push(face.v);
+            }
+            for i in 0..3 {
+                let h = 3 * f + i;
+                let t = face.twin[i] as usize;
+                if h > t {
+                    continue;
+                }
+                let g = &self.faces[t / 3];
+                let d = g.v[(t % 3 + 2) % 3];
+                if self.side(points, f as u32, points[d as usize]) != Ordering::Equal {
+                    let a = face.v[i] as usize;
+                    let b = face.v[(i + 1) % 3] as usize;
+                    creases[a] = creases[a].saturating_add(1);
+                    creases[b] = creases[b].saturating_add(1);
+                }
+            }
+        }
+        let mut is_vertex: Vec<bool> = creases.iter().map(|&c| c >= 3).collect();
+        drop(creases);
+        self.mark_duplicates(points, &mut is_vertex);
+        let vertices = (0..n as u32).filter(|&i| is_vertex[i as usize]).collect();
+        ConvexHull { vertices, triangles }
+    }
+
+    /// Points that had an exact zero when discarded may be exact duplicates of extreme points.
+    fn mark_duplicates(&mut self, points: &[DVec3], is_vertex: &mut [bool]) {
+        if self.candidates.is_empty() {
+            return;
+        }
+        use std::collections::HashMap;
+        let key = |p: DVec3| {
+            [
+                (p.x + 0.0).to_bits(),
+                (p.y + 0.0).to_bits(),
+                (p.z + 0.0).to_bits(),
+            ]
+        };
+        let mut by_coord: HashMap<[u64; 3], Vec<u32>> = HashMap::new();
+        for &c in &self.candidates {
+            if !is_vertex[c as usize] {
+                by_coord.entry(key(points[c as usize])).or_default().push(c);
+            }
+        }
+        for i in 0..points.len() {
+            if is_vertex[i] {
+                if let Some(list) = by_coord.remove(&key(points[i])) {
+                    for c in list {
+                        is_vertex[c as usize] = true;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Four points spanning a tetrahedron (exactly), or why none exist.
+fn initial_simplex(points: &[DVec3]) -> Result<[u32; 4], HullError> {
+    if points.is_empty() {
+        return Err(HullError::TooFewPoints { distinct: 0 });
+    }
+    // Extremes along the axes.
+    let mut ext = [0usize; 6];
+    for (i, p) in points.iter().enumerate() {
+        for axis in 0..3 {
+            if p[axis] < points[ext[2 * axis]][axis] {
+                ext[2 * axis] = i;
+            }
+            if p[axis] > points[ext[2 * axis + 1]][axis] {
+                ext[2 * axis + 1] = i;
+            }
+        }
+    }
+    let (mut a, mut b, mut best) = (ext[0], ext[1], -1.0);
+    for &i in &ext {
+        for &j in &ext {
+            let d = points[i].distance_squared(points[j]);
+            if d > best {
+                best = d;
+                a = i;
+                b = j;
+            }
+        }
+    }
+    if points[a] == points[b] {
+        return Err(HullError::TooFewPoints { distinct: 1 });
+    }
+    let (pa, pb) = (points[a], points[b]);
+    let ab = pb - pa;
+    // Farthest from the line ab, then check exactly.
+    let mut c = usize::MAX;
+    let mut best = 0.0;
+    for (i, p) in points.iter().enumerate() {
+        let d = ab.cross(*p - pa).length_squared();
+        if d > best {
+            best = d;
+            c = i;
+        }
+    }
+    if c == usize::MAX || collinear(pa, pb, points[c]) {
+        c = match points.iter().position(|&p| !collinear(pa, pb, p)) {
+            Some(i) => i,
+            None => {
+                let d = count_distinct(points, 4);
+                return Err(if d < 4 {
+                    HullError::TooFewPoints { distinct: d }
+                } else {
+                    HullError::Collinear
+                });
+            }
+        };
+    }
+    let pc = points[c];
+    let plane = Plane::new(pa, pb, pc);
+    let mut d = usize::MAX;
+    let mut best = 0.0;
+    for (i, p) in points.iter().enumerate() {
+        let v = plane.test(*p).value.abs();
+        if v > best {
+            best = v;
+            d = i;
+        }
+    }
+    if d == usize::MAX || above(pa, pb, pc, points[d]) == Ordering::Equal {
+        d = match points
+            .iter()
+            .position(|&p| above(pa, pb, pc, p) != Ordering::Equal)
+        {
+            Some(i) => i,
+            None => {
+                let k = count_distinct(points, 4);
+                return Err(if k < 4 {
+                    HullError::TooFewPoints { distinct: k }
+                } else {
+                    HullError::Coplanar
+                });
+            }
+        };
+    }
+    Ok([a as u32, b as u32, c as u32, d as u32])
+}
+
+/// Number of distinct points, counting at most `cap`.
+fn count_distinct(points: &[DVec3], cap: usize) -> usize {
+    let mut seen: Vec<DVec3> = Vec::with_capacity(cap);
+    for p in points {
+        if !seen.contains(p) {
+            seen.push(*p);
+            if seen.len() >= cap {
+                break;
+            }
+        }
+    }
+    seen.len()
 }

@@ -22,7 +22,7 @@ const PLANE_ERR: f64 = 10.0 * EPS;
 
 /// Smallest bound the filter trusts: below it, products may have underflowed and the exact
 /// predicate decides.
-const TINY: f64 = 1e-280;
+pub(crate) const TINY: f64 = 1e-280;
 
 #[inline]
 fn coord(p: DVec3) -> robust::Coord3D<f64> {

@@ -1,1 +1,286 @@
-//! Point-cloud file formats for pitsil (being written).
+//! Point-cloud readers and writers for pitsil.
+//!
+//! [`read`] loads PLY, XYZ/TXT/CSV, PTS, OBJ, OFF, PTX, PCD, raw float32 `.bin`, and (with the
+//! default features `las` and `e57`) LAS/LAZ and E57 into a [`Cloud`]: one position per file
+//! record (invalid records are NaN, never dropped), every other per-point attribute, organized
+//! grids and the scans' sensor poses. [`write`] writes a selection of records to PLY, XYZ/CSV or
+//! LAS/LAZ keeping every attribute, plus extra `u8` label columns.
+//!
+//! `.gz` on any text format or PLY is decompressed.
+//!
+//! Conventions worth knowing:
+//! - PTS: the leading count must match the points that follow (several count-prefixed blocks
+//!   are accepted); a wrong count is an error naming the line.
+//! - PTX: the 4x4 matrix is row-vector (`[x y z 1] * M`, translation in the last row);
+//!   `0 0 0` points are invalid and become NaN; the sensor is the matrix applied to the scanner
+//!   origin (its translation). Points come column by column; `grid` is (columns, rows).
+//! - PCD: packed `rgb`/`rgba` fields become `red`, `green`, `blue` (`alpha`) u8 attributes;
+//!   fields with COUNT > 1 become `name_0`, `name_1`, ...
+//! - Raw `.bin`: 4 float32 columns (KITTI: x, y, z, intensity) unless
+//!   [`ReadOptions::bin_columns`] says otherwise; `*.pcd.bin` (nuScenes) defaults to 5
+//!   (x, y, z, intensity, ring). 6 columns are named x, y, z, red, green, blue (SUN RGB-D).
+//! - PLY: an element named `vertex` (or else the first element with an `x` property) holds the
+//!   points; list properties of the vertex element are skipped.
+
+use std::path::Path;
+
+mod cloud;
+#[cfg(feature = "e57")]
+mod e57_io;
+mod error;
+#[cfg(feature = "las")]
+mod las_io;
+mod pcd;
+mod ply;
+mod text;
+mod write;
+
+pub use cloud::{Cloud, Info, Scan};
+pub use error::IoError;
+pub use write::write;
+
+use error::Fail;
+
+/// A point-cloud file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Stanford PLY (ASCII, binary little or big endian).
+    Ply,
+    /// Text columns: `.xyz`, `.txt`, `.csv`.
+    Xyz,
+    /// Text columns with a leading point count.
+    Pts,
+    /// Wavefront OBJ (vertices only).
+    Obj,
+    /// Object File Format (vertices only).
+    Off,
+    /// Leica PTX (one or more scans with poses).
+    Ptx,
+    /// Point Cloud Library PCD.
+    Pcd,
+    /// ASPRS LAS.
+    Las,
+    /// LAS compressed with LASzip.
+    Laz,
+    /// ASTM E57.
+    E57,
+    /// Raw little-endian float32 records (KITTI velodyne).
+    Bin,
+}
+
+impl Format {
+    /// Every format.
+    pub const ALL: [Format; 11] = [
+        Format::Ply,
+        Format::Xyz,
+        Format::Pts,
+        Format::Obj,
+        Format::Off,
+        Format::Ptx,
+        Format::Pcd,
+        Format::Las,
+        Format::Laz,
+        Format::E57,
+        Format::Bin,
+    ];
+
+    /// The format named by a path's extension (case-insensitive; a trailing `.gz` is looked
+    /// through), `None` when unknown.
+    pub fn from_path(p: &Path) -> Option<Format> {
+        let name = p.file_name()?.to_str()?.to_ascii_lowercase();
+        let name = name.strip_suffix(".gz").unwrap_or(&name);
+        let ext = Path::new(name).extension()?.to_str()?;
+        Format::from_name(ext)
+    }
+
+    /// The format for a name or extension such as `ply`, `xyz`, `txt`, `csv`, `las`
+    /// (case-insensitive).
+    pub fn from_name(s: &str) -> Option<Format> {
+        let s = s.trim().trim_start_matches('.').to_ascii_lowercase();
+        Some(match s.as_str() {
+            "ply" => Format::Ply,
+            "xyz" | "txt" | "csv" | "asc" => Format::Xyz,
+            "pts" => Format::Pts,
+            "obj" => Format::Obj,
+            "off" => Format::Off,
+            "ptx" => Format::Ptx,
+            "pcd" => Format::Pcd,
+            "las" => Format::Las,
+            "laz" => Format::Laz,
+            "e57" => Format::E57,
+            "bin" => Format::Bin,
+            _ => return None,
+        })
+    }
+
+    /// Short lowercase name (also the usual extension).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Format::Ply => "ply",
+            Format::Xyz => "xyz",
+            Format::Pts => "pts",
+            Format::Obj => "obj",
+            Format::Off => "off",
+            Format::Ptx => "ptx",
+            Format::Pcd => "pcd",
+            Format::Las => "las",
+            Format::Laz => "laz",
+            Format::E57 => "e57",
+            Format::Bin => "bin",
+        }
+    }
+
+    /// Whether [`write`] can produce this format (PLY, XYZ and, with the `las` feature,
+    /// LAS/LAZ).
+    pub fn can_write(&self) -> bool {
+        matches!(self, Format::Ply | Format::Xyz)
+            || (cfg!(feature = "las") && matches!(self, Format::Las | Format::Laz))
+    }
+}
+
+impl std::fmt::Display for Format {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Options of [`read`].
+#[derive(Clone, Debug, Default)]
+pub struct ReadOptions {
+    /// Format to use instead of the one named by the extension.
+    pub format: Option<Format>,
+    /// Number of float32 columns of a raw `.bin` file (default 4; 5 for `*.pcd.bin`).
+    pub bin_columns: Option<usize>,
+}
+
+/// Options of [`write`].
+#[derive(Clone, Debug, Default)]
+pub struct WriteOptions {
+    /// Format to use instead of the one named by the extension.
+    pub format: Option<Format>,
+    /// Write ASCII PLY instead of binary little-endian PLY.
+    pub ascii: bool,
+}
+
+/// An extra `u8` column to write, one value per input record (indexed by record).
+#[derive(Clone, Copy, Debug)]
+pub struct ExtraColumn<'a> {
+    /// Property name.
+    pub name: &'a str,
+    /// One value per record of the cloud.
+    pub values: &'a [u8],
+}
+
+fn is_gz(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("gz"))
+}
+
+fn unknown_format(path: &Path) -> IoError {
+    let ext = path
+        .extension()
+        .map(|e| format!("'.{}'", e.to_string_lossy()))
+        .unwrap_or_else(|| "(none)".to_string());
+    let known: Vec<&str> = Format::ALL.iter().map(|f| f.name()).collect();
+    IoError::bad(
+        path,
+        format!(
+            "unknown point-cloud format: extension {ext} (known: {}, txt, csv; .gz for text and PLY)",
+            known.join(", ")
+        ),
+    )
+}
+
+/// Reads a point-cloud file; the format comes from `opts.format` or the extension.
+pub fn read(path: &Path, opts: &ReadOptions) -> Result<Cloud, IoError> {
+    let meta = std::fs::metadata(path).map_err(|e| IoError::from_read_io(path, &e))?;
+    if meta.is_dir() {
+        return Err(IoError::bad(path, "is a directory, not a point-cloud file"));
+    }
+    let format = opts
+        .format
+        .or_else(|| Format::from_path(path))
+        .ok_or_else(|| unknown_format(path))?;
+    if meta.len() == 0 {
+        return Err(IoError::bad(path, "empty file"));
+    }
+    let mut opts = opts.clone();
+    if format == Format::Bin && opts.bin_columns.is_none() {
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        if name.ends_with(".pcd.bin") {
+            opts.bin_columns = Some(5);
+        }
+    }
+    if !is_gz(path) {
+        #[cfg(feature = "las")]
+        if matches!(format, Format::Las | Format::Laz) {
+            let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
+            return las_io::read_las(std::io::BufReader::new(f), meta.len(), format)
+                .map_err(|e| IoError::from_fail(path, e));
+        }
+        #[cfg(feature = "e57")]
+        if format == Format::E57 {
+            let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
+            return e57_io::read_e57(std::io::BufReader::new(f), meta.len())
+                .map_err(|e| IoError::from_fail(path, e));
+        }
+    }
+    let bytes = std::fs::read(path).map_err(|e| IoError::from_read_io(path, &e))?;
+    read_bytes(path, &bytes, format, &opts)
+}
+
+/// Reads a point cloud held in memory (gzip data is detected and decompressed);
+/// `name_for_errors` only names the data in error messages.
+pub fn read_bytes(
+    name_for_errors: &Path,
+    bytes: &[u8],
+    format: Format,
+    opts: &ReadOptions,
+) -> Result<Cloud, IoError> {
+    let path = name_for_errors;
+    if bytes.is_empty() {
+        return Err(IoError::bad(path, "empty file"));
+    }
+    if bytes.starts_with(&[0x1f, 0x8b]) {
+        use std::io::Read;
+        let mut out = Vec::new();
+        flate2::read::MultiGzDecoder::new(bytes)
+            .read_to_end(&mut out)
+            .map_err(|e| IoError::bad(path, format!("cannot decompress gzip data: {e}")))?;
+        if out.is_empty() {
+            return Err(IoError::bad(path, "empty file (after gzip decompression)"));
+        }
+        return parse(path, &out, format, opts);
+    }
+    parse(path, bytes, format, opts)
+}
+
+fn parse(path: &Path, bytes: &[u8], format: Format, opts: &ReadOptions) -> Result<Cloud, IoError> {
+    let r: Result<Cloud, Fail> = match format {
+        Format::Ply => ply::read_ply(bytes),
+        Format::Xyz => text::read_xyz(bytes, false),
+        Format::Pts => text::read_xyz(bytes, true),
+        Format::Obj => text::read_obj(bytes),
+        Format::Off => text::read_off(bytes),
+        Format::Ptx => text::read_ptx(bytes),
+        Format::Pcd => pcd::read_pcd(bytes),
+        Format::Bin => pcd::read_bin(bytes, opts.bin_columns.unwrap_or(4)),
+        #[cfg(feature = "las")]
+        Format::Las | Format::Laz => {
+            las_io::read_las(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64, format)
+        }
+        #[cfg(feature = "e57")]
+        Format::E57 => e57_io::read_e57(std::io::Cursor::new(bytes), bytes.len() as u64),
+        #[allow(unreachable_patterns)]
+        other => Err(Fail::bad(format!(
+            "{} support is not built in (enable the pitsil-io feature `{}`)",
+            other.name(),
+            if other == Format::E57 { "e57" } else { "las" }
+        ))),
+    };
+    r.map_err(|e| IoError::from_fail(path, e))
+}

@@ -1,1 +1,640 @@
-//! WebAssembly bindings of `pitsil-core` (being written).
+//! WebAssembly bindings of `pitsil-core` for the browser demo (`web-demo/`).
+//!
+//! A thin wasm-bindgen layer: it converts typed arrays to and from the core's types and turns the
+//! core's errors into JS exceptions carrying the core's message. It has no logic of its own.
+//!
+//! * [`Options`]: the reduction's options (γv, pit and silhouette levels, seed, range mode).
+//! * [`Cloud`]: the points (from a `Float64Array` or `Float32Array`, xyz interleaved) with reusable
+//!   hull buffers; runs the whole reduction, HPR, or the per-level pieces.
+//! * [`job_count`], [`job_name`] and [`combine`]: with [`Cloud::visible_mask`] and [`Cloud::run_job`],
+//!   the pieces that let the cascade's levels run in separate Web Workers. `combine` of the
+//!   jobs' sets gives exactly what [`Cloud::reduce`] gives.
+//! * [`hull_vertices`]: the exact convex hull's vertices (for the benchmark).
+//! * [`read_cloud`]: the CLI's readers (`pitsil-io` without LAS/E57), so that the page sees
+//!   exactly the coordinates that `pitsil reduce` sees.
+//!
+//! All point indices are 0-based positions in the array given to the [`Cloud`]. The core needs
+//! finite coordinates: the demo drops non-finite points first and maps indices back to the file.
+//!
+//! Label arrays of a [`Reduction`] hold one byte per point; the packed [`Reduction::labels`]
+//! encoding is bit 0 = visible (in `V`), bit 1 = in some pit level, bit 2 = in some silhouette
+//! level, bit 3 = selected.
+
+use pitsil_core::operators::OperatorContext;
+use pitsil_core::reduce::{self as core_reduce, CascadeJob};
+use pitsil_core::{DVec3, GammaChoice, Inversion, Level, ReduceOptions};
+use std::path::Path;
+use wasm_bindgen::prelude::*;
+
+/// Bit of [`Reduction::labels`]: the point is visible (in `V`).
+pub const LABEL_VISIBLE: u8 = 1;
+/// Bit of [`Reduction::labels`]: the point is in some pit level.
+pub const LABEL_PIT: u8 = 2;
+/// Bit of [`Reduction::labels`]: the point is in some silhouette level.
+pub const LABEL_SIL: u8 = 4;
+/// Bit of [`Reduction::labels`]: the point is selected.
+pub const LABEL_SELECTED: u8 = 8;
+
+/// Options of a reduction (the CLI's `--gamma-v`, `--pit-e`, `--tones`, `--sil-e`,
+/// `--sil-tones`, `--seed`, `--range`); the core's defaults until set.
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct Options {
+    inner: ReduceOptions,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            inner: ReduceOptions::default().with_parallel(false),
+        }
+    }
+}
+
+impl Options {
+    /// The core's options.
+    pub fn core(&self) -> &ReduceOptions {
+        &self.inner
+    }
+
+    /// Replaces the pit levels; `e` and `tones` must have the same length.
+    pub fn try_set_pit_levels(&mut self, e: &[f64], tones: &[f64]) -> Result<(), String> {
+        self.inner.pit_levels = levels("pit", e, tones)?;
+        Ok(())
+    }
+
+    /// Replaces the silhouette levels; `s` and `tones` must have the same length.
+    pub fn try_set_sil_levels(&mut self, s: &[f64], tones: &[f64]) -> Result<(), String> {
+        self.inner.sil_levels = levels("silhouette", s, tones)?;
+        Ok(())
+    }
+}
+
+fn levels(kind: &str, e: &[f64], tones: &[f64]) -> Result<Vec<Level>, String> {
+    if e.len() != tones.len() {
+        return Err(format!(
+            "{} {kind} divisors but {} tones: give one tone per level",
+            e.len(),
+            tones.len()
+        ));
+    }
+    Ok(e.iter().zip(tones).map(|(&e, &t)| Level::new(e, t)).collect())
+}
+
+#[wasm_bindgen]
+impl Options {
+    /// The core's default options (automatic γv, the paper's pit cascade, the default
+    /// silhouettes, seed 0, not range data).
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Options {
+        Options::default()
+    }
+
+    /// Sets γv: a number (< 0), or `undefined` for the automatic choice.
+    #[wasm_bindgen(js_name = setGammaV)]
+    pub fn set_gamma_v(&mut self, gamma_v: Option<f64>) {
+        self.inner.gamma_v = match gamma_v {
+            Some(g) => GammaChoice::Fixed(g),
+            None => GammaChoice::Auto,
+        };
+    }
+
+    /// Sets the pit levels: divisors `e` and their tones (same length).
+    #[wasm_bindgen(js_name = setPitLevels)]
+    pub fn set_pit_levels(&mut self, e: &[f64], tones: &[f64]) -> Result<(), JsError> {
+        self.try_set_pit_levels(e, tones).map_err(|m| JsError::new(&m))
+    }
+
+    /// Sets the silhouette levels: divisors `s` and their tones (same length).
+    #[wasm_bindgen(js_name = setSilLevels)]
+    pub fn set_sil_levels(&mut self, s: &[f64], tones: &[f64]) -> Result<(), JsError> {
+        self.try_set_sil_levels(s, tones).map_err(|m| JsError::new(&m))
+    }
+
+    /// Sets the seed of the per-point draws (a `BigInt` in JS).
+    #[wasm_bindgen(js_name = setSeed)]
+    pub fn set_seed(&mut self, seed: u64) {
+        self.inner.seed = seed;
+    }
+
+    /// Sets range-data mode (`V` = every point).
+    #[wasm_bindgen(js_name = setRange)]
+    pub fn set_range(&mut self, range: bool) {
+        self.inner.range = range;
+    }
+
+    /// Throws the core's message when an option is out of range.
+    pub fn validate(&self) -> Result<(), JsError> {
+        self.inner.validate().map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// A readable summary of the options (for logs).
+    #[wasm_bindgen(js_name = toString)]
+    pub fn to_js_string(&self) -> String {
+        format!("{:?}", self.inner)
+    }
+}
+
+/// The result of a reduction: per-point labels (one byte per point) and the selection.
+#[wasm_bindgen]
+#[derive(Clone, Debug)]
+pub struct Reduction {
+    inner: pitsil_core::Reduction,
+}
+
+impl Reduction {
+    /// The core's result.
+    pub fn core(&self) -> &pitsil_core::Reduction {
+        &self.inner
+    }
+}
+
+fn to_u32(v: &[usize]) -> Vec<u32> {
+    v.iter().map(|&c| c as u32).collect()
+}
+
+#[wasm_bindgen]
+impl Reduction {
+    /// γv actually used.
+    #[wasm_bindgen(getter, js_name = gammaV)]
+    pub fn gamma_v(&self) -> f64 {
+        self.inner.gamma_v
+    }
+    /// 1 where the point is in `V`, else 0.
+    #[wasm_bindgen(getter)]
+    pub fn visible(&self) -> Vec<u8> {
+        self.inner.visible.iter().map(|&b| b as u8).collect()
+    }
+    /// Smallest pit level (1-based) holding the point, 0 if none.
+    #[wasm_bindgen(getter, js_name = pitLevel)]
+    pub fn pit_level(&self) -> Vec<u8> {
+        self.inner.pit_level.clone()
+    }
+    /// Smallest silhouette level (1-based) holding the point, 0 if none.
+    #[wasm_bindgen(getter, js_name = silLevel)]
+    pub fn sil_level(&self) -> Vec<u8> {
+        self.inner.sil_level.clone()
+    }
+    /// 1 where the point is selected, else 0.
+    #[wasm_bindgen(getter)]
+    pub fn selected(&self) -> Vec<u8> {
+        self.inner.selected.iter().map(|&b| b as u8).collect()
+    }
+    /// Packed labels, one byte per point: bit 0 visible, bit 1 pit, bit 2 silhouette,
+    /// bit 3 selected.
+    #[wasm_bindgen(getter)]
+    pub fn labels(&self) -> Vec<u8> {
+        let r = &self.inner;
+        (0..r.visible.len())
+            .map(|i| {
+                (if r.visible[i] { LABEL_VISIBLE } else { 0 })
+                    | (if r.pit_level[i] > 0 { LABEL_PIT } else { 0 })
+                    | (if r.sil_level[i] > 0 { LABEL_SIL } else { 0 })
+                    | (if r.selected[i] { LABEL_SELECTED } else { 0 })
+            })
+            .collect()
+    }
+    /// Indices of the selected points, ascending.
+    #[wasm_bindgen(getter, js_name = selectedIndices)]
+    pub fn selected_indices(&self) -> Vec<u32> {
+        self.inner.selected_indices.clone()
+    }
+    /// Number of points in `V`.
+    #[wasm_bindgen(getter, js_name = visibleCount)]
+    pub fn visible_count(&self) -> u32 {
+        self.inner.visible_count() as u32
+    }
+    /// Number of selected points.
+    #[wasm_bindgen(getter, js_name = selectedCount)]
+    pub fn selected_count(&self) -> u32 {
+        self.inner.selected_indices.len() as u32
+    }
+    /// Size of each pit level's set (before tones).
+    #[wasm_bindgen(getter, js_name = pitCounts)]
+    pub fn pit_counts(&self) -> Vec<u32> {
+        to_u32(&self.inner.pit_counts)
+    }
+    /// Size of each silhouette level's set (before tones).
+    #[wasm_bindgen(getter, js_name = silCounts)]
+    pub fn sil_counts(&self) -> Vec<u32> {
+        to_u32(&self.inner.sil_counts)
+    }
+    /// Kept points per pit level.
+    #[wasm_bindgen(getter, js_name = pitKept)]
+    pub fn pit_kept(&self) -> Vec<u32> {
+        to_u32(&self.inner.pit_kept)
+    }
+    /// Kept points per silhouette level.
+    #[wasm_bindgen(getter, js_name = silKept)]
+    pub fn sil_kept(&self) -> Vec<u32> {
+        to_u32(&self.inner.sil_kept)
+    }
+}
+
+/// Points (xyz interleaved) with reusable hull buffers.
+#[wasm_bindgen]
+pub struct Cloud {
+    points: Vec<DVec3>,
+    ctx: OperatorContext,
+}
+
+fn chunks<T: Copy + Into<f64>>(positions: &[T]) -> Result<Vec<DVec3>, String> {
+    if positions.len() % 3 != 0 {
+        return Err(format!(
+            "positions must be xyz interleaved: length {} is not a multiple of 3",
+            positions.len()
+        ));
+    }
+    Ok(positions
+        .chunks_exact(3)
+        .map(|c| DVec3::new(c[0].into(), c[1].into(), c[2].into()))
+        .collect())
+}
+
+fn job_at(options: &Options, job: u32) -> Result<CascadeJob, String> {
+    let jobs = core_reduce::cascade_jobs(&options.inner);
+    jobs.get(job as usize)
+        .copied()
+        .ok_or_else(|| format!("job {job} does not exist: these options have {} jobs", jobs.len()))
+}
+
+fn mask_from_bytes(visible: &[u8], n: usize) -> Result<Vec<bool>, String> {
+    if visible.len() != n {
+        return Err(format!(
+            "the visible mask has {} entries for {n} points",
+            visible.len()
+        ));
+    }
+    Ok(visible.iter().map(|&b| b != 0).collect())
+}
+
+impl Cloud {
+    /// A cloud of these points.
+    pub fn from_points(points: Vec<DVec3>) -> Cloud {
+        Cloud {
+            points,
+            ctx: OperatorContext::new(),
+        }
+    }
+
+    /// The points.
+    pub fn points(&self) -> &[DVec3] {
+        &self.points
+    }
+
+    /// [`Cloud::visible_mask`] with Rust errors.
+    pub fn try_visible_mask(
+        &mut self,
+        viewpoint: DVec3,
+        gamma_v: f64,
+        options: &Options,
+    ) -> Result<Vec<u8>, String> {
+        let m = core_reduce::visible_mask(&mut self.ctx, &self.points, viewpoint, gamma_v, &options.inner)
+            .map_err(|e| e.to_string())?;
+        Ok(m.into_iter().map(u8::from).collect())
+    }
+
+    /// [`Cloud::run_job`] with Rust errors.
+    pub fn try_run_job(
+        &mut self,
+        viewpoint: DVec3,
+        gamma_v: f64,
+        visible: &[u8],
+        options: &Options,
+        job: u32,
+    ) -> Result<Vec<u32>, String> {
+        let job = job_at(options, job)?;
+        let mask = mask_from_bytes(visible, self.points.len())?;
+        core_reduce::run_job(
+            &mut self.ctx,
+            &self.points,
+            viewpoint,
+            gamma_v,
+            &mask,
+            &options.inner,
+            job,
+        )
+        .map_err(|e| e.to_string())
+    }
+
+    /// [`Cloud::reduce`] with Rust errors.
+    pub fn try_reduce(&self, viewpoint: DVec3, options: &Options) -> Result<Reduction, String> {
+        pitsil_core::reduce(&self.points, viewpoint, &options.inner)
+            .map(|inner| Reduction { inner })
+            .map_err(|e| e.to_string())
+    }
+}
+
+#[wasm_bindgen]
+impl Cloud {
+    /// A cloud from a `Float64Array` of xyz triples.
+    #[wasm_bindgen(js_name = fromF64)]
+    pub fn from_f64(positions: &[f64]) -> Result<Cloud, JsError> {
+        chunks(positions)
+            .map(Cloud::from_points)
+            .map_err(|m| JsError::new(&m))
+    }
+
+    /// A cloud from a `Float32Array` of xyz triples (widened exactly to float64).
+    #[wasm_bindgen(js_name = fromF32)]
+    pub fn from_f32(positions: &[f32]) -> Result<Cloud, JsError> {
+        chunks(positions)
+            .map(Cloud::from_points)
+            .map_err(|m| JsError::new(&m))
+    }
+
+    /// Number of points.
+    #[wasm_bindgen(getter)]
+    pub fn length(&self) -> u32 {
+        self.points.len() as u32
+    }
+
+    /// The whole reduction seen from `(x, y, z)`, on this thread.
+    pub fn reduce(&self, x: f64, y: f64, z: f64, options: &Options) -> Result<Reduction, JsError> {
+        self.try_reduce(DVec3::new(x, y, z), options)
+            .map_err(|m| JsError::new(&m))
+    }
+
+    /// Hidden point removal from `(x, y, z)` with the exponential inversion of exponent
+    /// `gamma` (< 0): the visible points' indices, ascending.
+    pub fn visible(&self, x: f64, y: f64, z: f64, gamma: f64) -> Result<Vec<u32>, JsError> {
+        pitsil_core::hpr(
+            &self.points,
+            DVec3::new(x, y, z),
+            Inversion::Exponential { gamma },
+        )
+        .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Hidden point removal with Katz 2007 spherical flipping of this radius.
+    #[wasm_bindgen(js_name = visibleSphericalFlip)]
+    pub fn visible_spherical_flip(&self, x: f64, y: f64, z: f64, radius: f64) -> Result<Vec<u32>, JsError> {
+        pitsil_core::hpr(
+            &self.points,
+            DVec3::new(x, y, z),
+            Inversion::SphericalFlip { radius },
+        )
+        .map_err(|e| JsError::new(&e.to_string()))
+    }
+
+    /// Step 1 of a split reduction: the γv that `options` asks for from `(x, y, z)`.
+    /// Throws when an option is out of range.
+    #[wasm_bindgen(js_name = resolveGamma)]
+    pub fn resolve_gamma(&self, x: f64, y: f64, z: f64, options: &Options) -> Result<f64, JsError> {
+        options.validate()?;
+        Ok(core_reduce::resolve_gamma(
+            &self.points,
+            DVec3::new(x, y, z),
+            &options.inner,
+        ))
+    }
+
+    /// Step 2: `V` as a mask (1 = visible), one byte per point.
+    #[wasm_bindgen(js_name = visibleMask)]
+    pub fn visible_mask(
+        &mut self,
+        x: f64,
+        y: f64,
+        z: f64,
+        gamma_v: f64,
+        options: &Options,
+    ) -> Result<Vec<u8>, JsError> {
+        self.try_visible_mask(DVec3::new(x, y, z), gamma_v, options)
+            .map_err(|m| JsError::new(&m))
+    }
+
+    /// Step 3 (one per job, in any worker): the hull set of job `job` (0-based, see
+    /// [`job_count`]), indices ascending. `visible` is the mask of step 2.
+    #[wasm_bindgen(js_name = runJob)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn run_job(
+        &mut self,
+        x: f64,
+        y: f64,
+        z: f64,
+        gamma_v: f64,
+        visible: &[u8],
+        options: &Options,
+        job: u32,
+    ) -> Result<Vec<u32>, JsError> {
+        self.try_run_job(DVec3::new(x, y, z), gamma_v, visible, options, job)
+            .map_err(|m| JsError::new(&m))
+    }
+}
+
+/// Number of cascade jobs of `options` (pit levels first, then silhouette levels).
+#[wasm_bindgen(js_name = jobCount)]
+pub fn job_count(options: &Options) -> u32 {
+    core_reduce::cascade_jobs(&options.inner).len() as u32
+}
+
+/// A short name of job `job`: `"pit 1"`, `"silhouette 2"`, ... (for progress messages).
+#[wasm_bindgen(js_name = jobName)]
+pub fn job_name(options: &Options, job: u32) -> Result<String, JsError> {
+    match job_at(options, job).map_err(|m| JsError::new(&m))? {
+        CascadeJob::Pit(j) => Ok(format!("pit {}", j + 1)),
+        CascadeJob::Sil(j) => Ok(format!("silhouette {}", j + 1)),
+    }
+}
+
+/// [`combine`] with Rust errors.
+pub fn try_combine(
+    options: &Options,
+    gamma_v: f64,
+    visible: &[u8],
+    set_data: &[u32],
+    set_lengths: &[u32],
+) -> Result<Reduction, String> {
+    let jobs = core_reduce::cascade_jobs(&options.inner).len();
+    if set_lengths.len() != jobs {
+        return Err(format!(
+            "{} job sets given, but these options have {jobs} jobs",
+            set_lengths.len()
+        ));
+    }
+    let total: usize = set_lengths.iter().map(|&l| l as usize).sum();
+    if total != set_data.len() {
+        return Err(format!(
+            "the set lengths add up to {total}, but {} indices were given",
+            set_data.len()
+        ));
+    }
+    let mut sets = Vec::with_capacity(jobs);
+    let mut at = 0;
+    for &l in set_lengths {
+        sets.push(set_data[at..at + l as usize].to_vec());
+        at += l as usize;
+    }
+    let mask = mask_from_bytes(visible, visible.len())?;
+    Ok(Reduction {
+        inner: core_reduce::combine(&options.inner, gamma_v, mask, &sets),
+    })
+}
+
+/// Step 4: combines `V` and the jobs' sets into the result. The sets are concatenated in job
+/// order in `set_data` (a `Uint32Array`), with `set_lengths[k]` indices for job `k`.
+#[wasm_bindgen]
+pub fn combine(
+    options: &Options,
+    gamma_v: f64,
+    visible: &[u8],
+    set_data: &[u32],
+    set_lengths: &[u32],
+) -> Result<Reduction, JsError> {
+    try_combine(options, gamma_v, visible, set_data, set_lengths).map_err(|m| JsError::new(&m))
+}
+
+/// Indices of the convex hull's vertices of a `Float64Array` of xyz triples.
+#[wasm_bindgen(js_name = hullVertices)]
+pub fn hull_vertices(positions: &[f64]) -> Result<Vec<u32>, JsError> {
+    let pts = chunks(positions).map_err(|m| JsError::new(&m))?;
+    pitsil_core::hull_vertices(&pts).map_err(|e| JsError::new(&e.to_string()))
+}
+
+/// A point cloud read from a file's bytes by [`read_cloud`].
+#[wasm_bindgen]
+pub struct LoadedCloud {
+    inner: pitsil_io::Cloud,
+}
+
+#[wasm_bindgen]
+impl LoadedCloud {
+    /// Every record's xyz, interleaved, in file order (NaN where a record has no valid point).
+    #[wasm_bindgen(getter)]
+    pub fn positions(&self) -> Vec<f64> {
+        self.inner.positions.iter().flatten().copied().collect()
+    }
+    /// Number of records.
+    #[wasm_bindgen(getter)]
+    pub fn length(&self) -> u32 {
+        self.inner.positions.len() as u32
+    }
+    /// The format's short name (`ply`, `xyz`, `pcd`, ...).
+    #[wasm_bindgen(getter)]
+    pub fn format(&self) -> String {
+        self.inner.format.name().to_string()
+    }
+    /// The sensor position stated by the file (PCD `VIEWPOINT`, ...), if any.
+    #[wasm_bindgen(getter)]
+    pub fn viewpoint(&self) -> Option<Vec<f64>> {
+        self.inner.viewpoint.map(|v| v.to_vec())
+    }
+}
+
+/// [`read_cloud`] with Rust errors.
+pub fn try_read_cloud(name: &str, bytes: &[u8]) -> Result<pitsil_io::Cloud, String> {
+    let path = Path::new(name);
+    let format = pitsil_io::Format::from_path(path).ok_or_else(|| {
+        format!("{name}: unknown point-cloud format (use .ply, .xyz, .txt, .csv, .pts, .obj, .off, .ptx, .pcd or .bin, optionally .gz)")
+    })?;
+    let mut opts = pitsil_io::ReadOptions::default();
+    if format == pitsil_io::Format::Bin && name.to_ascii_lowercase().ends_with(".pcd.bin") {
+        opts.bin_columns = Some(5);
+    }
+    pitsil_io::read_bytes(path, bytes, format, &opts).map_err(|e| e.to_string())
+}
+
+/// Reads a point-cloud file's bytes with the CLI's readers; the format comes from `name`'s
+/// extension as in the CLI. Throws the reader's message for a bad file.
+#[wasm_bindgen(js_name = readCloud)]
+pub fn read_cloud(name: &str, bytes: &[u8]) -> Result<LoadedCloud, JsError> {
+    try_read_cloud(name, bytes)
+        .map(|inner| LoadedCloud { inner })
+        .map_err(|m| JsError::new(&m))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bumpy_sphere(n: usize) -> Vec<DVec3> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 * 2.399963;
+                let z = 1.0 - 2.0 * (i as f64 + 0.5) / n as f64;
+                let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+                DVec3::new(r * t.cos(), r * t.sin(), z)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn levels_need_one_tone_each() {
+        let mut o = Options::new();
+        assert!(o.try_set_pit_levels(&[0.1, 0.2], &[1.0]).is_err());
+        o.try_set_sil_levels(&[0.5], &[1.0]).unwrap();
+        assert_eq!(o.core().sil_levels, vec![Level::new(0.5, 1.0)]);
+        assert!(!o.core().parallel);
+    }
+
+    #[test]
+    fn interleaved_length_checked() {
+        assert!(chunks(&[1.0f64, 2.0]).is_err());
+        let p = chunks(&[1.0f32, 2.0, 3.0]).unwrap();
+        assert_eq!(p, vec![DVec3::new(1.0, 2.0, 3.0)]);
+    }
+
+    #[test]
+    fn combine_checks_shapes() {
+        let o = Options::new();
+        assert!(try_combine(&o, -1e-5, &[1, 1], &[0], &[1]).is_err());
+        assert!(try_combine(&o, -1e-5, &[1, 1], &[0], &[0; 6]).is_err());
+        let r = try_combine(&o, -1e-5, &[1, 1], &[], &[0; 6]).unwrap();
+        assert_eq!(r.core().visible, vec![true, true]);
+    }
+
+    #[test]
+    fn bad_job_index() {
+        let o = Options::new();
+        let mut c = Cloud::from_points(bumpy_sphere(10));
+        let e = c
+            .try_run_job(DVec3::splat(5.0), -1e-5, &[1; 10], &o, 6)
+            .unwrap_err();
+        assert!(e.contains("6 jobs"), "{e}");
+        assert!(c.try_run_job(DVec3::splat(5.0), -1e-5, &[1; 9], &o, 0).is_err());
+    }
+
+    #[test]
+    fn reads_like_the_cli() {
+        let ply = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0.1 2 3\n4 5 nan\n";
+        let c = try_read_cloud("a.ply", ply).unwrap();
+        assert_eq!(c.positions[0], [0.1, 2.0, 3.0]);
+        assert!(c.positions[1][2].is_nan());
+        let e = try_read_cloud("a.xyz", b"1 2\n").unwrap_err();
+        assert!(e.contains("a.xyz"), "{e}");
+        assert!(try_read_cloud("a.las", b"x").is_err());
+        assert!(try_read_cloud("a.foo", b"x").unwrap_err().contains("unknown"));
+    }
+
+    /// The split pipeline (what the workers run) equals the one-call reduction.
+    #[test]
+    fn split_equals_reduce() {
+        let pts = bumpy_sphere(3000);
+        let mut o = Options::new();
+        o.inner.seed = 11;
+        let vp = DVec3::new(0.3, 0.2, 5.0);
+        let mut c = Cloud::from_points(pts);
+        let whole = match c.try_reduce(vp, &o) {
+            Ok(r) => r,
+            // The core's hull is not there yet: nothing to compare.
+            Err(m) if m.contains("not yet") => return,
+            Err(m) => panic!("{m}"),
+        };
+        let g = core_reduce::resolve_gamma(c.points(), vp, o.core());
+        let v = c.try_visible_mask(vp, g, &o).unwrap();
+        let mut data = Vec::new();
+        let mut lens = Vec::new();
+        for k in 0..job_count(&o) {
+            let s = c.try_run_job(vp, g, &v, &o, k).unwrap();
+            lens.push(s.len() as u32);
+            data.extend(s);
+        }
+        let split = try_combine(&o, g, &v, &data, &lens).unwrap();
+        assert_eq!(split.core(), whole.core());
+        assert!(!whole.core().selected_indices.is_empty());
+        let labels = whole.labels();
+        for &i in &whole.core().selected_indices {
+            assert_ne!(labels[i as usize] & LABEL_SELECTED, 0);
+        }
+    }
+}

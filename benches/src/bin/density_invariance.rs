@@ -1,0 +1,204 @@
+//! Density invariance of the default reduction (automatic γv).
+//!
+//! ```text
+//! cargo run --release -p pitsil-benches --bin density_invariance -- [--models a,b] [--no-write]
+//!     [--sil s1,s2,s3] [--pit e1,e2,e3] [--gamma-scale k]
+//! ```
+//!
+//! `--sil` / `--pit` replace the divisors of the default options' silhouette / pit levels (tones
+//! unchanged) and `--gamma-scale` multiplies the automatic γv, to explore alternatives; the file
+//! is then not written.
+//!
+//! For each mesh of [`pitsil_benches::accuracy::models`] and each view, runs
+//! `pitsil_core::reduce` with `ReduceOptions::default()` (γv auto) and with
+//! `ReduceOptions::paper()` (γv = −1e−5) on the cleaned vertices and on a seeded random quarter
+//! of them, and reports the kept fraction (kept / input points), its relative change, and the
+//! visible, pit and silhouette fractions. Targets: the default keeps 8–30% of the input on both
+//! clouds and the kept fraction changes by less than 25% (relative). The markdown table goes to
+//! stdout and replaces the `density_invariance` section of `benches/ACCURACY.md`.
+
+use pitsil_benches::accuracy::{data_dir, models, replace_section, subsample, views};
+use pitsil_benches::mesh::load;
+use pitsil_core::gamma::auto_gamma;
+use pitsil_core::{reduce, DVec3, GammaChoice, ReduceOptions, Reduction};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Seed of the quarter subsample.
+const SEED: u64 = 2;
+
+/// Kept-fraction range of the target.
+const KEPT_RANGE: (f64, f64) = (0.08, 0.30);
+
+/// Largest relative change of the kept fraction of the target.
+const MAX_CHANGE: f64 = 0.25;
+
+/// Fractions of one reduction: kept, visible, pits kept (level 1 set), silhouettes (level 1 set).
+#[derive(Clone, Copy, Default)]
+struct Fractions {
+    kept: f64,
+    visible: f64,
+    pit1: f64,
+    sil1: f64,
+    gamma: f64,
+}
+
+fn fractions(points: &[DVec3], c: DVec3, o: &ReduceOptions) -> Option<Fractions> {
+    let r: Reduction = match reduce(points, c, o) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("  reduce failed: {e}");
+            return None;
+        }
+    };
+    let n = points.len() as f64;
+    Some(Fractions {
+        kept: r.selected_indices.len() as f64 / n,
+        visible: r.visible_count() as f64 / n,
+        pit1: r.pit_counts.first().copied().unwrap_or(0) as f64 / n,
+        sil1: r.sil_counts.first().copied().unwrap_or(0) as f64 / n,
+        gamma: r.gamma_v,
+    })
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut only: Option<Vec<String>> = None;
+    let mut write = true;
+    let mut sil: Option<Vec<f64>> = None;
+    let mut pit: Option<Vec<f64>> = None;
+    let mut gamma_scale: Option<f64> = None;
+    let list = |s: Option<&String>| -> Option<Vec<f64>> {
+        s.map(|s| s.split(',').map(|x| x.parse().expect("a number")).collect())
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--models" => only = it.next().map(|s| s.split(',').map(str::to_string).collect()),
+            "--no-write" => write = false,
+            "--sil" => sil = list(it.next()),
+            "--pit" => pit = list(it.next()),
+            "--gamma-scale" => gamma_scale = it.next().and_then(|s| s.parse().ok()),
+            other => {
+                eprintln!("unknown argument {other:?}");
+                std::process::exit(2);
+            }
+        }
+    }
+    if sil.is_some() || pit.is_some() || gamma_scale.is_some() {
+        write = false;
+    }
+    let mut default = ReduceOptions::default();
+    for (levels, divisors) in [(&mut default.sil_levels, &sil), (&mut default.pit_levels, &pit)] {
+        if let Some(d) = divisors {
+            for (l, &e) in levels.iter_mut().zip(d) {
+                l.e = e;
+            }
+        }
+    }
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "## Density invariance of the default reduction\n\n\
+         Command: `cargo run --release -p pitsil-benches --bin density_invariance`\n\n\
+         `reduce` on each cleaned mesh's vertices and on a seeded random quarter (seed {SEED}), same \
+         viewpoints as above. Kept = selected / input points. vis = `V`, pit1 / sil1 = the first pit / \
+         silhouette level's set (before tones), all as fractions of the input. Default = \
+         `ReduceOptions::default()` (γv auto); paper = `ReduceOptions::paper()` (γv = −1e−5). Targets for \
+         the default: kept in {:.0}–{:.0}% on both clouds, relative change < {:.0}%.\n",
+        100.0 * KEPT_RANGE.0,
+        100.0 * KEPT_RANGE.1,
+        100.0 * MAX_CHANGE
+    );
+    let _ = writeln!(
+        md,
+        "| model | view | γv full | γv ¼ | kept full | kept ¼ | change | vis full / ¼ | pit1 full / ¼ | \
+         sil1 full / ¼ | target | paper kept full | paper kept ¼ | paper change |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+    );
+    let (mut met, mut total, mut worst) = (0, 0, 0.0f64);
+    let (mut kmin, mut kmax) = (f64::INFINITY, 0.0f64);
+    for model in models() {
+        if let Some(o) = &only {
+            if !o.iter().any(|m| model.name.starts_with(m.as_str())) {
+                continue;
+            }
+        }
+        let mesh = match load(&data_dir().join(model.file)) {
+            Ok(m) => m.cleaned().0,
+            Err(e) => {
+                eprintln!("skipping {}: {e}", model.name);
+                continue;
+            }
+        };
+        let full = mesh.vertices;
+        let quarter = subsample(&full, 0.25, SEED);
+        for (view, c) in views(&full) {
+            let p = ReduceOptions::paper();
+            let d = match gamma_scale {
+                Some(k) => default
+                    .clone()
+                    .with_gamma_v(GammaChoice::Fixed(k * auto_gamma(&full, c))),
+                None => default.clone(),
+            };
+            let dq = match gamma_scale {
+                Some(k) => default
+                    .clone()
+                    .with_gamma_v(GammaChoice::Fixed(k * auto_gamma(&quarter, c))),
+                None => default.clone(),
+            };
+            let (Some(a), Some(b), Some(pa), Some(pb)) = (
+                fractions(&full, c, &d),
+                fractions(&quarter, c, &dq),
+                fractions(&full, c, &p),
+                fractions(&quarter, c, &p),
+            ) else {
+                continue;
+            };
+            let change = b.kept / a.kept - 1.0;
+            let pchange = pb.kept / pa.kept - 1.0;
+            let in_range = |k: f64| (KEPT_RANGE.0..=KEPT_RANGE.1).contains(&k);
+            let ok = change.abs() < MAX_CHANGE && in_range(a.kept) && in_range(b.kept);
+            total += 1;
+            met += ok as usize;
+            worst = worst.max(change.abs());
+            kmin = kmin.min(a.kept).min(b.kept);
+            kmax = kmax.max(a.kept).max(b.kept);
+            let pct = |x: f64| format!("{:.1}%", 100.0 * x);
+            let line = format!(
+                "| {} | {view} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% |",
+                model.name,
+                a.gamma,
+                b.gamma,
+                pct(a.kept),
+                pct(b.kept),
+                100.0 * change,
+                pct(a.visible),
+                pct(b.visible),
+                pct(a.pit1),
+                pct(b.pit1),
+                pct(a.sil1),
+                pct(b.sil1),
+                if ok { "met" } else { "MISSED" },
+                pct(pa.kept),
+                pct(pb.kept),
+                100.0 * pchange
+            );
+            eprintln!("{line}");
+            let _ = writeln!(md, "{line}");
+        }
+    }
+    let _ = writeln!(
+        md,
+        "\nDefault: target met on {met} of {total}; kept fraction {:.1}–{:.1}%; largest |change| {:.0}%.",
+        100.0 * kmin,
+        100.0 * kmax,
+        100.0 * worst
+    );
+    println!("{md}");
+    if write {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ACCURACY.md");
+        replace_section(&path, "density_invariance", &md).expect("write ACCURACY.md");
+        eprintln!("wrote {}", path.display());
+    }
+}

@@ -1,0 +1,286 @@
+//! Visibility accuracy of HPR against ray-cast ground truth on real meshes.
+//!
+//! ```text
+//! cargo run --release -p pitsil-benches --bin visibility_accuracy -- [--models a,b] [--no-write] [--dump DIR]
+//! ```
+//!
+//! For each mesh of [`pitsil_benches::models`] (vertices welded and cleaned, see
+//! [`pitsil_benches::mesh`]) and each view of [`pitsil_benches::views`], the ground truth comes
+//! from [`pitsil_benches::raycast`]; HPR runs with the fixed γ sweep, spherical flipping with
+//! radius 100× the bounding-box diagonal, and the automatic γ. The markdown tables go to stdout
+//! and replace the `visibility_accuracy` section of `benches/ACCURACY.md` (unless `--no-write`).
+//! `--dump DIR` also writes each cloud (`NAME.xyz.f64`, little-endian `f64` triples) and each
+//! view's ground truth (`NAME.VIEW.gt`, one byte per point) for offline analysis.
+
+use pitsil_benches::accuracy::{
+    centre_and_diagonal, data_dir, models, replace_section, views, Scores, VIEW_DISTANCE,
+};
+use pitsil_benches::mesh::{load, CleanStats};
+use pitsil_benches::raycast::{ground_truth, Bvh};
+use pitsil_core::gamma::auto_gamma;
+use pitsil_core::{hpr, Inversion};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// The fixed γ sweep of issue 7.
+const SWEEP: [f64; 5] = [-1e-5, -3e-5, -1e-4, -3e-4, -1e-3];
+
+/// Largest F1 shortfall of auto below the best fixed γ that still meets the target.
+const TARGET: f64 = 0.02;
+
+struct Row {
+    model: String,
+    view: String,
+    n: usize,
+    visible: f64,
+    auto_gamma: f64,
+    /// Sweep scores, then spherical flipping, then auto.
+    scores: Vec<Option<Scores>>,
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut only: Option<Vec<String>> = None;
+    let mut write = true;
+    let mut dump: Option<PathBuf> = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--models" => only = it.next().map(|s| s.split(',').map(str::to_string).collect()),
+            "--no-write" => write = false,
+            "--dump" => dump = it.next().map(PathBuf::from),
+            other => {
+                eprintln!("unknown argument {other:?}");
+                std::process::exit(2);
+            }
+        }
+    }
+    if let Some(d) = &dump {
+        std::fs::create_dir_all(d).expect("create dump dir");
+    }
+    let dir = data_dir();
+    let mut rows = Vec::new();
+    let mut notes = Vec::new();
+    for model in models() {
+        if let Some(o) = &only {
+            if !o.iter().any(|m| model.name.starts_with(m.as_str())) {
+                continue;
+            }
+        }
+        let t0 = Instant::now();
+        let raw = match load(&dir.join(model.file)) {
+            Ok(m) => m,
+            Err(e) => {
+                eprintln!("skipping {}: {e}", model.name);
+                continue;
+            }
+        };
+        let (mesh, stats) = raw.cleaned();
+        let CleanStats {
+            welded,
+            unreferenced,
+            degenerate_triangles,
+        } = stats;
+        notes.push(format!(
+            "| {} | `{}` | {} | {} | {welded} | {unreferenced} | {degenerate_triangles} |",
+            model.name,
+            model.file,
+            raw.vertices.len(),
+            mesh.vertices.len()
+        ));
+        let bvh = Bvh::new(&mesh);
+        eprintln!(
+            "{}: {} vertices, {} triangles, loaded + BVH in {:.1}s",
+            model.name,
+            mesh.vertices.len(),
+            mesh.triangles.len(),
+            t0.elapsed().as_secs_f64()
+        );
+        let points = &mesh.vertices;
+        let (_, diag) = centre_and_diagonal(points);
+        if let Some(d) = &dump {
+            let bytes: Vec<u8> = points
+                .iter()
+                .flat_map(|p| [p.x, p.y, p.z])
+                .flat_map(f64::to_le_bytes)
+                .collect();
+            std::fs::write(d.join(format!("{}.xyz.f64", model.name)), bytes).expect("dump");
+        }
+        for (view, c) in views(points) {
+            let t1 = Instant::now();
+            let gt = ground_truth(&mesh, &bvh, c);
+            let t_gt = t1.elapsed().as_secs_f64();
+            if let Some(d) = &dump {
+                let bytes: Vec<u8> = gt.iter().map(|&g| g as u8).collect();
+                let v = view.replace('/', "-");
+                std::fs::write(d.join(format!("{}.{v}.gt", model.name)), bytes).expect("dump");
+            }
+            let g_auto = auto_gamma(points, c);
+            let mut inversions: Vec<Inversion> = SWEEP
+                .iter()
+                .map(|&gamma| Inversion::Exponential { gamma })
+                .collect();
+            inversions.push(Inversion::SphericalFlip { radius: 100.0 * diag });
+            inversions.push(Inversion::Exponential { gamma: g_auto });
+            let t2 = Instant::now();
+            let scores: Vec<Option<Scores>> = inversions
+                .iter()
+                .map(|&inv| match hpr(points, c, inv) {
+                    Ok(v) => Some(Scores::of(&v, &gt)),
+                    Err(e) => {
+                        eprintln!("  hpr {inv:?} failed: {e}");
+                        None
+                    }
+                })
+                .collect();
+            let row = Row {
+                model: model.name.to_string(),
+                view: view.to_string(),
+                n: points.len(),
+                visible: gt.iter().filter(|&&g| g).count() as f64 / gt.len() as f64,
+                auto_gamma: g_auto,
+                scores,
+            };
+            eprintln!(
+                "  {view}: GT {:.1}% visible ({t_gt:.1}s), HPR x{} {:.1}s, {}",
+                100.0 * row.visible,
+                inversions.len(),
+                t2.elapsed().as_secs_f64(),
+                summary_line(&row)
+            );
+            rows.push(row);
+        }
+    }
+    let md = render(&rows, &notes);
+    println!("{md}");
+    if write {
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ACCURACY.md");
+        replace_section(&path, "visibility_accuracy", &md).expect("write ACCURACY.md");
+        eprintln!("wrote {}", path.display());
+    }
+}
+
+fn f1(s: &Option<Scores>) -> f64 {
+    s.map_or(f64::NAN, |s| s.f1)
+}
+
+/// Best sweep F1 and its γ.
+fn best_fixed(row: &Row) -> (f64, f64) {
+    let mut best = (f64::NAN, f64::NEG_INFINITY);
+    for (g, s) in SWEEP.iter().zip(&row.scores) {
+        if f1(s) > best.1 {
+            best = (*g, f1(s));
+        }
+    }
+    best
+}
+
+fn summary_line(row: &Row) -> String {
+    let (bg, bf) = best_fixed(row);
+    let auto = f1(&row.scores[SWEEP.len() + 1]);
+    format!(
+        "auto γ {:.2e} F1 {auto:.3}, best fixed {bg:.0e} F1 {bf:.3}, Δ {:+.3}",
+        row.auto_gamma,
+        auto - bf
+    )
+}
+
+fn render(rows: &[Row], notes: &[String]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "## Visibility accuracy (HPR vs ray-cast ground truth)\n\n\
+         Command: `cargo run --release -p pitsil-benches --bin visibility_accuracy`\n\n\
+         Viewpoints: bounding-box centre + {VIEW_DISTANCE} × diagonal × direction; front `+z`, side `+x`, \
+         top `+y`, 3/4 `(1, 0.6, 1)/‖·‖`, in each file's own coordinates. Ground truth: a vertex is \
+         visible iff the segment from the viewpoint to it hits no triangle before `t = 1 − 1e−6` \
+         (triangles incident to the vertex ignored). SF = spherical flipping with R = 100 × diagonal. \
+         Target: auto F1 ≥ best fixed F1 − {TARGET}.\n"
+    );
+    let _ = writeln!(s, "### F1\n");
+    let mut head = String::from("| model | view | n | GT visible | auto γ |");
+    let mut rule = String::from("|---|---|---:|---:|---:|");
+    for g in SWEEP {
+        let _ = write!(head, " {g:.0e} |");
+        rule.push_str("---:|");
+    }
+    head.push_str(" SF | auto | best fixed | auto − best | target |");
+    rule.push_str("---:|---:|---:|---:|---|");
+    let _ = writeln!(s, "{head}\n{rule}");
+    let mut met = 0;
+    let mut worst = f64::INFINITY;
+    for r in rows {
+        let (bg, bf) = best_fixed(r);
+        let auto = f1(&r.scores[SWEEP.len() + 1]);
+        let d = auto - bf;
+        let ok = d >= -TARGET;
+        met += ok as usize;
+        worst = worst.min(d);
+        let _ = write!(
+            s,
+            "| {} | {} | {} | {:.1}% | {:.2e} |",
+            r.model,
+            r.view,
+            r.n,
+            100.0 * r.visible,
+            r.auto_gamma
+        );
+        for (k, sc) in r.scores.iter().enumerate() {
+            let v = f1(sc);
+            if k < SWEEP.len() && v == bf {
+                let _ = write!(s, " **{v:.3}** |");
+            } else {
+                let _ = write!(s, " {v:.3} |");
+            }
+        }
+        let _ = writeln!(
+            s,
+            " {bf:.3} ({bg:.0e}) | {d:+.3} | {} |",
+            if ok { "met" } else { "MISSED" }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nTarget met on {met} of {} model/view pairs; worst auto − best fixed: {worst:+.3}.\n",
+        rows.len()
+    );
+    let _ = writeln!(s, "### Precision / recall / F1 / predicted-visible fraction\n");
+    let mut head = String::from("| model | view |");
+    let mut rule = String::from("|---|---|");
+    for g in SWEEP {
+        let _ = write!(head, " {g:.0e} |");
+        rule.push_str("---|");
+    }
+    head.push_str(" SF | auto |");
+    rule.push_str("---|---|");
+    let _ = writeln!(s, "{head}\n{rule}");
+    for r in rows {
+        let _ = write!(s, "| {} | {} |", r.model, r.view);
+        for sc in &r.scores {
+            match sc {
+                Some(x) => {
+                    let _ = write!(
+                        s,
+                        " {:.3} / {:.3} / {:.3} / {:.2} |",
+                        x.precision, x.recall, x.f1, x.predicted_fraction
+                    );
+                }
+                None => s.push_str(" error |"),
+            }
+        }
+        s.push('\n');
+    }
+    let _ = writeln!(
+        s,
+        "\n### Meshes\n\nExact duplicate vertices are welded into one point (faces remapped); vertices \
+         referenced by no face are dropped (they are not on the surface, so their visibility is \
+         undefined); faces made degenerate by welding are dropped.\n\n\
+         | model | file | file vertices | points used | welded | unreferenced | degenerate faces |\n\
+         |---|---|---:|---:|---:|---:|---:|"
+    );
+    for n in notes {
+        let _ = writeln!(s, "{n}");
+    }
+    s
+}

@@ -1,0 +1,251 @@
+//! Command-line arguments (clap derive). Every value that may start with `-` (γ, viewpoints,
+//! views) accepts both `--gamma -1e-5` and `--gamma=-1e-5`.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Make dense 3D point clouds readable from a viewpoint: hidden point removal (HPR), target point
+/// occlusion (TPO), and the Katz & Tal (CVPR 2013) reduction to pits and silhouettes.
+#[derive(Parser, Debug)]
+#[command(name = "pitsil", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Reduce a cloud to pits and silhouettes seen from a viewpoint (the paper's method).
+    Reduce(ReduceArgs),
+    /// Points visible from a viewpoint (hidden point removal, γ < 0 or spherical flipping).
+    Visible(VisibleArgs),
+    /// Points that occlude a target from observers at infinity (TPO, 0 < γ < 1).
+    Occluding(OccludingArgs),
+    /// Exact convex hull vertices of a cloud.
+    Hull(HullArgs),
+    /// Side-by-side panels: input / visible / every k-th visible point / result (paper Fig. 1).
+    Render(RenderArgs),
+    /// Describe a point-cloud file: format, points, finite points, bounding box, grid, scans.
+    Info(InfoArgs),
+}
+
+/// Input file options shared by every command.
+#[derive(Args, Debug, Clone)]
+pub struct InputArgs {
+    /// Input point cloud: PLY, XYZ/TXT/CSV, PTS, OBJ, OFF, PTX, PCD, LAS, LAZ, E57, BIN (.gz for
+    /// text formats and PLY).
+    #[arg(value_name = "IN")]
+    pub input: PathBuf,
+    /// Input format, instead of guessing it from the extension (ply, xyz, pts, obj, off, ptx, pcd,
+    /// las, laz, e57, bin).
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
+    /// Number of float32 columns of a raw .bin file (default 4: x, y, z, intensity as KITTI writes).
+    #[arg(long, value_name = "N")]
+    pub bin_columns: Option<usize>,
+    /// No progress bars or notes on stderr.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Where the viewer stands.
+#[derive(Args, Debug, Clone, Default)]
+pub struct ViewArgs {
+    /// Viewpoint X,Y,Z in the cloud's coordinates.
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        allow_hyphen_values = true,
+        conflicts_with = "view"
+    )]
+    pub viewpoint: Option<String>,
+    /// Viewpoint AZIMUTH,ELEVATION[,DISTANCE] in degrees around the bounding-box centre, at
+    /// DISTANCE x the bounding-box diagonal (default 1.5). Azimuth 0, elevation 0 looks from +Z
+    /// toward -Z with +Y up; azimuth 90 looks from +X; elevation 90 from +Y above.
+    #[arg(long, value_name = "AZ,EL[,DIST]", allow_hyphen_values = true)]
+    pub view: Option<String>,
+}
+
+/// Output options shared by commands that write selected points.
+#[derive(Args, Debug, Clone, Default)]
+pub struct OutputArgs {
+    /// Selected points, every per-point attribute kept; format from the extension (ply, xyz,
+    /// txt, csv, las, laz).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Selected indices, 0-based in file order, ascending, one per line.
+    #[arg(long, value_name = "OUT.txt")]
+    pub indices: Option<PathBuf>,
+    /// Write ASCII PLY instead of binary little-endian.
+    #[arg(long)]
+    pub ascii: bool,
+}
+
+/// `pitsil hull`.
+#[derive(Args, Debug)]
+pub struct HullArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    /// Hull vertex indices, 0-based in file order, ascending, one per line.
+    #[arg(long, value_name = "OUT.txt")]
+    pub indices: Option<PathBuf>,
+    /// Hull triangles, outward-oriented, three 0-based file indices per line.
+    #[arg(long, value_name = "OUT.txt")]
+    pub triangles: Option<PathBuf>,
+    /// Print a JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `pitsil visible`.
+#[derive(Args, Debug)]
+pub struct VisibleArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    #[command(flatten)]
+    /// Viewpoint.
+    pub view: ViewArgs,
+    /// Exponential inversion γ < 0 (paper Eq. 1); default: automatic from the angular density.
+    #[arg(long, value_name = "G", allow_hyphen_values = true, conflicts_with = "radius")]
+    pub gamma: Option<f64>,
+    /// Use Katz 2007 spherical flipping with this radius instead (what Open3D and CloudCompare do).
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    pub radius: Option<f64>,
+    #[command(flatten)]
+    /// Outputs.
+    pub out: OutputArgs,
+    /// Print a JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `pitsil occluding`.
+#[derive(Args, Debug)]
+pub struct OccludingArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    /// Target point X,Y,Z.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub target: String,
+    /// TPO exponent, 0 < γ < 1.
+    #[arg(long, value_name = "G", allow_hyphen_values = true)]
+    pub gamma: f64,
+    #[command(flatten)]
+    /// Outputs.
+    pub out: OutputArgs,
+    /// Print a JSON summary on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parameter presets.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// Automatic γv from the angular density, levels scaled with it (default).
+    Auto,
+    /// The paper's literal values: γv = −1e−5, e = 0.01,0.002,0.001, tones 1,0.5,0.25.
+    Paper,
+}
+
+/// The reduction's parameters.
+#[derive(Args, Debug, Clone)]
+pub struct ReduceParams {
+    /// γv of the visible set: a number < 0, or `auto` (default: auto, unless --preset paper).
+    #[arg(long, value_name = "G|auto", allow_hyphen_values = true)]
+    pub gamma_v: Option<String>,
+    /// Parameter preset.
+    #[arg(long, value_enum, default_value_t = Preset::Auto)]
+    pub preset: Preset,
+    /// Pit level divisors e_j (0 < e <= 1): level j uses γ = γv / e_j [default: 0.01,0.002,0.001].
+    #[arg(long, value_name = "a,b,c")]
+    pub pit_e: Option<String>,
+    /// Pit level tones (fraction kept per level) [default: 1,0.5,0.25].
+    #[arg(long, value_name = "t1,t2,t3")]
+    pub tones: Option<String>,
+    /// Silhouette level divisors s_j (0 < s <= 1): level j uses TPO γ = −γv / s_j
+    /// [default: 0.5,0.25,0.125].
+    #[arg(long, value_name = "a,b,c")]
+    pub sil_e: Option<String>,
+    /// Silhouette level tones [default: 1,0.5,0.25].
+    #[arg(long, value_name = "t1,t2,t3")]
+    pub sil_tones: Option<String>,
+    /// Seed of the per-point random draws.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Range data (one scan from one sensor): V = P, pits P \ HPR, silhouettes P \ TPO. Implied
+    /// for single-sensor files (E57 scan with pose, PTX, organized PCD) unless --viewpoint or
+    /// --view is given.
+    #[arg(long)]
+    pub range: bool,
+    /// Treat the file as a generic cloud even if it holds range scans.
+    #[arg(long, conflicts_with = "range")]
+    pub no_range: bool,
+}
+
+/// `pitsil reduce`.
+#[derive(Args, Debug)]
+pub struct ReduceArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    #[command(flatten)]
+    /// Viewpoint.
+    pub view: ViewArgs,
+    #[command(flatten)]
+    /// Parameters.
+    pub params: ReduceParams,
+    #[command(flatten)]
+    /// Outputs.
+    pub out: OutputArgs,
+    /// Per-point labels as CSV: index,visible,pit_level,sil_level,selected (one row per record).
+    #[arg(long, value_name = "OUT.csv")]
+    pub labels: Option<PathBuf>,
+    /// Add visible, pit_level and sil_level properties to the -o output.
+    #[arg(long)]
+    pub with_labels: bool,
+    /// Draw the selected points as the viewer sees them (PNG).
+    #[arg(long, value_name = "OUT.png")]
+    pub render: Option<PathBuf>,
+    /// Image size in pixels for --render.
+    #[arg(long, default_value_t = 1024, value_name = "PX")]
+    pub size: u32,
+    /// Print a JSON run summary on stdout (counts per level, parameters, viewpoint, timings).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `pitsil render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    #[command(flatten)]
+    /// Viewpoint.
+    pub view: ViewArgs,
+    #[command(flatten)]
+    /// Parameters.
+    pub params: ReduceParams,
+    /// Output PNG with the four panels.
+    #[arg(short, long, value_name = "OUT.png")]
+    pub output: PathBuf,
+    /// Size of each panel in pixels.
+    #[arg(long, default_value_t = 640, value_name = "PX")]
+    pub size: u32,
+}
+
+/// `pitsil info`.
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    /// Print one JSON object (keys include points, finite, bbox, grid, scans).
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,635 @@
+//! The subcommands.
+
+use crate::app::CliError;
+use crate::args::{
+    HullArgs, InfoArgs, InputArgs, OccludingArgs, OutputArgs, Preset, ReduceArgs, ReduceParams, RenderArgs,
+    VisibleArgs,
+};
+use crate::input::{self, load, parse_list, parse_point, Loaded, ViewSource};
+use crate::output::{check_output, write_atomic, write_indices};
+use crate::render::{self, Camera, RenderOptions};
+use pitsil_core::hull::{HullBuilder, HullError};
+use pitsil_core::operators::OperatorError;
+use pitsil_core::{DVec3, GammaChoice, Inversion, Level, ReduceError, ReduceOptions};
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// A spinner on stderr for one stage of a long run (hidden when quiet, small or not a terminal).
+struct Stage {
+    bar: Option<indicatif::ProgressBar>,
+}
+
+impl Stage {
+    fn start(show: bool, msg: &str) -> Stage {
+        if !show {
+            return Stage { bar: None };
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_message(msg.to_string());
+        bar.enable_steady_tick(Duration::from_millis(120));
+        Stage { bar: Some(bar) }
+    }
+    fn done(self) {
+        if let Some(b) = self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+fn show_progress(input: &InputArgs) -> bool {
+    let big = std::fs::metadata(&input.input)
+        .map(|m| m.len() > 8 << 20)
+        .unwrap_or(false);
+    !input.quiet && big && std::io::stderr().is_terminal()
+}
+
+fn note(input: &InputArgs, msg: &str) {
+    if !input.quiet {
+        eprintln!("pitsil: {msg}");
+    }
+}
+
+fn hull_error(input: &Path, e: HullError) -> CliError {
+    match e {
+        HullError::Internal(_) => CliError::Internal(format!("{}: {e}", input.display())),
+        _ => CliError::Bad(format!("{}: {e}", input.display())),
+    }
+}
+
+fn operator_error(input: &Path, e: OperatorError) -> CliError {
+    match e {
+        OperatorError::Hull(h) => hull_error(input, h),
+        OperatorError::BadParameter(m) => CliError::Bad(m),
+        OperatorError::NonFiniteViewpoint => CliError::Bad("the viewpoint is not finite".into()),
+    }
+}
+
+fn reduce_error(input: &Path, e: ReduceError) -> CliError {
+    match e {
+        ReduceError::BadOption(m) => CliError::Bad(m),
+        ReduceError::Operator(o) => operator_error(input, o),
+    }
+}
+
+fn check_outputs(input: &Path, outs: &[Option<&Path>]) -> Result<(), CliError> {
+    if outs.iter().all(|o| o.is_none()) {
+        return Err(CliError::Bad(
+            "nothing to write: give -o OUT and/or --indices OUT.txt".into(),
+        ));
+    }
+    for o in outs.iter().flatten() {
+        check_output(o, input)?;
+    }
+    Ok(())
+}
+
+fn write_selection(loaded: &Loaded, out: &OutputArgs, file_indices: &[u32]) -> Result<(), CliError> {
+    if let Some(p) = &out.indices {
+        write_indices(p, file_indices)?;
+    }
+    if let Some(p) = &out.output {
+        let opts = pitsil_io::WriteOptions {
+            format: None,
+            ascii: out.ascii,
+        };
+        pitsil_io::write(p, &loaded.cloud, file_indices, &[], &opts)?;
+    }
+    Ok(())
+}
+
+fn json_point(p: DVec3) -> serde_json::Value {
+    serde_json::json!([p.x, p.y, p.z])
+}
+
+fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{v}").map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))
+}
+
+/// `pitsil hull`.
+pub fn hull(a: HullArgs) -> Result<(), CliError> {
+    let inp = &a.input.input;
+    check_outputs(inp, &[a.indices.as_deref(), a.triangles.as_deref()])?;
+    let t0 = Instant::now();
+    let loaded = load(&a.input)?;
+    let t_read = t0.elapsed();
+    let t1 = Instant::now();
+    let stage = Stage::start(show_progress(&a.input), "convex hull");
+    let h = HullBuilder::new()
+        .build(loaded.points(), a.triangles.is_some())
+        .map_err(|e| hull_error(inp, e))?;
+    stage.done();
+    let t_hull = t1.elapsed();
+    let vertices = loaded.to_file_indices(&h.vertices);
+    if let Some(p) = &a.indices {
+        write_indices(p, &vertices)?;
+    }
+    if let Some(p) = &a.triangles {
+        write_atomic(p, |w| {
+            for t in &h.triangles {
+                let [x, y, z] = t.map(|v| loaded.file_index(v));
+                writeln!(w, "{x} {y} {z}")?;
+            }
+            Ok(())
+        })?;
+    }
+    if a.json {
+        print_json(&serde_json::json!({
+            "points": loaded.records(),
+            "finite": loaded.points().len(),
+            "vertices": vertices.len(),
+            "triangles": h.triangles.len(),
+            "seconds": { "read": t_read.as_secs_f64(), "hull": t_hull.as_secs_f64() },
+        }))?;
+    }
+    Ok(())
+}
+
+/// `pitsil visible`.
+pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
+    let inp = &a.input.input;
+    check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()])?;
+    if let Some(g) = a.gamma {
+        if !(g < 0.0 && g.is_finite()) {
+            return Err(CliError::Bad(format!(
+                "--gamma {g}: hidden point removal needs gamma < 0 (for 0 < gamma < 1 use `pitsil occluding`)"
+            )));
+        }
+    }
+    if let Some(r) = a.radius {
+        if !(r > 0.0 && r.is_finite()) {
+            return Err(CliError::Bad(format!(
+                "--radius {r}: the flipping radius must be > 0"
+            )));
+        }
+    }
+    let loaded = load(&a.input)?;
+    let pts = loaded.points();
+    let (vp, src) = input::viewpoint(&a.view, pts)?;
+    if src == ViewSource::Default {
+        note(
+            &a.input,
+            &format!(
+                "viewpoint {},{},{} (default view: --view 0,0,1.5)",
+                vp.x, vp.y, vp.z
+            ),
+        );
+    }
+    let inversion = match (a.radius, a.gamma) {
+        (Some(radius), _) => Inversion::SphericalFlip { radius },
+        (None, Some(gamma)) => Inversion::Exponential { gamma },
+        (None, None) => Inversion::Exponential {
+            gamma: pitsil_core::gamma::auto_gamma(pts, vp),
+        },
+    };
+    let t = Instant::now();
+    let stage = Stage::start(show_progress(&a.input), "hidden point removal");
+    let v = pitsil_core::hpr(pts, vp, inversion).map_err(|e| operator_error(inp, e))?;
+    stage.done();
+    let secs = t.elapsed().as_secs_f64();
+    let file_v = loaded.to_file_indices(&v);
+    write_selection(&loaded, &a.out, &file_v)?;
+    if a.json {
+        let inv = match inversion {
+            Inversion::Exponential { gamma } => serde_json::json!({ "gamma": gamma }),
+            Inversion::SphericalFlip { radius } => serde_json::json!({ "radius": radius }),
+        };
+        print_json(&serde_json::json!({
+            "points": loaded.records(), "finite": pts.len(), "visible": v.len(),
+            "viewpoint": json_point(vp), "inversion": inv, "seconds": secs,
+        }))?;
+    }
+    Ok(())
+}
+
+/// `pitsil occluding`.
+pub fn occluding(a: OccludingArgs) -> Result<(), CliError> {
+    let inp = &a.input.input;
+    check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()])?;
+    let target = parse_point("--target", &a.target)?;
+    if !(a.gamma > 0.0 && a.gamma < 1.0) {
+        return Err(CliError::Bad(format!(
+            "--gamma {}: target point occlusion needs 0 < gamma < 1 (for gamma < 0 use `pitsil visible`)",
+            a.gamma
+        )));
+    }
+    let loaded = load(&a.input)?;
+    let t = Instant::now();
+    let v = pitsil_core::tpo(loaded.points(), target, a.gamma).map_err(|e| operator_error(inp, e))?;
+    let secs = t.elapsed().as_secs_f64();
+    let file_v = loaded.to_file_indices(&v);
+    write_selection(&loaded, &a.out, &file_v)?;
+    if a.json {
+        print_json(&serde_json::json!({
+            "points": loaded.records(), "finite": loaded.points().len(), "occluding": v.len(),
+            "target": json_point(target), "gamma": a.gamma, "seconds": secs,
+        }))?;
+    }
+    Ok(())
+}
+
+fn levels(
+    flag_e: &str,
+    e: &Option<String>,
+    flag_t: &str,
+    t: &Option<String>,
+    default: &[Level],
+) -> Result<Vec<Level>, CliError> {
+    let es = match e {
+        Some(s) => parse_list(flag_e, s)?,
+        None => default.iter().map(|l| l.e).collect(),
+    };
+    let ts = match t {
+        Some(s) => parse_list(flag_t, s)?,
+        None => {
+            let d: Vec<f64> = default.iter().map(|l| l.tone).collect();
+            // Default tones follow the number of levels: 1, 0.5, 0.25, ... halving.
+            (0..es.len())
+                .map(|j| d.get(j).copied().unwrap_or_else(|| 0.5f64.powi(j as i32)))
+                .collect()
+        }
+    };
+    if es.len() != ts.len() {
+        return Err(CliError::Bad(format!(
+            "{flag_e} has {} values but {flag_t} has {}: give one tone per level",
+            es.len(),
+            ts.len()
+        )));
+    }
+    Ok(es
+        .into_iter()
+        .zip(ts)
+        .map(|(e, tone)| Level { e, tone })
+        .collect())
+}
+
+/// Builds the core options from the command line.
+fn reduce_options(p: &ReduceParams) -> Result<ReduceOptions, CliError> {
+    let mut o = match p.preset {
+        Preset::Paper => ReduceOptions::paper(),
+        Preset::Auto => ReduceOptions::default(),
+    };
+    if let Some(g) = &p.gamma_v {
+        o.gamma_v = if g.eq_ignore_ascii_case("auto") {
+            GammaChoice::Auto
+        } else {
+            let v: f64 = g
+                .trim()
+                .parse()
+                .map_err(|_| CliError::Bad(format!("--gamma-v {g}: expected a number < 0 or 'auto'")))?;
+            GammaChoice::Fixed(v)
+        };
+    }
+    o.pit_levels = levels("--pit-e", &p.pit_e, "--tones", &p.tones, &o.pit_levels)?;
+    o.sil_levels = levels("--sil-e", &p.sil_e, "--sil-tones", &p.sil_tones, &o.sil_levels)?;
+    o.seed = p.seed;
+    o.validate().map_err(|e| CliError::Bad(e.to_string()))?;
+    Ok(o)
+}
+
+/// One independent reduction: a set of points (finite-point indices of the file) seen from one place.
+struct Group {
+    /// Finite-point indices (into `Loaded::points`), ascending.
+    members: Option<Vec<u32>>,
+    viewpoint: DVec3,
+    range: bool,
+    seed_offset: u64,
+}
+
+/// Labels per file record.
+struct FileLabels {
+    visible: Vec<u8>,
+    pit_level: Vec<u8>,
+    sil_level: Vec<u8>,
+    selected: Vec<u8>,
+    gamma_v: Vec<f64>,
+    pit_counts: Vec<usize>,
+    sil_counts: Vec<usize>,
+}
+
+fn plan_groups(
+    loaded: &Loaded,
+    view: &crate::args::ViewArgs,
+    p: &ReduceParams,
+    quiet: &InputArgs,
+) -> Result<Vec<Group>, CliError> {
+    let pts = loaded.points();
+    let sensors: Vec<&pitsil_io::Scan> = loaded.cloud.scans.iter().filter(|s| s.sensor.is_some()).collect();
+    let explicit = view.viewpoint.is_some() || view.view.is_some();
+    if !explicit && !p.no_range && !sensors.is_empty() {
+        // Range data: each scan from its own sensor.
+        if sensors.len() == 1 && loaded.cloud.scans.len() == 1 {
+            let s = sensors[0].sensor.unwrap_or_default();
+            note(
+                quiet,
+                &format!("range scan: sensor at {},{},{} (range mode)", s[0], s[1], s[2]),
+            );
+            return Ok(vec![Group {
+                members: None,
+                viewpoint: DVec3::from_array(s),
+                range: true,
+                seed_offset: 0,
+            }]);
+        }
+        let mut groups = Vec::new();
+        let mut k = 0u32;
+        for (si, scan) in loaded.cloud.scans.iter().enumerate() {
+            let (start, end) = (scan.start as u32, (scan.start + scan.len) as u32);
+            let mut members = Vec::new();
+            while (k as usize) < pts.len() && loaded.file_index(k) < end {
+                if loaded.file_index(k) >= start {
+                    members.push(k);
+                }
+                k += 1;
+            }
+            let Some(s) = scan.sensor else {
+                return Err(CliError::Bad(format!(
+                    "{}: scan {} has no sensor position; give --viewpoint or --no-range",
+                    quiet.input.display(),
+                    si + 1
+                )));
+            };
+            if !members.is_empty() {
+                groups.push(Group {
+                    members: Some(members),
+                    viewpoint: DVec3::from_array(s),
+                    range: true,
+                    seed_offset: si as u64,
+                });
+            }
+        }
+        note(
+            quiet,
+            &format!(
+                "{} range scans: each reduced from its own sensor (range mode)",
+                groups.len()
+            ),
+        );
+        return Ok(groups);
+    }
+    if p.range && !explicit {
+        return Err(CliError::Bad(format!(
+            "{}: --range needs --viewpoint at the sensor (the file gives no sensor position)",
+            quiet.input.display()
+        )));
+    }
+    let (vp, src) = input::viewpoint(view, pts)?;
+    if src == ViewSource::Default {
+        note(
+            quiet,
+            &format!(
+                "viewpoint {},{},{} (default view: --view 0,0,1.5)",
+                vp.x, vp.y, vp.z
+            ),
+        );
+    }
+    Ok(vec![Group {
+        members: None,
+        viewpoint: vp,
+        range: p.range,
+        seed_offset: 0,
+    }])
+}
+
+fn run_groups(
+    loaded: &Loaded,
+    groups: &[Group],
+    options: &ReduceOptions,
+    input: &Path,
+) -> Result<FileLabels, CliError> {
+    let n = loaded.records();
+    let mut l = FileLabels {
+        visible: vec![0; n],
+        pit_level: vec![0; n],
+        sil_level: vec![0; n],
+        selected: vec![0; n],
+        gamma_v: Vec::new(),
+        pit_counts: vec![0; options.pit_levels.len()],
+        sil_counts: vec![0; options.sil_levels.len()],
+    };
+    let all = loaded.points();
+    for g in groups {
+        let subset: Vec<DVec3>;
+        let pts: &[DVec3] = match &g.members {
+            Some(m) => {
+                subset = m.iter().map(|&i| all[i as usize]).collect();
+                &subset
+            }
+            None => all,
+        };
+        let opts = ReduceOptions {
+            range: g.range,
+            seed: options.seed.wrapping_add(g.seed_offset),
+            ..options.clone()
+        };
+        let r = pitsil_core::reduce(pts, g.viewpoint, &opts).map_err(|e| reduce_error(input, e))?;
+        l.gamma_v.push(r.gamma_v);
+        for (j, c) in r.pit_counts.iter().enumerate() {
+            l.pit_counts[j] += c;
+        }
+        for (j, c) in r.sil_counts.iter().enumerate() {
+            l.sil_counts[j] += c;
+        }
+        for i in 0..pts.len() {
+            let local = match &g.members {
+                Some(m) => m[i],
+                None => i as u32,
+            };
+            let f = loaded.file_index(local) as usize;
+            l.visible[f] = r.visible[i] as u8;
+            l.pit_level[f] = r.pit_level[i];
+            l.sil_level[f] = r.sil_level[i];
+            l.selected[f] = r.selected[i] as u8;
+        }
+    }
+    Ok(l)
+}
+
+/// `pitsil reduce`.
+pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
+    let inp = &a.input.input;
+    check_outputs(
+        inp,
+        &[
+            a.out.output.as_deref(),
+            a.out.indices.as_deref(),
+            a.labels.as_deref(),
+            a.render.as_deref(),
+        ],
+    )?;
+    let options = reduce_options(&a.params)?;
+    let t0 = Instant::now();
+    let stage = Stage::start(show_progress(&a.input), "reading");
+    let loaded = load(&a.input)?;
+    stage.done();
+    let t_read = t0.elapsed();
+    let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
+    let t1 = Instant::now();
+    let stage = Stage::start(show_progress(&a.input), "visible set, pits and silhouettes");
+    let labels = run_groups(&loaded, &groups, &options, inp)?;
+    stage.done();
+    let t_reduce = t1.elapsed();
+    let selected: Vec<u32> = (0..labels.selected.len() as u32)
+        .filter(|&i| labels.selected[i as usize] != 0)
+        .collect();
+    let t2 = Instant::now();
+    let stage = Stage::start(show_progress(&a.input), "writing");
+    if let Some(p) = &a.out.indices {
+        write_indices(p, &selected)?;
+    }
+    if let Some(p) = &a.out.output {
+        let extra = [
+            pitsil_io::ExtraColumn {
+                name: "visible",
+                values: &labels.visible,
+            },
+            pitsil_io::ExtraColumn {
+                name: "pit_level",
+                values: &labels.pit_level,
+            },
+            pitsil_io::ExtraColumn {
+                name: "sil_level",
+                values: &labels.sil_level,
+            },
+        ];
+        let extra: &[pitsil_io::ExtraColumn] = if a.with_labels { &extra } else { &[] };
+        let opts = pitsil_io::WriteOptions {
+            format: None,
+            ascii: a.out.ascii,
+        };
+        pitsil_io::write(p, &loaded.cloud, &selected, extra, &opts)?;
+    }
+    if let Some(p) = &a.labels {
+        write_atomic(p, |w| {
+            writeln!(w, "index,visible,pit_level,sil_level,selected")?;
+            for i in 0..labels.selected.len() {
+                writeln!(
+                    w,
+                    "{i},{},{},{},{}",
+                    labels.visible[i], labels.pit_level[i], labels.sil_level[i], labels.selected[i]
+                )?;
+            }
+            Ok(())
+        })?;
+    }
+    if let Some(p) = &a.render {
+        let sel_pts: Vec<DVec3> = selected
+            .iter()
+            .map(|&i| DVec3::from_array(loaded.cloud.positions[i as usize]))
+            .collect();
+        let ro = RenderOptions {
+            width: a.size,
+            height: a.size,
+            ..Default::default()
+        };
+        let eye = groups[0].viewpoint;
+        let cam = Camera::frame_cloud(eye, loaded.points(), &ro);
+        let img = render::render_points(&sel_pts, &cam, &ro);
+        render::write_png(p, &img)
+            .map_err(|e| CliError::Internal(format!("{}: cannot write: {e}", p.display())))?;
+    }
+    stage.done();
+    let t_write = t2.elapsed();
+    if a.json {
+        let vis = labels.visible.iter().filter(|&&v| v != 0).count();
+        print_json(&serde_json::json!({
+            "points": loaded.records(),
+            "finite": loaded.points().len(),
+            "visible": vis,
+            "selected": selected.len(),
+            "kept_fraction": selected.len() as f64 / loaded.points().len() as f64,
+            "pit_counts": labels.pit_counts,
+            "sil_counts": labels.sil_counts,
+            "parameters": {
+                "gamma_v": labels.gamma_v,
+                "gamma_v_mode": match options.gamma_v { GammaChoice::Auto => "auto", GammaChoice::Fixed(_) => "fixed" },
+                "pit_e": options.pit_levels.iter().map(|l| l.e).collect::<Vec<_>>(),
+                "pit_tones": options.pit_levels.iter().map(|l| l.tone).collect::<Vec<_>>(),
+                "sil_e": options.sil_levels.iter().map(|l| l.e).collect::<Vec<_>>(),
+                "sil_tones": options.sil_levels.iter().map(|l| l.tone).collect::<Vec<_>>(),
+                "seed": options.seed,
+                "range": groups.iter().any(|g| g.range),
+            },
+            "viewpoints": groups.iter().map(|g| json_point(g.viewpoint)).collect::<Vec<_>>(),
+            "seconds": { "read": t_read.as_secs_f64(), "reduce": t_reduce.as_secs_f64(), "write": t_write.as_secs_f64() },
+        }))?;
+    }
+    Ok(())
+}
+
+/// `pitsil render`: input / visible / every k-th visible point / result.
+pub fn render(a: RenderArgs) -> Result<(), CliError> {
+    let inp = &a.input.input;
+    check_output(&a.output, inp)?;
+    let options = reduce_options(&a.params)?;
+    let loaded = load(&a.input)?;
+    let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
+    let labels = run_groups(&loaded, &groups, &options, inp)?;
+    let pos = |i: usize| DVec3::from_array(loaded.cloud.positions[i]);
+    let all: Vec<DVec3> = loaded.points().to_vec();
+    let vis: Vec<DVec3> = (0..labels.visible.len())
+        .filter(|&i| labels.visible[i] != 0)
+        .map(pos)
+        .collect();
+    let res: Vec<DVec3> = (0..labels.selected.len())
+        .filter(|&i| labels.selected[i] != 0)
+        .map(pos)
+        .collect();
+    let m = res.len().min(vis.len());
+    let sub: Vec<DVec3> = (0..m).map(|i| vis[i * vis.len() / m.max(1)]).collect();
+    let fmt = |n: usize| {
+        let s = n.to_string();
+        let mut out = String::new();
+        for (i, c) in s.chars().enumerate() {
+            if i > 0 && (s.len() - i) % 3 == 0 {
+                out.push(',');
+            }
+            out.push(c);
+        }
+        out
+    };
+    let panels: Vec<(String, &[DVec3])> = vec![
+        (format!("input: {} points", fmt(all.len())), &all),
+        (format!("visible: {}", fmt(vis.len())), &vis),
+        (format!("every k-th visible: {}", fmt(sub.len())), &sub),
+        (format!("result: {}", fmt(res.len())), &res),
+    ];
+    let ro = RenderOptions {
+        width: a.size,
+        height: a.size,
+        ..Default::default()
+    };
+    let cam = Camera::frame_cloud(groups[0].viewpoint, &all, &ro);
+    let img = render::render_panels(&panels, &cam, &ro);
+    render::write_png(&a.output, &img)
+        .map_err(|e| CliError::Internal(format!("{}: cannot write: {e}", a.output.display())))
+}
+
+/// `pitsil info`.
+pub fn info(a: InfoArgs) -> Result<(), CliError> {
+    let opts = pitsil_io::ReadOptions {
+        format: match &a.input.format {
+            Some(n) => Some(
+                pitsil_io::Format::from_name(n)
+                    .ok_or_else(|| CliError::Bad(format!("--format {n}: unknown format")))?,
+            ),
+            None => None,
+        },
+        bin_columns: a.input.bin_columns,
+    };
+    let cloud = pitsil_io::read(&a.input.input, &opts)?;
+    let info = cloud.info();
+    let mut out = std::io::stdout().lock();
+    let r = if a.json {
+        writeln!(out, "{}", info.to_json())
+    } else {
+        write!(out, "{info}")
+    };
+    r.map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))
+}
+
+#[allow(dead_code)]
+fn _names(p: &Path) -> String {
+    input::name(p)
+}

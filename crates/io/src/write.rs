@@ -1,0 +1,263 @@
+//! Writers: PLY (binary little endian or ASCII), XYZ/TXT/CSV and LAS/LAZ.
+
+use crate::cloud::{Cloud, Ty};
+use crate::{ExtraColumn, Format, IoError, WriteOptions};
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+/// Writes the selected records (indices into the cloud, written in the given order) keeping
+/// every per-point attribute of the input, plus `extra` as `u8` properties.
+///
+/// The format comes from `opts.format` or the extension: PLY (binary little endian, or ASCII
+/// with `opts.ascii`), XYZ/TXT (space separated, no header), CSV (comma separated with a header
+/// line of column names), LAS/LAZ (the original point records when the input was LAS/LAZ,
+/// otherwise point format 0 or 2 built from x, y, z, intensity and colour, with a power-of-ten
+/// scale about 1e-7 of the extent; records with invalid coordinates are left out since LAS
+/// cannot hold them; extra columns become Extra Bytes). The file is written to a temporary file
+/// in the same folder and renamed into place, so a failed write leaves no partial file.
+pub fn write(
+    path: &Path,
+    cloud: &Cloud,
+    selection: &[u32],
+    extra: &[ExtraColumn],
+    opts: &WriteOptions,
+) -> Result<(), IoError> {
+    let format = opts.format.or_else(|| Format::from_path(path)).ok_or_else(|| {
+        IoError::bad(
+            path,
+            "unknown output format: use an extension .ply, .xyz, .txt, .csv, .las or .laz",
+        )
+    })?;
+    if !format.can_write() {
+        return Err(IoError::bad(
+            path,
+            format!("cannot write {format}: output formats are ply, xyz/txt/csv, las and laz"),
+        ));
+    }
+    let n = cloud.len();
+    if let Some(&bad) = selection.iter().find(|&&i| i as usize >= n) {
+        return Err(IoError::internal(
+            path,
+            format!("selection index {bad} is out of range for {n} records"),
+        ));
+    }
+    for x in extra {
+        if x.values.len() != n {
+            return Err(IoError::internal(
+                path,
+                format!(
+                    "extra column '{}' has {} values for {n} records",
+                    x.name,
+                    x.values.len()
+                ),
+            ));
+        }
+    }
+    if path.is_dir() {
+        return Err(IoError::bad(path, "is a directory"));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !parent.is_dir() {
+        return Err(IoError::bad(
+            path,
+            format!("output folder {} does not exist", parent.display()),
+        ));
+    }
+    let file_name = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    let tmp = parent.join(format!(
+        ".{file_name}.tmp-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let csv = path.to_string_lossy().to_ascii_lowercase().ends_with(".csv");
+    let result = (|| -> Result<(), IoError> {
+        let f =
+            File::create(&tmp).map_err(|e| IoError::internal(path, format!("cannot create file: {e}")))?;
+        let werr = |e: std::io::Error| IoError::internal(path, format!("cannot write: {e}"));
+        match format {
+            Format::Ply => {
+                let mut w = BufWriter::with_capacity(1 << 20, f);
+                write_ply(&mut w, cloud, selection, extra, opts.ascii).map_err(werr)?;
+                w.into_inner().map_err(|e| werr(e.into_error()))?;
+                Ok(())
+            }
+            Format::Xyz => {
+                let mut w = BufWriter::with_capacity(1 << 20, f);
+                write_xyz(&mut w, cloud, selection, extra, csv).map_err(werr)?;
+                w.into_inner().map_err(|e| werr(e.into_error()))?;
+                Ok(())
+            }
+            #[cfg(feature = "las")]
+            Format::Las | Format::Laz => {
+                crate::las_io::write_las(BufWriter::new(f), cloud, selection, extra, format == Format::Laz)
+                    .map_err(|e| IoError::from_fail(path, e))
+            }
+            _ => Err(IoError::bad(path, format!("cannot write {format}"))),
+        }
+    })();
+    match result {
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            IoError::internal(path, format!("cannot rename the temporary file into place: {e}"))
+        }),
+        Err(e) => {
+            let _ = std::fs::remove_file(&tmp);
+            Err(e)
+        }
+    }
+}
+
+/// The type to write x, y, z with: the input's, unless it is an integer type and a selected
+/// position is not finite.
+fn position_type(cloud: &Cloud, selection: &[u32]) -> Ty {
+    if cloud.pos_ty.is_int()
+        && selection
+            .iter()
+            .any(|&i| !crate::cloud::is_finite(&cloud.positions[i as usize]))
+    {
+        Ty::F64
+    } else {
+        cloud.pos_ty
+    }
+}
+
+fn write_ply<W: Write>(
+    w: &mut W,
+    cloud: &Cloud,
+    selection: &[u32],
+    extra: &[ExtraColumn],
+    ascii: bool,
+) -> std::io::Result<()> {
+    let pt = position_type(cloud, selection);
+    let mut h = String::new();
+    h.push_str("ply\n");
+    h.push_str(if ascii {
+        "format ascii 1.0\n"
+    } else {
+        "format binary_little_endian 1.0\n"
+    });
+    h.push_str("comment written by pitsil-io\n");
+    h.push_str(&format!("element vertex {}\n", selection.len()));
+    for c in ["x", "y", "z"] {
+        h.push_str(&format!("property {} {c}\n", pt.ply_name()));
+    }
+    for f in &cloud.attrs.fields {
+        h.push_str(&format!("property {} {}\n", f.ty.ply_name(), f.name));
+    }
+    for x in extra {
+        h.push_str(&format!("property uchar {}\n", x.name));
+    }
+    h.push_str("end_header\n");
+    w.write_all(h.as_bytes())?;
+    let a = &cloud.attrs;
+    let rec = 3 * pt.size() + a.stride + extra.len();
+    const CHUNK: usize = 1 << 16;
+    let mut buf: Vec<u8> =
+        Vec::with_capacity(CHUNK.min(selection.len().max(1)) * rec.max(1) * if ascii { 4 } else { 1 });
+    for chunk in selection.chunks(CHUNK) {
+        buf.clear();
+        if ascii {
+            for &i in chunk {
+                let i = i as usize;
+                let p = &cloud.positions[i];
+                for (k, v) in p.iter().enumerate() {
+                    if k > 0 {
+                        buf.push(b' ');
+                    }
+                    pt.put_text(*v, &mut buf);
+                }
+                for f in &a.fields {
+                    buf.push(b' ');
+                    f.ty.put_text(a.value(i, f), &mut buf);
+                }
+                for x in extra {
+                    buf.push(b' ');
+                    Ty::U8.put_text(f64::from(x.values[i]), &mut buf);
+                }
+                buf.push(b'\n');
+            }
+        } else {
+            match pt {
+                Ty::F32 => {
+                    for &i in chunk {
+                        let i = i as usize;
+                        let p = &cloud.positions[i];
+                        buf.extend_from_slice(&(p[0] as f32).to_le_bytes());
+                        buf.extend_from_slice(&(p[1] as f32).to_le_bytes());
+                        buf.extend_from_slice(&(p[2] as f32).to_le_bytes());
+                        buf.extend_from_slice(a.record(i));
+                        for x in extra {
+                            buf.push(x.values[i]);
+                        }
+                    }
+                }
+                _ => {
+                    for &i in chunk {
+                        let i = i as usize;
+                        for v in &cloud.positions[i] {
+                            pt.put_le(*v, &mut buf);
+                        }
+                        buf.extend_from_slice(a.record(i));
+                        for x in extra {
+                            buf.push(x.values[i]);
+                        }
+                    }
+                }
+            }
+        }
+        w.write_all(&buf)?;
+    }
+    w.flush()
+}
+
+fn write_xyz<W: Write>(
+    w: &mut W,
+    cloud: &Cloud,
+    selection: &[u32],
+    extra: &[ExtraColumn],
+    csv: bool,
+) -> std::io::Result<()> {
+    let sep = if csv { b',' } else { b' ' };
+    let a = &cloud.attrs;
+    if csv {
+        let mut names: Vec<&str> = vec!["x", "y", "z"];
+        names.extend(a.fields.iter().map(|f| f.name.as_str()));
+        names.extend(extra.iter().map(|x| x.name));
+        writeln!(w, "{}", names.join(","))?;
+    }
+    let pt = if cloud.pos_ty == Ty::F32 { Ty::F32 } else { Ty::F64 };
+    let mut buf = Vec::with_capacity(1 << 20);
+    for chunk in selection.chunks(1 << 14) {
+        buf.clear();
+        for &i in chunk {
+            let i = i as usize;
+            for (k, v) in cloud.positions[i].iter().enumerate() {
+                if k > 0 {
+                    buf.push(sep);
+                }
+                pt.put_text(*v, &mut buf);
+            }
+            for f in &a.fields {
+                buf.push(sep);
+                f.ty.put_text(a.value(i, f), &mut buf);
+            }
+            for x in extra {
+                buf.push(sep);
+                Ty::U8.put_text(f64::from(x.values[i]), &mut buf);
+            }
+            buf.push(b'\n');
+        }
+        w.write_all(&buf)?;
+    }
+    w.flush()
+}
