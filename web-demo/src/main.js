@@ -133,7 +133,7 @@ function parseInWorker(name, buffer) {
       if (ev.data.ok) resolve(ev.data); else reject(new Error(ev.data.error));
     };
     w.onerror = (ev) => { ev.preventDefault(); w.terminate(); reject(new Error(`parser failed: ${ev.message}`)); };
-    w.postMessage({ name, buffer }, [buffer]);
+    w.postMessage({ name, buffer, parser: params.get('parser') || 'wasm' }, [buffer]);
   });
 }
 
@@ -152,7 +152,8 @@ async function loadBuffer(name, buffer) {
     state.cloud = c;
     showCloud(c);
     if (state.pool) state.pool.terminate();
-    const size = Math.max(1, Math.min(navigator.hardwareConcurrency || 2, 8));
+    const wanted = Number(params.get('workers')) || navigator.hardwareConcurrency || 2;
+    const size = Math.max(1, Math.min(wanted, 8));
     state.pool = new Pool(size);
     const t0 = performance.now();
     await state.pool.load(c.positions);

@@ -3,10 +3,12 @@
 //
 // The coordinates must be exactly the float64 values the Rust readers give:
 // * binary values are read exactly and widened to float64;
-// * ASCII tokens are parsed with correct rounding to the property's declared type: `double`
-//   with Number() (correctly rounded), `float` to the nearest float32 (Math.fround of the
-//   correctly rounded double, with an exact BigInt tie-break in the rare case where that double
-//   lies exactly halfway between two float32 values), integers exactly.
+// * ASCII tokens are parsed as pitsil-io does: the correctly rounded double (Number()), then
+//   rounded to float32 (Math.fround) for a `float` property.
+//
+// The page reads files with pitsil-io itself (compiled into the wasm module, see
+// crates/wasm `readCloud`); this JS reader is the fallback (`?parser=js`) and a cross-check in
+// the Node tests.
 //
 // parseCloud returns { positions: Float64Array (finite points only, xyz interleaved),
 // fileIndex: Uint32Array | null (file position of each kept point; null when none dropped),
@@ -21,11 +23,6 @@ const TYPES = {
   uint: ['u32', 4], uint32: ['u32', 4],
   float: ['f32', 4], float32: ['f32', 4],
   double: ['f64', 8], float64: ['f64', 8],
-};
-
-const INT_RANGE = {
-  i8: [-128, 127], u8: [0, 255], i16: [-32768, 32767], u16: [0, 65535],
-  i32: [-2147483648, 2147483647], u32: [0, 4294967295],
 };
 
 /** Parses a file's bytes; `name` picks the format when the content does not (".ply", ".xyz"). */
@@ -43,7 +40,7 @@ export function parseCloud(name, bytes) {
   throw new Error(`${name}: unknown format; use PLY (.ply) or XYZ (.xyz)`);
 }
 
-function finish(format, xyz, total) {
+export function finish(format, xyz, total) {
   // Drop points with a non-finite coordinate, as the CLI does; keep their file positions.
   let dropped = 0;
   for (let i = 0; i < total; i++) {
@@ -283,75 +280,19 @@ function readAsciiPly(name, bytes, start, elements, vi, axes, xyz) {
 const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
 const SPECIAL = /^[+-]?(nan|inf|infinity)$/i;
 
-/** The value of an ASCII token read as type `t`, or undefined when it is not a number. */
+/**
+ * The value of an ASCII token of a property of type `t`, or undefined when it is not a number.
+ * As pitsil-io: the token is parsed as a correctly rounded double (Rust's f64 grammar), then a
+ * `float` property keeps its float32 rounding of that double; integer types keep the double.
+ */
 export function asciiValue(tok, t) {
-  if (!DECIMAL.test(tok)) {
-    if (SPECIAL.test(tok) && (t === 'f32' || t === 'f64')) {
-      const low = tok.toLowerCase();
-      if (low.includes('nan')) return NaN;
-      return low.startsWith('-') ? -Infinity : Infinity;
-    }
-    return undefined;
-  }
-  const d = Number(tok);
-  if (t === 'f64') return d;
-  if (t === 'f32') return toFloat32(tok, d);
-  const r = INT_RANGE[t];
-  if (!Number.isInteger(d) || d < r[0] || d > r[1] || /[.eE]/.test(tok)) return undefined;
-  return d;
-}
-
-/** The float32 nearest to the decimal `tok` (whose correctly rounded double is `d`). */
-export function toFloat32(tok, d) {
-  const f = Math.fround(d);
-  if (f === d || !Number.isFinite(d)) return f;
-  // Double rounding can only go wrong when d is exactly halfway between two float32 values.
-  const other = nextFloat32Toward(f, d);
-  if (other === undefined || (f + other) / 2 !== d) return f;
-  const cmp = compareDecimalToDouble(tok, d);
-  if (cmp === 0) return f; // a true tie: Math.fround already rounded to even
-  const up = cmp > 0; // |decimal| > |d|: the larger magnitude is nearer
-  const big = Math.abs(f) > Math.abs(other) ? f : other;
-  const small = big === f ? other : f;
-  return up ? big : small;
-}
-
-const f32buf = new Float32Array(1);
-const u32buf = new Uint32Array(f32buf.buffer);
-
-function nextFloat32Toward(f, d) {
-  f32buf[0] = f;
-  const bits = u32buf[0];
-  // Step the magnitude up or down by one unit in the last place.
-  const away = Math.abs(d) > Math.abs(f);
-  if (f === 0) return undefined;
-  u32buf[0] = away ? bits + 1 : bits - 1;
-  const g = f32buf[0];
-  return Number.isFinite(g) ? g : undefined;
-}
-
-/** Sign of (|decimal tok| − |d|), exactly, with BigInt arithmetic. */
-function compareDecimalToDouble(tok, d) {
-  const m = /^[+-]?(\d*)\.?(\d*)(?:[eE]([+-]?\d+))?$/.exec(tok);
-  const digits = (m[1] + m[2]).replace(/^0+/, '') || '0';
-  let exp10 = (m[3] ? Number(m[3]) : 0) - m[2].length;
-  let num = BigInt(digits);
-  // |d| = mant · 2^exp2 exactly.
-  const dv = new DataView(new ArrayBuffer(8));
-  dv.setFloat64(0, Math.abs(d));
-  const hi = dv.getUint32(0), lo = dv.getUint32(4);
-  const bexp = (hi >>> 20) & 0x7ff;
-  let mant = (BigInt(hi & 0xfffff) << 32n) | BigInt(lo);
-  let exp2;
-  if (bexp === 0) exp2 = -1074;
-  else { mant |= 1n << 52n; exp2 = bexp - 1075; }
-  // Compare num·10^exp10 with mant·2^exp2 by scaling both to integers.
-  let left = num, right = mant;
-  if (exp10 >= 0) left *= 10n ** BigInt(exp10);
-  else right *= 10n ** BigInt(-exp10);
-  if (exp2 >= 0) right <<= BigInt(exp2);
-  else left <<= BigInt(-exp2);
-  return left === right ? 0 : left > right ? 1 : -1;
+  let d;
+  if (DECIMAL.test(tok)) d = Number(tok);
+  else if (SPECIAL.test(tok)) {
+    const low = tok.toLowerCase();
+    d = low.includes('nan') ? NaN : low.startsWith('-') ? -Infinity : Infinity;
+  } else return undefined;
+  return t === 'f32' ? Math.fround(d) : d;
 }
 
 // ---------------------------------------------------------------- XYZ

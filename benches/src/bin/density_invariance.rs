@@ -2,11 +2,12 @@
 //!
 //! ```text
 //! cargo run --release -p pitsil-benches --bin density_invariance -- [--models a,b] [--no-write]
-//!     [--sil s1,s2,s3] [--pit e1,e2,e3] [--gamma-scale k]
+//!     [--sil s1,s2,s3] [--pit e1,e2,e3] [--pit-gamma g1,g2,g3] [--gamma-scale k]
 //! ```
 //!
 //! `--sil` / `--pit` replace the divisors of the default options' silhouette / pit levels (tones
-//! unchanged) and `--gamma-scale` multiplies the automatic γv, to explore alternatives; the file
+//! unchanged), `--pit-gamma` fixes the pit levels' HPR exponents instead (divisors `γv/g_j`,
+//! capped at 1, per cloud) and `--gamma-scale` multiplies the automatic γv, to explore alternatives; the file
 //! is then not written.
 //!
 //! For each mesh of [`pitsil_benches::accuracy::models`] and each view, runs
@@ -68,6 +69,7 @@ fn main() {
     let mut sil: Option<Vec<f64>> = None;
     let mut pit: Option<Vec<f64>> = None;
     let mut gamma_scale: Option<f64> = None;
+    let mut pit_gamma: Option<Vec<f64>> = None;
     let list = |s: Option<&String>| -> Option<Vec<f64>> {
         s.map(|s| s.split(',').map(|x| x.parse().expect("a number")).collect())
     };
@@ -78,6 +80,7 @@ fn main() {
             "--no-write" => write = false,
             "--sil" => sil = list(it.next()),
             "--pit" => pit = list(it.next()),
+            "--pit-gamma" => pit_gamma = list(it.next()),
             "--gamma-scale" => gamma_scale = it.next().and_then(|s| s.parse().ok()),
             other => {
                 eprintln!("unknown argument {other:?}");
@@ -85,7 +88,7 @@ fn main() {
             }
         }
     }
-    if sil.is_some() || pit.is_some() || gamma_scale.is_some() {
+    if sil.is_some() || pit.is_some() || gamma_scale.is_some() || pit_gamma.is_some() {
         write = false;
     }
     let mut default = ReduceOptions::default();
@@ -135,18 +138,21 @@ fn main() {
         let quarter = subsample(&full, 0.25, SEED);
         for (view, c) in views(&full) {
             let p = ReduceOptions::paper();
-            let d = match gamma_scale {
-                Some(k) => default
-                    .clone()
-                    .with_gamma_v(GammaChoice::Fixed(k * auto_gamma(&full, c))),
-                None => default.clone(),
+            let variant = |pts: &[DVec3]| {
+                let g = gamma_scale.unwrap_or(1.0) * auto_gamma(pts, c);
+                let mut o = default.clone();
+                if gamma_scale.is_some() {
+                    o.gamma_v = GammaChoice::Fixed(g);
+                }
+                if let Some(pg) = &pit_gamma {
+                    for (l, &gp) in o.pit_levels.iter_mut().zip(pg) {
+                        l.e = (g / gp).min(1.0);
+                    }
+                }
+                o
             };
-            let dq = match gamma_scale {
-                Some(k) => default
-                    .clone()
-                    .with_gamma_v(GammaChoice::Fixed(k * auto_gamma(&quarter, c))),
-                None => default.clone(),
-            };
+            let d = variant(&full);
+            let dq = variant(&quarter);
             let (Some(a), Some(b), Some(pa), Some(pb)) = (
                 fractions(&full, c, &d),
                 fractions(&quarter, c, &dq),

@@ -146,7 +146,6 @@ pub struct HullBuilder {
     counts: Vec<u32>,
     start_face: Vec<u32>,
     candidates: Vec<u32>,
-    last_hit: usize,
     // Spatial presort.
     sorted: Vec<DVec3>,
     perm: Vec<u32>,
@@ -452,13 +451,11 @@ impl HullBuilder {
             }
             self.chunks.push(ch);
         }
-        self.last_hit = 0;
     }
 
     #[inline]
     fn assign(&mut self, p: u32, k: usize, value: f64) {
         self.pending.push((p, k as u32));
-        self.last_hit = k / 4;
         if value > self.best[k] {
             self.best[k] = value;
             let f = self.new_faces[k] as usize;
@@ -468,14 +465,15 @@ impl HullBuilder {
 
     /// Finds a new face that `p` is strictly above and queues the assignment; a point above
     /// none is inside the new hull and dropped. Four planes are filtered at a time; only the
-    /// uncertain ones go to the exact predicate. Consecutive points are close in space (Morton
-    /// order), so the search starts at the chunk of the last hit.
+    /// uncertain ones go to the exact predicate. The first face in horizon order wins: measured,
+    /// this needs a third of the reassignments of starting at the last face hit, or of taking
+    /// the face the point is farthest above.
     #[inline]
     fn classify(&mut self, points: &[DVec3], p: u32) {
         let q = points[p as usize];
         let n_chunks = self.chunks.len();
         let k_n = self.hot.len();
-        let mut c = self.last_hit;
+        let mut c = 0;
         self.uncertain.clear();
         for _ in 0..n_chunks {
             let ch = &self.chunks[c];
@@ -511,9 +509,6 @@ impl HullBuilder {
                 }
             }
             c += 1;
-            if c == n_chunks {
-                c = 0;
-            }
         }
         let mut zero = false;
         for u in 0..self.uncertain.len() {

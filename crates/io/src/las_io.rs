@@ -15,12 +15,15 @@ struct Column {
 /// An Extra Bytes VLR entry we can decode: (name, type, offset in the extra bytes, size).
 fn extra_bytes_layout(header: &las::Header, extra: usize) -> Vec<(String, Option<Ty>, usize, usize)> {
     let mut out = Vec::new();
-    let vlr = header
+    // Some files split the description over several Extra Bytes VLRs: read them in order.
+    let data: Vec<u8> = header
         .all_vlrs()
-        .find(|v| v.user_id.trim_end_matches('\0') == "LASF_Spec" && v.record_id == 4);
+        .filter(|v| v.user_id.trim_end_matches('\0') == "LASF_Spec" && v.record_id == 4)
+        .flat_map(|v| v.data.iter().copied())
+        .collect();
     let mut off = 0usize;
-    if let Some(v) = vlr {
-        for e in v.data.chunks_exact(192) {
+    {
+        for e in data.chunks_exact(192) {
             let dt = e[2];
             let name: String = String::from_utf8_lossy(&e[4..36])
                 .trim_end_matches('\0')
@@ -314,7 +317,6 @@ pub(crate) fn write_las<W: Write + Seek + Send + Sync + 'static>(
             bytes.extend_from_slice(&(inten.clamp(0.0, 65535.0) as u16).to_le_bytes());
             bytes.push(0b0000_1001); // return 1 of 1
             bytes.extend_from_slice(&[1, 0, 0, 0, 0]); // class 1 (unclassified), angle, user, source id
-            bytes.push(0);
             if has_rgb {
                 for f in &colour {
                     let c = (cloud.attrs.value(i, f) * cscale).round().clamp(0.0, 65535.0) as u16;
@@ -333,7 +335,7 @@ pub(crate) fn write_las<W: Write + Seek + Send + Sync + 'static>(
         let pos = builder
             .vlrs
             .iter()
-            .position(|v| v.user_id.trim_end_matches('\0') == "LASF_Spec" && v.record_id == 4);
+            .rposition(|v| v.user_id.trim_end_matches('\0') == "LASF_Spec" && v.record_id == 4);
         let idx = match pos {
             Some(k) => k,
             None => {

@@ -1,9 +1,9 @@
 //! Point-cloud readers and writers for pitsil.
 //!
-//! [`read`] loads PLY, XYZ/TXT/CSV, PTS, OBJ, OFF, PTX, PCD, raw float32 `.bin`, and (with the
+//! [`read()`] loads PLY, XYZ/TXT/CSV, PTS, OBJ, OFF, PTX, PCD, raw float32 `.bin`, and (with the
 //! default features `las` and `e57`) LAS/LAZ and E57 into a [`Cloud`]: one position per file
 //! record (invalid records are NaN, never dropped), every other per-point attribute, organized
-//! grids and the scans' sensor poses. [`write`] writes a selection of records to PLY, XYZ/CSV or
+//! grids and the scans' sensor poses. [`write()`] writes a selection of records to PLY, XYZ/CSV or
 //! LAS/LAZ keeping every attribute, plus extra `u8` label columns.
 //!
 //! `.gz` on any text format or PLY is decompressed.
@@ -130,7 +130,7 @@ impl Format {
         }
     }
 
-    /// Whether [`write`] can produce this format (PLY, XYZ and, with the `las` feature,
+    /// Whether [`write()`] can produce this format (PLY, XYZ and, with the `las` feature,
     /// LAS/LAZ).
     pub fn can_write(&self) -> bool {
         matches!(self, Format::Ply | Format::Xyz)
@@ -144,7 +144,7 @@ impl std::fmt::Display for Format {
     }
 }
 
-/// Options of [`read`].
+/// Options of [`read()`].
 #[derive(Clone, Debug, Default)]
 pub struct ReadOptions {
     /// Format to use instead of the one named by the extension.
@@ -153,7 +153,7 @@ pub struct ReadOptions {
     pub bin_columns: Option<usize>,
 }
 
-/// Options of [`write`].
+/// Options of [`write()`].
 #[derive(Clone, Debug, Default)]
 pub struct WriteOptions {
     /// Format to use instead of the one named by the extension.
@@ -216,6 +216,15 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<Cloud, IoError> {
         }
     }
     if !is_gz(path) {
+        if format == Format::Ply {
+            let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
+            let mut r = std::io::BufReader::with_capacity(1 << 16, f);
+            if let Some(c) =
+                ply::read_ply_stream(&mut r, meta.len()).map_err(|e| IoError::from_fail(path, e))?
+            {
+                return Ok(c);
+            }
+        }
         #[cfg(feature = "las")]
         if matches!(format, Format::Las | Format::Laz) {
             let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;

@@ -5,6 +5,7 @@ use crate::error::{Fail, PResult};
 use crate::text::{num, show};
 use crate::Format;
 use ply_rs::ply::{Encoding, PropertyType, ScalarType};
+use std::io::{BufRead, Seek};
 
 fn ty_of(s: &ScalarType) -> Ty {
     match s {
@@ -25,6 +26,7 @@ enum Prop {
     List(Ty, Ty),
 }
 
+#[derive(Clone)]
 struct Elem {
     name: String,
     count: usize,
@@ -47,17 +49,25 @@ fn get(ty: Ty, be: bool, b: &[u8]) -> f64 {
     }
 }
 
-/// Reads a PLY file (ASCII, binary little or big endian).
-pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
-    let mut cursor: &[u8] = bytes;
-    let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
-    let header = parser.read_header(&mut cursor).map_err(|e| {
-        let msg = e.to_string();
-        let msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
-        Fail::bad(format!("bad PLY header: {msg}"))
-    })?;
-    let body_start = bytes.len() - cursor.len();
-    let header_lines = bytes[..body_start].iter().filter(|&&b| b == b'\n').count();
+fn header_fail(e: std::io::Error) -> Fail {
+    let msg = e.to_string();
+    let msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
+    Fail::bad(format!("bad PLY header: {msg}"))
+}
+
+/// What the header says about the points.
+struct Layout {
+    elems: Vec<Elem>,
+    vi: usize,
+    xyz: [usize; 3],
+    attrs: Attrs,
+    pos_ty: Ty,
+    grid: Option<(usize, usize)>,
+    be: bool,
+    ascii: bool,
+}
+
+fn layout(header: &ply_rs::ply::Header) -> PResult<Layout> {
     let elems: Vec<Elem> = header
         .elements
         .iter()
@@ -127,15 +137,8 @@ pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
             }
         }
     }
-    let body = &bytes[body_start..];
-    let (positions, data) = match header.encoding {
-        Encoding::Ascii => read_ascii(body, header_lines + 1, &elems, vi, xyz, &attrs)?,
-        Encoding::BinaryLittleEndian => read_binary(body, body_start, &elems, vi, xyz, &attrs, false)?,
-        Encoding::BinaryBigEndian => read_binary(body, body_start, &elems, vi, xyz, &attrs, true)?,
-    };
-    attrs.data = data;
-    let mut cloud = Cloud::new(Format::Ply, positions, attrs, pos_ty);
     // Stanford range images: `obj_info num_cols W` / `num_rows H` with a range_grid element.
+    let mut grid = None;
     if elems.iter().any(|e| e.name == "range_grid") {
         let info = |key: &str| {
             header.obj_infos.iter().find_map(|o| {
@@ -144,10 +147,113 @@ pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
             })
         };
         if let (Some(w), Some(h)) = (info("num_cols"), info("num_rows")) {
-            cloud.grid = Some((w, h));
+            grid = Some((w, h));
         }
     }
-    Ok(cloud)
+    Ok(Layout {
+        elems,
+        vi,
+        xyz,
+        attrs,
+        pos_ty,
+        grid,
+        be: matches!(header.encoding, Encoding::BinaryBigEndian),
+        ascii: matches!(header.encoding, Encoding::Ascii),
+    })
+}
+
+fn finish(lay: Layout, positions: Vec<[f64; 3]>, data: Vec<u8>) -> Cloud {
+    let mut attrs = lay.attrs;
+    attrs.data = data;
+    let mut cloud = Cloud::new(Format::Ply, positions, attrs, lay.pos_ty);
+    cloud.grid = lay.grid;
+    cloud
+}
+
+/// Reads a PLY file held in memory (ASCII, binary little or big endian).
+pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
+    let mut cursor: &[u8] = bytes;
+    let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
+    let header = parser.read_header(&mut cursor).map_err(header_fail)?;
+    let body_start = bytes.len() - cursor.len();
+    let header_lines = bytes[..body_start].iter().filter(|&&b| b == b'\n').count();
+    let lay = layout(&header)?;
+    let body = &bytes[body_start..];
+    let (positions, data) = if lay.ascii {
+        read_ascii(body, header_lines + 1, &lay.elems, lay.vi, lay.xyz, &lay.attrs)?
+    } else {
+        read_binary(body, body_start, &lay.elems, lay.vi, lay.xyz, &lay.attrs, lay.be)?
+    };
+    Ok(finish(lay, positions, data))
+}
+
+/// Streams a binary PLY whose elements up to the vertex one have fixed-size records, without
+/// holding the file in memory. `Ok(None)` when the file needs the in-memory reader (ASCII, list
+/// properties before or in the vertex element).
+pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PResult<Option<Cloud>> {
+    let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
+    let header = parser.read_header(r).map_err(header_fail)?;
+    let lay = layout(&header)?;
+    if lay.ascii {
+        return Ok(None);
+    }
+    let v = &lay.elems[lay.vi];
+    let Some(stride) = fixed_stride(&v.props) else {
+        return Ok(None);
+    };
+    let io = |e: std::io::Error| Fail::bad(format!("cannot read: {e}"));
+    let body_start = r.stream_position().map_err(io)?;
+    let mut skip = 0u64;
+    for e in &lay.elems[..lay.vi] {
+        let Some(s) = fixed_stride(&e.props) else {
+            return Ok(None);
+        };
+        skip = (e.count as u64)
+            .checked_mul(s as u64)
+            .and_then(|b| b.checked_add(skip))
+            .unwrap_or(u64::MAX);
+    }
+    let start = body_start.saturating_add(skip);
+    if start > file_len {
+        return Err(Fail::at_offset(
+            file_len as usize,
+            format!("binary PLY data is truncated (in the elements before {})", v.name),
+        ));
+    }
+    let avail = file_len - start;
+    let n = v.count;
+    let need = (n as u64).checked_mul(stride as u64);
+    if need.map_or(true, |b| b > avail) {
+        let have = avail / stride as u64;
+        return Err(Fail::at_offset(
+            (start + have * stride as u64) as usize,
+            format!(
+                "binary PLY data is truncated: header says {n} vertices ({stride} bytes each) but only {have} complete vertices follow"
+            ),
+        ));
+    }
+    r.seek(std::io::SeekFrom::Start(start)).map_err(io)?;
+    let mut positions = Vec::with_capacity(n);
+    let mut data = Vec::with_capacity(n.saturating_mul(lay.attrs.stride));
+    let chunk = ((1usize << 20) / stride).max(1);
+    let mut buf = vec![0u8; chunk.min(n.max(1)) * stride];
+    let mut done = 0usize;
+    while done < n {
+        let k = chunk.min(n - done);
+        let b = &mut buf[..k * stride];
+        r.read_exact(b).map_err(io)?;
+        let e = Elem {
+            name: v.name.clone(),
+            count: k,
+            props: v.props.clone(),
+        };
+        let off = (start as usize).saturating_add(done * stride);
+        let (p, d) = read_binary(b, off, &[e], 0, lay.xyz, &lay.attrs, lay.be)?;
+        positions.extend_from_slice(&p);
+        data.extend_from_slice(&d);
+        done += k;
+    }
+    Ok(Some(finish(lay, positions, data)))
 }
 
 /// Whitespace tokenizer that counts lines.

@@ -250,6 +250,7 @@ fn range_scans_have_sensors_and_grids() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn ptx_transforms_and_sensors() {
     let Some(dir) = common::data_dir() else { return };
     let o = ReadOptions::default();
@@ -297,7 +298,7 @@ fn edge_case_values() {
     let c = read(&dir.join("edge_cases/pdal_utm17_comma.pcd"), &o).unwrap();
     assert_eq!(
         c.positions[0],
-        [289814.15f32 as f64, 4320978.61f32 as f64, 170.76f32 as f64]
+        ["289814.15", "4320978.61", "170.76"].map(|t| t.parse::<f32>().unwrap() as f64)
     );
     let c = read(&dir.join("edge_cases/pdal_test.pts"), &o).unwrap();
     assert_eq!(c.attribute_names(), ["intensity", "red", "green", "blue"]);

@@ -598,7 +598,7 @@ mod tests {
     fn reads_like_the_cli() {
         let ply = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0.1 2 3\n4 5 nan\n";
         let c = try_read_cloud("a.ply", ply).unwrap();
-        assert_eq!(c.positions[0], [0.1, 2.0, 3.0]);
+        assert_eq!(c.positions[0], [0.1f32 as f64, 2.0, 3.0]);
         assert!(c.positions[1][2].is_nan());
         let e = try_read_cloud("a.xyz", b"1 2\n").unwrap_err();
         assert!(e.contains("a.xyz"), "{e}");

@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""pitsil hull vs qhull (scipy.spatial.ConvexHull) on the same inputs, in the same run.
+
+Usage: python3 benches/scripts/compare_hull.py [--pitsil target/release/pitsil] [--repeat 3] [--only shell,sphere,cube]
+
+For each input it writes a binary little-endian PLY of float64 x,y,z, times the whole
+`pitsil hull IN --indices OUT` process (median of --repeat runs, single thread: the hull has no
+threads), times scipy's ConvexHull on the same array in-process (median), checks that both give
+the same vertex set, prints the ratio, and reports pitsil's peak memory (max RSS) per point.
+Needs numpy and scipy (pip install numpy scipy).
+"""
+import argparse, os, resource, statistics, subprocess, sys, tempfile, time
+import numpy as np
+from scipy.spatial import ConvexHull
+
+
+def thin_shell(n, rng):
+    p = rng.uniform(1.0, 3.0, size=(n, 3))
+    r = np.linalg.norm(p, axis=1, keepdims=True)
+    q = p * r ** (-1e-5 - 1.0)
+    return np.vstack([q, np.zeros((1, 3))])
+
+
+def sphere(n, rng):
+    v = rng.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def cube(n, rng):
+    return rng.uniform(-1.0, 1.0, size=(n, 3))
+
+
+CASES = {
+    "shell": ("500k uniform in [1,3]^3 inverted (gamma=-1e-5) + origin", lambda r: thin_shell(500_000, r), 10.0),
+    "sphere": ("1M on the unit sphere", lambda r: sphere(1_000_000, r), 5.0),
+    "cube": ("1M uniform in a cube", lambda r: cube(1_000_000, r), 1.0),
+}
+
+
+def write_ply(path, pts):
+    with open(path, "wb") as f:
+        f.write(b"ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(pts))
+        f.write(b"property double x\nproperty double y\nproperty double z\nend_header\n")
+        f.write(np.ascontiguousarray(pts, dtype="<f8").tobytes())
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--pitsil", default=os.path.join(os.path.dirname(__file__), "../../target/release/pitsil"))
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--only", default="shell,sphere,cube")
+    a = ap.parse_args()
+    rng = np.random.default_rng(20261214)
+    tmp = tempfile.mkdtemp(prefix="pitsil-bench-")
+    print(f"| input | n | vertices | pitsil hull (process, median) | qhull (scipy, median) | speed-up | same set | pitsil peak RSS |")
+    print(f"|---|---|---|---|---|---|---|---|")
+    ok = True
+    for key in a.only.split(","):
+        desc, make, target = CASES[key]
+        pts = make(rng)
+        ply = os.path.join(tmp, key + ".ply")
+        out = os.path.join(tmp, key + ".txt")
+        write_ply(ply, pts)
+        ours, qh = [], []
+        rss = 0
+        for _ in range(a.repeat):
+            t = time.perf_counter()
+            p = subprocess.run(["/usr/bin/time", "-f", "%M", a.pitsil, "hull", ply, "--indices", out],
+                               capture_output=True, text=True)
+            ours.append(time.perf_counter() - t)
+            if p.returncode != 0:
+                sys.exit(f"pitsil failed: {p.stderr}")
+            rss = max(rss, int(p.stderr.strip().splitlines()[-1]) * 1024)
+            t = time.perf_counter()
+            h = ConvexHull(pts)
+            qh.append(time.perf_counter() - t)
+        mine = np.loadtxt(out, dtype=np.int64, ndmin=1)
+        theirs = np.sort(h.vertices)
+        same = np.array_equal(np.sort(mine), theirs)
+        mo, mq = statistics.median(ours), statistics.median(qh)
+        ratio = mq / mo
+        ok &= same and ratio >= target
+        print(f"| {desc} | {len(pts):,} | {len(mine):,} | {mo:.3f} s | {mq:.3f} s | {ratio:.1f}x (target {target:g}x) | {same} | {rss / len(pts):.0f} B/point |")
+        sys.stdout.flush()
+    print("all targets met" if ok else "some target missed")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,159 @@
+//! The reduction against a slow reference built from the operators.
+
+mod common;
+
+use common::Rng;
+use pitsil_core::reduce::{cascade_jobs, combine, run_job, visible_mask};
+use pitsil_core::{hpr, operators::OperatorContext, rng::uniform, tpo, DVec3, GammaChoice, Inversion, Level, ReduceOptions};
+
+fn bumpy_sphere(n: usize, seed: u64) -> Vec<DVec3> {
+    let mut r = Rng(seed);
+    (0..n)
+        .map(|_| {
+            let u = r.unit();
+            u * (1.0 + 0.08 * (5.0 * u.x).sin() * (4.0 * u.y).cos())
+        })
+        .collect()
+}
+
+struct Expected {
+    visible: Vec<bool>,
+    pit: Vec<u8>,
+    sil: Vec<u8>,
+    selected: Vec<bool>,
+}
+
+fn reference(points: &[DVec3], c: DVec3, o: &ReduceOptions, g: f64) -> Expected {
+    let n = points.len();
+    let v: Vec<bool> = if o.range {
+        vec![true; n]
+    } else {
+        let set = hpr(points, c, Inversion::Exponential { gamma: g }).unwrap();
+        (0..n as u32).map(|i| set.contains(&i)).collect()
+    };
+    let vi: Vec<usize> = (0..n).filter(|&i| v[i]).collect();
+    let vp: Vec<DVec3> = vi.iter().map(|&i| points[i]).collect();
+    let mut pit = vec![0u8; n];
+    let mut sil = vec![0u8; n];
+    let mut sel = vec![false; n];
+    for (j, l) in o.pit_levels.iter().enumerate() {
+        let keep = hpr(points, c, Inversion::Exponential { gamma: g / l.e }).unwrap();
+        for &i in &vi {
+            if !keep.contains(&(i as u32)) {
+                if pit[i] == 0 {
+                    pit[i] = j as u8 + 1;
+                }
+                sel[i] |= uniform(o.seed, i as u64) <= l.tone;
+            }
+        }
+    }
+    for (j, l) in o.sil_levels.iter().enumerate() {
+        let keep: Vec<usize> = if o.range {
+            tpo(points, c, -g / l.e).unwrap().iter().map(|&k| k as usize).collect()
+        } else {
+            tpo(&vp, c, -g / l.e).unwrap().iter().map(|&k| vi[k as usize]).collect()
+        };
+        for &i in &vi {
+            if !keep.contains(&i) {
+                if sil[i] == 0 {
+                    sil[i] = j as u8 + 1;
+                }
+                sel[i] |= uniform(o.seed, i as u64) <= l.tone;
+            }
+        }
+    }
+    Expected { visible: v, pit, sil, selected: sel }
+}
+
+fn check(points: &[DVec3], c: DVec3, o: &ReduceOptions) {
+    let r = pitsil_core::reduce(points, c, o).unwrap();
+    let g = r.gamma_v;
+    let e = reference(points, c, o, g);
+    assert_eq!(r.visible, e.visible);
+    assert_eq!(r.pit_level, e.pit);
+    assert_eq!(r.sil_level, e.sil);
+    assert_eq!(r.selected, e.selected);
+    let idx: Vec<u32> = (0..points.len() as u32).filter(|&i| e.selected[i as usize]).collect();
+    assert_eq!(r.selected_indices, idx);
+}
+
+#[test]
+fn labels_match_the_slow_reference() {
+    let pts = bumpy_sphere(1500, 3);
+    let c = DVec3::new(0.2, 0.1, 4.0);
+    check(&pts, c, &ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(-1e-3)).with_seed(9));
+    check(&pts, c, &ReduceOptions::paper().with_seed(1));
+    check(&pts, c, &ReduceOptions::default());
+}
+
+#[test]
+fn range_mode_matches_the_reference() {
+    // A height field seen from above: one scan from one sensor.
+    let mut r = Rng(4);
+    let pts: Vec<DVec3> = (0..1500)
+        .map(|_| {
+            let (x, y) = (r.f64() * 2.0 - 1.0, r.f64() * 2.0 - 1.0);
+            DVec3::new(x, y, 0.2 * (3.0 * x).sin() * (2.0 * y).cos())
+        })
+        .collect();
+    let o = ReduceOptions::default().with_range(true).with_gamma_v(GammaChoice::Fixed(-1e-3));
+    check(&pts, DVec3::new(0.0, 0.0, 3.0), &o);
+}
+
+#[test]
+fn levels_need_not_be_nested() {
+    let pts = bumpy_sphere(1200, 8);
+    let c = DVec3::new(0.0, 0.0, 4.0);
+    // Out-of-order divisors and tones.
+    let o = ReduceOptions::default()
+        .with_gamma_v(GammaChoice::Fixed(-2e-3))
+        .with_pit_levels(vec![Level::new(0.002, 0.3), Level::new(0.05, 1.0), Level::new(0.01, 0.0)])
+        .with_sil_levels(vec![Level::new(0.1, 0.2), Level::new(0.9, 1.0)]);
+    check(&pts, c, &o);
+}
+
+#[test]
+fn same_seed_same_selection_other_seed_other_selection() {
+    let pts = bumpy_sphere(3000, 2);
+    let c = DVec3::new(0.0, 1.0, 4.0);
+    let o = ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(-1e-3));
+    let a = pitsil_core::reduce(&pts, c, &o.clone().with_seed(5)).unwrap();
+    let b = pitsil_core::reduce(&pts, c, &o.clone().with_seed(5)).unwrap();
+    let d = pitsil_core::reduce(&pts, c, &o.clone().with_seed(6)).unwrap();
+    assert_eq!(a, b);
+    assert_ne!(a.selected_indices, d.selected_indices);
+}
+
+#[test]
+fn parallel_equals_sequential_and_the_pieces_equal_the_whole() {
+    let pts = bumpy_sphere(20_000, 5);
+    let c = DVec3::new(1.0, 0.5, 3.0);
+    let o = ReduceOptions::default().with_seed(3);
+    let par = pitsil_core::reduce(&pts, c, &o.clone().with_parallel(true)).unwrap();
+    let seq = pitsil_core::reduce(&pts, c, &o.clone().with_parallel(false)).unwrap();
+    assert_eq!(par, seq);
+    // The per-level pieces used by the web demo's workers give the same result.
+    let mut ctx = OperatorContext::new();
+    let g = par.gamma_v;
+    let v = visible_mask(&mut ctx, &pts, c, g, &o).unwrap();
+    let sets: Vec<Vec<u32>> =
+        cascade_jobs(&o).into_iter().map(|j| run_job(&mut ctx, &pts, c, g, &v, &o, j).unwrap()).collect();
+    assert_eq!(combine(&o, g, v, &sets), par);
+}
+
+#[test]
+fn options_are_validated() {
+    let bad = [
+        ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(0.1)),
+        ReduceOptions::default().with_pit_levels(vec![Level::new(0.0, 1.0)]),
+        ReduceOptions::default().with_pit_levels(vec![Level::new(0.5, 1.5)]),
+        ReduceOptions::default().with_sil_levels(vec![Level::new(1.5, 1.0)]),
+        ReduceOptions::default().with_sil_levels(vec![Level::new(0.5, -0.1)]),
+    ];
+    for o in bad {
+        assert!(matches!(
+            pitsil_core::reduce(&[DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE], DVec3::splat(3.0), &o),
+            Err(pitsil_core::ReduceError::BadOption(_))
+        ));
+    }
+}

@@ -1,0 +1,97 @@
+// Prepares the browser test's cases: picks the data files, runs `pitsil reduce` on each with the
+// same options the page will get from its query string, and writes CASES.json for browser.mjs.
+// Usage: node cases.mjs PITSIL_BIN SHARED_DATA_DIR REPO_DATA_DIR OUT_DIR
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { parseCloud } from '../src/parse.js';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const [pitsil, sharedDir, repoData, outDir] = process.argv.slice(2);
+const dataDir = path.join(outDir, 'data');
+fs.rmSync(dataDir, { recursive: true, force: true });
+fs.mkdirSync(dataDir, { recursive: true });
+
+/** Makes `file` (from `src`) available under the served data directory. */
+function serve(src, file) {
+  fs.copyFileSync(src, path.join(dataDir, file));
+}
+
+/** A viewpoint in front of the cloud: the box centre moved back along +z by 1.5 diagonals. */
+function frontViewpoint(file) {
+  const c = parseCloud(file, fs.readFileSync(path.join(dataDir, file)));
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < c.positions.length; i++) {
+    lo[i % 3] = Math.min(lo[i % 3], c.positions[i]);
+    hi[i % 3] = Math.max(hi[i % 3], c.positions[i]);
+  }
+  const d = Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
+  const m = [0, 1, 2].map((a) => (lo[a] + hi[a]) / 2);
+  return [m[0] + 0.2 * d, m[1] + 0.3 * d, m[2] + 1.5 * d].map((v) => +v.toPrecision(6)).join(',');
+}
+
+const cases = [];
+
+// Always: a synthetic bumpy sphere (XYZ), so the test runs even without any data folder.
+{
+  const n = 20000;
+  let s = '# x y z\n';
+  for (let i = 0; i < n; i++) {
+    const t = i * 2.399963, z = 1 - (2 * (i + 0.5)) / n;
+    const r = Math.sqrt(1 - z * z) * (1 + 0.05 * Math.sin(7 * t) * Math.cos(5 * z));
+    s += `${(r * Math.cos(t)).toFixed(6)} ${(r * Math.sin(t)).toFixed(6)} ${z.toFixed(6)}\n`;
+  }
+  s += 'nan 0 0\n'; // a non-finite record: dropped, but indices stay file positions
+  s += '0.1 0.2 0.3\n';
+  fs.writeFileSync(path.join(dataDir, 'synthetic_sphere.xyz'), s);
+  cases.push({ name: 'synthetic sphere (XYZ, one NaN record, explicit options)', file: 'synthetic_sphere.xyz',
+    query: { viewpoint: '0.4,0.3,3', seed: '12345678901234567890', gamma_v: '-1e-4', pit_e: '0.02,0.005', tones: '1,0.5', sil_e: '0.4', sil_tones: '0.75' } });
+}
+
+const shared = (f) => path.join(sharedDir, f);
+if (fs.existsSync(shared('stanford_bun_zipper.ply'))) {
+  serve(shared('stanford_bun_zipper.ply'), 'stanford_bun_zipper.ply');
+  cases.push({ name: 'stanford_bun_zipper.ply (ASCII PLY, defaults)', file: 'stanford_bun_zipper.ply',
+    query: { viewpoint: '-0.02,0.11,0.45', seed: '7' }, toggles: true });
+  if (fs.existsSync(shared('cyberware_horse.ply'))) {
+    serve(shared('cyberware_horse.ply'), 'cyberware_horse.ply');
+    cases.push({ name: 'cyberware_horse.ply (binary LE PLY, JS reader, paper γv)', file: 'cyberware_horse.ply',
+      query: { viewpoint: frontViewpoint('cyberware_horse.ply'), seed: '3', gamma_v: '-1e-5', parser: 'js' } });
+  }
+  if (fs.existsSync(shared('stanford_bun000_rangegrid.ply'))) {
+    serve(shared('stanford_bun000_rangegrid.ply'), 'stanford_bun000_rangegrid.ply');
+    cases.push({ name: 'stanford_bun000_rangegrid.ply (range data)', file: 'stanford_bun000_rangegrid.ply',
+      query: { viewpoint: '0,0.18,1.33', seed: '1', range: '1' } });
+  }
+} else {
+  // No shared data: use the repository's sample, if it has one.
+  const sample = fs.existsSync(repoData)
+    ? fs.readdirSync(repoData).filter((f) => /\.(ply|xyz)$/i.test(f)).sort()[0] : undefined;
+  if (sample) {
+    serve(path.join(repoData, sample), sample);
+    cases.push({ name: `${sample} (repository sample)`, file: sample,
+      query: { viewpoint: frontViewpoint(sample), seed: '7' }, toggles: true });
+  } else {
+    cases[0].toggles = true;
+  }
+}
+
+const FLAGS = { gamma_v: '--gamma-v', pit_e: '--pit-e', tones: '--tones', sil_e: '--sil-e', sil_tones: '--sil-tones', seed: '--seed' };
+for (const [k, c] of cases.entries()) {
+  c.cliIndices = path.join(outDir, `cli-${k}.txt`);
+  const args = ['reduce', path.join(dataDir, c.file), `--viewpoint=${c.query.viewpoint}`, '-q',
+    '-o', path.join(outDir, `cli-${k}.ply`), '--indices', c.cliIndices];
+  for (const [q, flag] of Object.entries(FLAGS)) if (c.query[q] !== undefined) args.push(`${flag}=${c.query[q]}`);
+  if (c.query.range === '1') args.push('--range');
+  const t0 = Date.now();
+  const r = spawnSync(pitsil, args, { encoding: 'utf8', env: { ...process.env, RAYON_NUM_THREADS: '1' } });
+  if (r.status !== 0) {
+    console.error(`pitsil ${args.join(' ')} failed:\n${r.stderr}`);
+    process.exit(1);
+  }
+  console.log(`[cases] pitsil ${args.slice(0, 3).join(' ')} ...: ${fs.readFileSync(c.cliIndices, 'utf8').split('\n').filter(Boolean).length} selected (${Date.now() - t0} ms)`);
+}
+fs.writeFileSync(path.join(outDir, 'cases.json'), JSON.stringify({
+  dist: path.resolve(here, '../dist'), dataDir, screenshot: path.join(outDir, 'screenshot.png'), cases,
+}, null, 1));
