@@ -49,6 +49,44 @@ impl Mesh {
         (lo, hi)
     }
 
+    /// Area-weighted vertex normals (unit length; zero for isolated vertices), oriented by the
+    /// face winding and flipped as a whole when the enclosed signed volume is negative (so they
+    /// point outward on a consistently wound closed mesh, whichever winding the file uses).
+    pub fn vertex_normals(&self) -> Vec<DVec3> {
+        let mut n = vec![DVec3::ZERO; self.vertices.len()];
+        let mut volume = 0.0;
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            let f = (b - a).cross(c - a);
+            volume += a.dot(b.cross(c));
+            for &i in t {
+                n[i as usize] += f;
+            }
+        }
+        let sign = if volume < 0.0 { -1.0 } else { 1.0 };
+        n.iter().map(|v| v.normalize_or_zero() * sign).collect()
+    }
+
+    /// The umbrella operator at each vertex: mean of its triangle neighbours (each triangle
+    /// contributes its two other corners) minus the vertex. Its component along the outward
+    /// normal is negative on convex and positive on concave surface.
+    pub fn umbrella(&self) -> Vec<DVec3> {
+        let mut sum = vec![DVec3::ZERO; self.vertices.len()];
+        let mut cnt = vec![0u32; self.vertices.len()];
+        for t in &self.triangles {
+            for k in 0..3 {
+                let i = t[k] as usize;
+                sum[i] += self.vertices[t[(k + 1) % 3] as usize] + self.vertices[t[(k + 2) % 3] as usize];
+                cnt[i] += 2;
+            }
+        }
+        sum.iter()
+            .zip(&cnt)
+            .zip(&self.vertices)
+            .map(|((&s, &c), &v)| if c > 0 { s / c as f64 - v } else { DVec3::ZERO })
+            .collect()
+    }
+
     /// Welds exact duplicate vertices, drops unreferenced vertices and degenerate triangles.
     pub fn cleaned(&self) -> (Mesh, CleanStats) {
         let mut stats = CleanStats::default();
@@ -346,6 +384,7 @@ mod tests {
                    0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
         let m = load_ply(&mut ply.as_bytes()).unwrap();
         assert_eq!(m.vertices.len(), 4);
+        assert!(m.vertex_normals().iter().all(|n| (n.z.abs() - 1.0).abs() < 1e-12));
         assert_eq!(m.triangles, vec![[0, 1, 2], [0, 2, 3]]);
     }
 }

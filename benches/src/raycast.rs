@@ -288,6 +288,22 @@ mod tests {
     }
 
     #[test]
+    fn sphere_normals_point_out_and_umbrella_is_convex() {
+        let mut m = icosphere(2);
+        for flip in [false, true] {
+            if flip {
+                m.triangles.iter_mut().for_each(|t| t.swap(1, 2));
+            }
+            let n = m.vertex_normals();
+            let u = m.umbrella();
+            for (i, p) in m.vertices.iter().enumerate() {
+                assert!(n[i].dot(*p) > 0.99, "flip {flip}: vertex {i}");
+                assert!(u[i].dot(n[i]) < 0.0);
+            }
+        }
+    }
+
+    #[test]
     fn moller_trumbore_basics() {
         let tri = [DVec3::ZERO, DVec3::X, DVec3::Y];
         let t = ray_triangle(DVec3::new(0.2, 0.2, 1.0), -DVec3::Z * 2.0, &tri).unwrap();

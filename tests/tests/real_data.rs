@@ -14,7 +14,10 @@ fn check_model(points: &[DVec3], name: &str) {
     }
     let centre = (lo + hi) * 0.5;
     let diag = (hi - lo).length();
-    for (k, dir) in [DVec3::Z, DVec3::new(1.0, 0.5, 0.3).normalize()].iter().enumerate() {
+    for (k, dir) in [DVec3::Z, DVec3::new(1.0, 0.5, 0.3).normalize()]
+        .iter()
+        .enumerate()
+    {
         let c = centre + *dir * 1.5 * diag;
         // One exponent per view keeps the O(points x faces) containment check affordable.
         for gamma in [[-1e-5, -1e-4][k]] {
@@ -23,10 +26,19 @@ fn check_model(points: &[DVec3], name: &str) {
             imgs.push(DVec3::ZERO);
             let hull = ConvexHull::new(&imgs).unwrap();
             check_hull(&imgs, &hull).unwrap_or_else(|e| panic!("{name} view {k} gamma {gamma}: {e}"));
-            let expect: Vec<u32> = hull.vertices.iter().copied().filter(|&i| (i as usize) < points.len()).collect();
+            let expect: Vec<u32> = hull
+                .vertices
+                .iter()
+                .copied()
+                .filter(|&i| (i as usize) < points.len())
+                .collect();
             let got = hpr(points, c, inv).unwrap();
             assert_eq!(got, expect, "{name} view {k} gamma {gamma}");
-            eprintln!("{name} view {k} gamma {gamma}: {} of {} visible", got.len(), points.len());
+            eprintln!(
+                "{name} view {k} gamma {gamma}: {} of {} visible",
+                got.len(),
+                points.len()
+            );
         }
     }
 }

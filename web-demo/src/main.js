@@ -4,6 +4,7 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { Pool } from './pool.js';
 import { writePly } from './parse.js';
+import init, { Options } from './pkg/pitsil_wasm.js';
 
 const $ = (id) => document.getElementById(id);
 const statusEl = $('status');
@@ -84,7 +85,7 @@ function addLayer(name, indices) {
     g.setIndex(new THREE.BufferAttribute(indices, 1));
     g.boundingSphere = state.geometry.boundingSphere;
   }
-  const pts = new THREE.Points(g, material(COLORS[name], name === 'result' ? size + 0.5 : size));
+  const pts = new THREE.Points(g, material(COLORS[name], size));
   pts.renderOrder = { input: 0, visible: 1, pits: 2, sils: 3, result: 4 }[name];
   pts.visible = $(`show-${name}`).checked;
   scene.add(pts);
@@ -352,7 +353,7 @@ for (const name of ['input', 'visible', 'pits', 'sils', 'result']) {
 }
 $('point-size').addEventListener('input', () => {
   const s = Number($('point-size').value);
-  for (const [name, p] of Object.entries(state.layers)) p.material.size = name === 'result' ? s + 0.5 : s;
+  for (const [name, p] of Object.entries(state.layers)) p.material.size = s;
   render();
 });
 
@@ -380,9 +381,27 @@ $('download-png').addEventListener('click', () => {
 });
 
 // ------------------------------------------------------------------ start
+/** Fills the option fields with the core's defaults (so the page follows the CLI's defaults). */
+async function applyDefaults() {
+  await init({ module_or_path: new URL('./pkg/pitsil_wasm_bg.wasm', import.meta.url) });
+  const o = new Options();
+  try {
+    $('gamma-v').value = o.gammaV === undefined ? 'auto' : String(o.gammaV);
+    $('pit-e').value = Array.from(o.pitE).join(',');
+    $('tones').value = Array.from(o.pitTones).join(',');
+    $('sil-e').value = Array.from(o.silE).join(',');
+    $('sil-tones').value = Array.from(o.silTones).join(',');
+  } finally { o.free(); }
+}
+
 window.pitsil = { state, runReduce, loadBuffer };
-applyParams();
 resize();
+try {
+  await applyDefaults();
+} catch (e) {
+  setStatus(`Could not load the WebAssembly module: ${e.message}`, 'error');
+}
+applyParams();
 if (params.has('file')) {
   const url = params.get('file');
   const name = decodeURIComponent(url.split('/').pop().split('?')[0]) || 'cloud';

@@ -37,7 +37,7 @@ function readIndices(file) {
 }
 
 async function withPage(browser, name, fn) {
-  const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
+  const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
   const problems = [];
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('console', (m) => { if (m.type() === 'error') problems.push(`console error: ${m.text()}`); });
@@ -115,6 +115,7 @@ try {
       if (c.toggles) {
         // The layer toggles and the downloads work.
         for (const id of ['show-input', 'show-visible', 'show-pits', 'show-sils']) await page.click(`#${id}`);
+        if (spec.screenshot) await page.screenshot({ path: spec.screenshot.replace(/\.png$/, '-layers.png') });
         const [ply] = await Promise.all([page.waitForEvent('download'), page.click('#download-ply')]);
         const bytes = fs.readFileSync(await ply.path());
         const head = bytes.subarray(0, 200).toString('latin1');
@@ -129,7 +130,34 @@ try {
     });
   }
 
-  // 3. A bad file gives a clear message in #status (and no page error).
+  // 3. Drag and drop loads a file; a bad option gives the core's message in #status.
+  await withPage(browser, 'drop and bad option', async (page, problems) => {
+    await page.goto(base);
+    let xyz = 'x,y,z\n';
+    for (let i = 0; i < 200; i++) xyz += `${Math.cos(i * 2.4) * (1 + i / 400)},${Math.sin(i * 2.4)},${(i * 0.618) % 1}\n`;
+    const dt = await page.evaluateHandle((text) => {
+      const d = new DataTransfer();
+      d.items.add(new File([text], 'dropped.csv', { type: 'text/csv' }));
+      return d;
+    }, xyz);
+    await page.dispatchEvent('#view', 'drop', { dataTransfer: dt });
+    await page.waitForFunction(() => !document.getElementById('reduce').disabled ||
+      document.getElementById('status').dataset.state === 'error', null, { timeout: 30000 });
+    const loaded = await page.$eval('#status', (s) => s.textContent);
+    if (!/dropped\.csv: 200 points/.test(loaded)) throw new Error(`after drop: ${loaded}`);
+    await page.fill('#gamma-v', '0.5');
+    await page.click('#reduce');
+    const st = await waitDone(page, 'data-error', 30000);
+    if (!/gamma-v must be a finite number < 0/.test(st.text)) throw new Error(`status: ${st.text}`);
+    await page.fill('#gamma-v', 'auto');
+    await page.click('#reduce');
+    const ok2 = await waitDone(page, 'data-selected', 60000);
+    if (ok2.state !== 'done') throw new Error(`status: ${ok2.text}`);
+    if (problems.length) throw new Error(problems.join('; '));
+    ok(`drag and drop loads a CSV; bad γv: "${st.text.trim()}"; then a run selects ${ok2.selected}`);
+  });
+
+  // 4. A bad file gives a clear message in #status (and no page error).
   await withPage(browser, 'bad file message', async (page, problems) => {
     await page.goto(base);
     await page.setInputFiles('#file', {

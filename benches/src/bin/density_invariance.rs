@@ -19,7 +19,7 @@
 //! stdout and replaces the `density_invariance` section of `benches/ACCURACY.md`.
 
 use pitsil_benches::accuracy::{data_dir, models, replace_section, subsample, views};
-use pitsil_benches::mesh::load;
+use pitsil_benches::mesh::{load, Mesh};
 use pitsil_core::gamma::auto_gamma;
 use pitsil_core::{reduce, DVec3, GammaChoice, ReduceOptions, Reduction};
 use std::fmt::Write as _;
@@ -44,7 +44,43 @@ struct Fractions {
     gamma: f64,
 }
 
-fn fractions(points: &[DVec3], c: DVec3, o: &ReduceOptions) -> Option<Fractions> {
+/// Shape statistics of one reduction of the full mesh: how rim-like the silhouettes are and how
+/// concave the pits are.
+struct Shape {
+    /// Median `|n·v|` (unit normal, unit direction to the viewpoint) over silhouette level 1.
+    sil_facing: f64,
+    /// Median `|n·v|` over `V`.
+    vis_facing: f64,
+    /// Fraction of pit level 1 on concave surface (umbrella along the outward normal > 0).
+    pit_concave: f64,
+    /// Fraction of `V` on concave surface.
+    vis_concave: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn shape(mesh: &Mesh, normals: &[DVec3], umbrella: &[DVec3], c: DVec3, r: &Reduction) -> Shape {
+    let facing = |i: usize| normals[i].dot((c - mesh.vertices[i]).normalize()).abs();
+    let concave = |i: usize| (umbrella[i].dot(normals[i]) > 0.0) as u32 as f64;
+    let vis: Vec<usize> = (0..mesh.vertices.len()).filter(|&i| r.visible[i]).collect();
+    let sil: Vec<usize> = vis.iter().copied().filter(|&i| r.sil_level[i] == 1).collect();
+    let pit: Vec<usize> = vis.iter().copied().filter(|&i| r.pit_level[i] == 1).collect();
+    let mean = |s: &[usize]| s.iter().map(|&i| concave(i)).sum::<f64>() / s.len().max(1) as f64;
+    Shape {
+        sil_facing: median(sil.iter().map(|&i| facing(i)).collect()),
+        vis_facing: median(vis.iter().map(|&i| facing(i)).collect()),
+        pit_concave: mean(&pit),
+        vis_concave: mean(&vis),
+    }
+}
+
+fn fractions(points: &[DVec3], c: DVec3, o: &ReduceOptions) -> Option<(Fractions, Reduction)> {
     let r: Reduction = match reduce(points, c, o) {
         Ok(r) => r,
         Err(e) => {
@@ -53,13 +89,14 @@ fn fractions(points: &[DVec3], c: DVec3, o: &ReduceOptions) -> Option<Fractions>
         }
     };
     let n = points.len() as f64;
-    Some(Fractions {
+    let f = Fractions {
         kept: r.selected_indices.len() as f64 / n,
         visible: r.visible_count() as f64 / n,
         pit1: r.pit_counts.first().copied().unwrap_or(0) as f64 / n,
         sil1: r.sil_counts.first().copied().unwrap_or(0) as f64 / n,
         gamma: r.gamma_v,
-    })
+    };
+    Some((f, r))
 }
 
 fn main() {
@@ -106,7 +143,10 @@ fn main() {
          Command: `cargo run --release -p pitsil-benches --bin density_invariance`\n\n\
          `reduce` on each cleaned mesh's vertices and on a seeded random quarter (seed {SEED}), same \
          viewpoints as above. Kept = selected / input points. vis = `V`, pit1 / sil1 = the first pit / \
-         silhouette level's set (before tones), all as fractions of the input. Default = \
+         silhouette level's set (before tones), all as fractions of the input. Shape checks on the full cloud (mesh normals): \
+         median \\|n·v\\| (unit normal · unit direction to the viewpoint; 0 = grazing, 1 = facing) of \
+         silhouette level 1 against all of `V`, and the fraction of pit level 1 on concave surface \
+         (umbrella vector along the outward normal > 0) against all of `V`. Default = \
          `ReduceOptions::default()` (γv auto); paper = `ReduceOptions::paper()` (γv = −1e−5). Targets for \
          the default: kept in {:.0}–{:.0}% on both clouds, relative change < {:.0}%.\n",
         100.0 * KEPT_RANGE.0,
@@ -116,8 +156,9 @@ fn main() {
     let _ = writeln!(
         md,
         "| model | view | γv full | γv ¼ | kept full | kept ¼ | change | vis full / ¼ | pit1 full / ¼ | \
-         sil1 full / ¼ | target | paper kept full | paper kept ¼ | paper change |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+         sil1 full / ¼ | target | paper kept full | paper kept ¼ | paper change | sil1 / V median \\|n·v\\| | \
+         pit1 / V concave |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|"
     );
     let (mut met, mut total, mut worst) = (0, 0, 0.0f64);
     let (mut kmin, mut kmax) = (f64::INFINITY, 0.0f64);
@@ -134,7 +175,9 @@ fn main() {
                 continue;
             }
         };
-        let full = mesh.vertices;
+        let normals = mesh.vertex_normals();
+        let umbrella = mesh.umbrella();
+        let full = mesh.vertices.clone();
         let quarter = subsample(&full, 0.25, SEED);
         for (view, c) in views(&full) {
             let p = ReduceOptions::paper();
@@ -161,6 +204,8 @@ fn main() {
             ) else {
                 continue;
             };
+            let sh = shape(&mesh, &normals, &umbrella, c, &a.1);
+            let (a, b, pa, pb) = (a.0, b.0, pa.0, pb.0);
             let change = b.kept / a.kept - 1.0;
             let pchange = pb.kept / pa.kept - 1.0;
             let in_range = |k: f64| (KEPT_RANGE.0..=KEPT_RANGE.1).contains(&k);
@@ -172,7 +217,7 @@ fn main() {
             kmax = kmax.max(a.kept).max(b.kept);
             let pct = |x: f64| format!("{:.1}%", 100.0 * x);
             let line = format!(
-                "| {} | {view} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% |",
+                "| {} | {view} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% | {:.2} / {:.2} | {:.0}% / {:.0}% |",
                 model.name,
                 a.gamma,
                 b.gamma,
@@ -188,7 +233,11 @@ fn main() {
                 if ok { "met" } else { "MISSED" },
                 pct(pa.kept),
                 pct(pb.kept),
-                100.0 * pchange
+                100.0 * pchange,
+                sh.sil_facing,
+                sh.vis_facing,
+                100.0 * sh.pit_concave,
+                100.0 * sh.vis_concave
             );
             eprintln!("{line}");
             let _ = writeln!(md, "{line}");

@@ -54,15 +54,40 @@ pub fn main() -> ExitCode {
         Command::Render(a) => commands::render(a),
         Command::Info(a) => commands::info(a),
     };
+    // Outputs are staged in temporaries and only moved into place once everything succeeded.
+    let result = result.and_then(|()| crate::output::commit());
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             crate::output::remove_temporaries();
             eprintln!("pitsil: error: {e}");
-            ExitCode::from(match e {
-                CliError::Bad(_) => 2,
-                CliError::Internal(_) => 1,
-            })
+            ExitCode::from(exit_code(&e))
         }
+    }
+}
+
+/// The exit code of a failure: 2 for bad input or usage, 1 for internal failures.
+fn exit_code(e: &CliError) -> u8 {
+    match e {
+        CliError::Bad(_) => 2,
+        CliError::Internal(_) => 1,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exit_codes() {
+        assert_eq!(exit_code(&CliError::Bad("x".into())), 2);
+        assert_eq!(exit_code(&CliError::Internal("x".into())), 1);
+        assert_eq!(
+            CliError::Internal("disk full".into()).to_string(),
+            "internal error: disk full"
+        );
+        let io_bad =
+            pitsil_io::read(std::path::Path::new("/nonexistent/x.ply"), &Default::default()).unwrap_err();
+        assert!(matches!(CliError::from(io_bad), CliError::Bad(_)));
     }
 }

@@ -39,7 +39,7 @@ pub struct InputArgs {
     #[arg(value_name = "IN")]
     pub input: PathBuf,
     /// Input format, instead of guessing it from the extension (ply, xyz, pts, obj, off, ptx, pcd,
-    /// las, laz, e57, bin).
+    /// las, laz, e57, bin) [default: from the extension].
     #[arg(long, value_name = "FORMAT")]
     pub format: Option<String>,
     /// Number of float32 columns of a raw .bin file (default 4: x, y, z, intensity as KITTI writes).
@@ -53,7 +53,7 @@ pub struct InputArgs {
 /// Where the viewer stands.
 #[derive(Args, Debug, Clone, Default)]
 pub struct ViewArgs {
-    /// Viewpoint X,Y,Z in the cloud's coordinates.
+    /// Viewpoint X,Y,Z in the cloud's coordinates [default: the --view default, 0,0,1.5].
     #[arg(
         long,
         value_name = "X,Y,Z",
@@ -63,7 +63,8 @@ pub struct ViewArgs {
     pub viewpoint: Option<String>,
     /// Viewpoint AZIMUTH,ELEVATION[,DISTANCE] in degrees around the bounding-box centre, at
     /// DISTANCE x the bounding-box diagonal (default 1.5). Azimuth 0, elevation 0 looks from +Z
-    /// toward -Z with +Y up; azimuth 90 looks from +X; elevation 90 from +Y above.
+    /// toward -Z with +Y up; azimuth 90 looks from +X; elevation 90 from +Y above
+    /// [default: 0,0,1.5].
     #[arg(long, value_name = "AZ,EL[,DIST]", allow_hyphen_values = true)]
     pub view: Option<String>,
 }
@@ -112,7 +113,8 @@ pub struct VisibleArgs {
     /// Exponential inversion γ < 0 (paper Eq. 1); default: automatic from the angular density.
     #[arg(long, value_name = "G", allow_hyphen_values = true, conflicts_with = "radius")]
     pub gamma: Option<f64>,
-    /// Use Katz 2007 spherical flipping with this radius instead (what Open3D and CloudCompare do).
+    /// Use Katz 2007 spherical flipping with this radius instead (what Open3D and CloudCompare do)
+    /// [default: none, exponential inversion].
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub radius: Option<f64>,
     #[command(flatten)]
@@ -168,7 +170,7 @@ pub struct ReduceParams {
     #[arg(long, value_name = "t1,t2,t3")]
     pub tones: Option<String>,
     /// Silhouette level divisors s_j (0 < s <= 1): level j uses TPO γ = −γv / s_j
-    /// [default: 0.5,0.25,0.125].
+    /// [default: 1,0.5,0.25].
     #[arg(long, value_name = "a,b,c")]
     pub sil_e: Option<String>,
     /// Silhouette level tones [default: 1,0.5,0.25].
@@ -211,7 +213,7 @@ pub struct ReduceArgs {
     /// Draw the selected points as the viewer sees them (PNG).
     #[arg(long, value_name = "OUT.png")]
     pub render: Option<PathBuf>,
-    /// Image size in pixels for --render.
+    /// Image size in pixels for --render (1 to 16384).
     #[arg(long, default_value_t = 1024, value_name = "PX")]
     pub size: u32,
     /// Print a JSON run summary on stdout (counts per level, parameters, viewpoint, timings).
@@ -234,7 +236,7 @@ pub struct RenderArgs {
     /// Output PNG with the four panels.
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
-    /// Size of each panel in pixels.
+    /// Size of each panel in pixels (1 to 16384).
     #[arg(long, default_value_t = 640, value_name = "PX")]
     pub size: u32,
 }

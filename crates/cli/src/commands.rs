@@ -6,7 +6,7 @@ use crate::args::{
     VisibleArgs,
 };
 use crate::input::{self, load, parse_list, parse_point, Loaded, ViewSource};
-use crate::output::{check_output, write_atomic, write_indices};
+use crate::output::{check_output, write_atomic, write_cloud, write_indices, write_png};
 use crate::render::{self, Camera, RenderOptions};
 use pitsil_core::hull::{HullBuilder, HullError};
 use pitsil_core::operators::OperatorError;
@@ -50,32 +50,51 @@ fn note(input: &InputArgs, msg: &str) {
     }
 }
 
-fn hull_error(input: &Path, e: HullError) -> CliError {
-    match e {
-        HullError::Internal(_) => CliError::Internal(format!("{}: {e}", input.display())),
-        _ => CliError::Bad(format!("{}: {e}", input.display())),
+/// A hint for hull failures on coordinates outside the range where the exact predicates work
+/// (their products of three coordinate differences overflow or underflow f64).
+fn range_hint(points: &[DVec3]) -> String {
+    let (lo, hi) = input::bbox(points);
+    let big = lo.abs().max(hi.abs()).max_element();
+    let extent = (hi - lo).max_element();
+    if big > 1e100 {
+        format!(
+            " (coordinates reach {big:e}: the exact geometric tests need magnitudes below about 1e100; rescale the cloud)"
+        )
+    } else if extent > 0.0 && extent < 1e-100 {
+        format!(
+            " (the cloud spans only {extent:e}: the exact geometric tests need extents above about 1e-100; rescale the cloud)"
+        )
+    } else {
+        String::new()
     }
 }
 
-fn operator_error(input: &Path, e: OperatorError) -> CliError {
+fn hull_error(input: &Path, e: HullError, points: &[DVec3]) -> CliError {
     match e {
-        OperatorError::Hull(h) => hull_error(input, h),
+        HullError::Internal(_) => CliError::Internal(format!("{}: {e}", input.display())),
+        _ => CliError::Bad(format!("{}: {e}{}", input.display(), range_hint(points))),
+    }
+}
+
+fn operator_error(input: &Path, e: OperatorError, points: &[DVec3]) -> CliError {
+    match e {
+        OperatorError::Hull(h) => hull_error(input, h, points),
         OperatorError::BadParameter(m) => CliError::Bad(m),
         OperatorError::NonFiniteViewpoint => CliError::Bad("the viewpoint is not finite".into()),
     }
 }
 
-fn reduce_error(input: &Path, e: ReduceError) -> CliError {
+fn reduce_error(input: &Path, e: ReduceError, points: &[DVec3]) -> CliError {
     match e {
         ReduceError::BadOption(m) => CliError::Bad(m),
-        ReduceError::Operator(o) => operator_error(input, o),
+        ReduceError::Operator(o) => operator_error(input, o, points),
     }
 }
 
-fn check_outputs(input: &Path, outs: &[Option<&Path>]) -> Result<(), CliError> {
-    if outs.iter().all(|o| o.is_none()) {
+fn check_outputs(input: &Path, outs: &[Option<&Path>], json: bool) -> Result<(), CliError> {
+    if !json && outs.iter().all(|o| o.is_none()) {
         return Err(CliError::Bad(
-            "nothing to write: give -o OUT and/or --indices OUT.txt".into(),
+            "nothing to write: give -o OUT and/or --indices OUT.txt (or --json for a summary)".into(),
         ));
     }
     for o in outs.iter().flatten() {
@@ -93,7 +112,7 @@ fn write_selection(loaded: &Loaded, out: &OutputArgs, file_indices: &[u32]) -> R
             format: None,
             ascii: out.ascii,
         };
-        pitsil_io::write(p, &loaded.cloud, file_indices, &[], &opts)?;
+        write_cloud(p, &loaded.cloud, file_indices, &[], &opts)?;
     }
     Ok(())
 }
@@ -107,10 +126,22 @@ fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
     writeln!(out, "{v}").map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))
 }
 
+/// Largest image side `--size` accepts.
+const MAX_SIZE: u32 = 16384;
+
+fn check_size(size: u32) -> Result<(), CliError> {
+    if !(1..=MAX_SIZE).contains(&size) {
+        return Err(CliError::Bad(format!(
+            "--size {size}: the image size must be 1 to {MAX_SIZE} pixels"
+        )));
+    }
+    Ok(())
+}
+
 /// `pitsil hull`.
 pub fn hull(a: HullArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
-    check_outputs(inp, &[a.indices.as_deref(), a.triangles.as_deref()])?;
+    check_outputs(inp, &[a.indices.as_deref(), a.triangles.as_deref()], a.json)?;
     let t0 = Instant::now();
     let loaded = load(&a.input)?;
     let t_read = t0.elapsed();
@@ -118,7 +149,7 @@ pub fn hull(a: HullArgs) -> Result<(), CliError> {
     let stage = Stage::start(show_progress(&a.input), "convex hull");
     let h = HullBuilder::new()
         .build(loaded.points(), a.triangles.is_some())
-        .map_err(|e| hull_error(inp, e))?;
+        .map_err(|e| hull_error(inp, e, loaded.points()))?;
     stage.done();
     let t_hull = t1.elapsed();
     let vertices = loaded.to_file_indices(&h.vertices);
@@ -149,7 +180,7 @@ pub fn hull(a: HullArgs) -> Result<(), CliError> {
 /// `pitsil visible`.
 pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
-    check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()])?;
+    check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()], a.json)?;
     if let Some(g) = a.gamma {
         if !(g < 0.0 && g.is_finite()) {
             return Err(CliError::Bad(format!(
@@ -185,7 +216,7 @@ pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
     };
     let t = Instant::now();
     let stage = Stage::start(show_progress(&a.input), "hidden point removal");
-    let v = pitsil_core::hpr(pts, vp, inversion).map_err(|e| operator_error(inp, e))?;
+    let v = pitsil_core::hpr(pts, vp, inversion).map_err(|e| operator_error(inp, e, pts))?;
     stage.done();
     let secs = t.elapsed().as_secs_f64();
     let file_v = loaded.to_file_indices(&v);
@@ -206,7 +237,7 @@ pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
 /// `pitsil occluding`.
 pub fn occluding(a: OccludingArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
-    check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()])?;
+    check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()], a.json)?;
     let target = parse_point("--target", &a.target)?;
     if !(a.gamma > 0.0 && a.gamma < 1.0) {
         return Err(CliError::Bad(format!(
@@ -216,7 +247,8 @@ pub fn occluding(a: OccludingArgs) -> Result<(), CliError> {
     }
     let loaded = load(&a.input)?;
     let t = Instant::now();
-    let v = pitsil_core::tpo(loaded.points(), target, a.gamma).map_err(|e| operator_error(inp, e))?;
+    let v = pitsil_core::tpo(loaded.points(), target, a.gamma)
+        .map_err(|e| operator_error(inp, e, loaded.points()))?;
     let secs = t.elapsed().as_secs_f64();
     let file_v = loaded.to_file_indices(&v);
     write_selection(&loaded, &a.out, &file_v)?;
@@ -250,6 +282,16 @@ fn levels(
                 .collect()
         }
     };
+    if let Some(e) = es.iter().find(|&&e| !(e > 0.0 && e <= 1.0)) {
+        return Err(CliError::Bad(format!(
+            "{flag_e}: divisor {e} is out of range; each must satisfy 0 < e <= 1"
+        )));
+    }
+    if let Some(t) = ts.iter().find(|&&t| !(0.0..=1.0).contains(&t)) {
+        return Err(CliError::Bad(format!(
+            "{flag_t}: tone {t} is out of range; each must satisfy 0 <= tone <= 1"
+        )));
+    }
     if es.len() != ts.len() {
         return Err(CliError::Bad(format!(
             "{flag_e} has {} values but {flag_t} has {}: give one tone per level",
@@ -278,6 +320,11 @@ fn reduce_options(p: &ReduceParams) -> Result<ReduceOptions, CliError> {
                 .trim()
                 .parse()
                 .map_err(|_| CliError::Bad(format!("--gamma-v {g}: expected a number < 0 or 'auto'")))?;
+            if !(v < 0.0 && v.is_finite()) {
+                return Err(CliError::Bad(format!(
+                    "--gamma-v {g}: must be a finite number < 0 (or 'auto')"
+                )));
+            }
             GammaChoice::Fixed(v)
         };
     }
@@ -423,7 +470,7 @@ fn run_groups(
             seed: options.seed.wrapping_add(g.seed_offset),
             ..options.clone()
         };
-        let r = pitsil_core::reduce(pts, g.viewpoint, &opts).map_err(|e| reduce_error(input, e))?;
+        let r = pitsil_core::reduce(pts, g.viewpoint, &opts).map_err(|e| reduce_error(input, e, pts))?;
         l.gamma_v.push(r.gamma_v);
         for (j, c) in r.pit_counts.iter().enumerate() {
             l.pit_counts[j] += c;
@@ -457,7 +504,11 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
             a.labels.as_deref(),
             a.render.as_deref(),
         ],
+        a.json,
     )?;
+    if a.render.is_some() {
+        check_size(a.size)?;
+    }
     let options = reduce_options(&a.params)?;
     let t0 = Instant::now();
     let stage = Stage::start(show_progress(&a.input), "reading");
@@ -498,7 +549,7 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
             format: None,
             ascii: a.out.ascii,
         };
-        pitsil_io::write(p, &loaded.cloud, &selected, extra, &opts)?;
+        write_cloud(p, &loaded.cloud, &selected, extra, &opts)?;
     }
     if let Some(p) = &a.labels {
         write_atomic(p, |w| {
@@ -526,8 +577,7 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
         let eye = groups[0].viewpoint;
         let cam = Camera::frame_cloud(eye, loaded.points(), &ro);
         let img = render::render_points(&sel_pts, &cam, &ro);
-        render::write_png(p, &img)
-            .map_err(|e| CliError::Internal(format!("{}: cannot write: {e}", p.display())))?;
+        write_png(p, &img)?;
     }
     stage.done();
     let t_write = t2.elapsed();
@@ -562,6 +612,7 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
 pub fn render(a: RenderArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
     check_output(&a.output, inp)?;
+    check_size(a.size)?;
     let options = reduce_options(&a.params)?;
     let loaded = load(&a.input)?;
     let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
@@ -602,8 +653,7 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
     };
     let cam = Camera::frame_cloud(groups[0].viewpoint, &all, &ro);
     let img = render::render_panels(&panels, &cam, &ro);
-    render::write_png(&a.output, &img)
-        .map_err(|e| CliError::Internal(format!("{}: cannot write: {e}", a.output.display())))
+    write_png(&a.output, &img)
 }
 
 /// `pitsil info`.

@@ -1,54 +1,95 @@
-//! Output files: checked before any work starts, written to a temporary file and renamed
-//! into place, never over an input file; temporaries are removed on errors and on Ctrl-C.
+//! Output files: checked before any work starts, written to temporary files beside their final
+//! names and renamed into place only when the whole command succeeded ([`commit`]), never over an
+//! input file. Temporaries are removed on errors and on Ctrl-C, so an interrupted or failed run
+//! leaves no output behind (and an existing output file keeps its old content).
 
 use crate::app::CliError;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, MutexGuard};
 
-static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-static OUTPUTS: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// What this run is writing.
+struct State {
+    /// Temporary files, each with the output path it becomes on [`commit`].
+    staged: Vec<(PathBuf, PathBuf)>,
+    /// Every output path announced by [`check_output`].
+    outputs: Vec<PathBuf>,
+}
 
-/// Ctrl-C removes every temporary file we are writing (and the temporaries `pitsil-io` writes
-/// next to the announced outputs), then exits with 130.
+static STATE: Mutex<State> = Mutex::new(State {
+    staged: Vec::new(),
+    outputs: Vec::new(),
+});
+
+static COUNTER: AtomicUsize = AtomicUsize::new(0);
+
+fn state() -> MutexGuard<'static, State> {
+    STATE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Ctrl-C removes every temporary file of this run (ours and the ones `pitsil-io` and the PNG
+/// writer create beside them), then exits with 130. It waits for a [`commit`] in progress.
 pub fn install_interrupt_handler() {
     let _ = ctrlc::set_handler(|| {
-        remove_temporaries();
+        // Hold the lock until the process exits: nothing can stage or commit meanwhile.
+        let st = state();
+        remove_staged(&st);
         eprintln!("pitsil: interrupted; no output written");
         std::process::exit(130);
     });
 }
 
-/// Removes the temporary files of unfinished writes.
+/// Removes the temporary files of unfinished writes (called on errors).
 pub fn remove_temporaries() {
-    if let Ok(list) = TEMPORARIES.lock() {
-        for p in list.iter() {
-            let _ = std::fs::remove_file(p);
-        }
-    }
-    // Temporaries of pitsil-io's writer sit next to the output with a `.tmp` marker in the name.
-    if let Ok(outs) = OUTPUTS.lock() {
-        for out in outs.iter() {
-            let (Some(dir), Some(name)) = (out.parent(), out.file_name()) else {
-                continue;
-            };
-            let dir = if dir.as_os_str().is_empty() {
-                Path::new(".")
-            } else {
-                dir
-            };
-            let name = name.to_string_lossy().to_string();
-            if let Ok(rd) = std::fs::read_dir(dir) {
-                for e in rd.flatten() {
-                    let n = e.file_name().to_string_lossy().to_string();
-                    if n != name && n.contains(&name) && n.contains("tmp") {
-                        let _ = std::fs::remove_file(e.path());
-                    }
+    let mut st = state();
+    remove_staged(&st);
+    st.staged.clear();
+}
+
+/// Removes every staged temporary and the files other writers derive from its name
+/// (`pitsil-io` writes `.{name}.tmp-PID-N` beside the path it is given, the PNG writer
+/// `.{name}.PID.tmp`).
+fn remove_staged(st: &State) {
+    for (tmp, _) in &st.staged {
+        let _ = std::fs::remove_file(tmp);
+        let (Some(dir), Some(name)) = (tmp.parent(), tmp.file_name()) else {
+            continue;
+        };
+        let prefix = format!(".{}.", name.to_string_lossy());
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        if let Ok(rd) = std::fs::read_dir(dir) {
+            for e in rd.flatten() {
+                if e.file_name().to_string_lossy().starts_with(&prefix) {
+                    let _ = std::fs::remove_file(e.path());
                 }
             }
         }
     }
+}
+
+/// Renames every staged temporary into place, in the order they were written. Called once the
+/// command succeeded.
+pub fn commit() -> Result<(), CliError> {
+    let mut st = state();
+    let staged = std::mem::take(&mut st.staged);
+    for (k, (tmp, out)) in staged.iter().enumerate() {
+        if let Err(e) = std::fs::rename(tmp, out) {
+            for (t, _) in &staged[k..] {
+                let _ = std::fs::remove_file(t);
+            }
+            return Err(CliError::Internal(format!(
+                "{}: cannot move the finished file into place: {e}",
+                out.display()
+            )));
+        }
+    }
+    Ok(())
 }
 
 fn same_file(a: &Path, b: &Path) -> bool {
@@ -58,25 +99,34 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Checks that `out` can be written: its folder exists, it is not a folder, and it is not
-/// the input file. Call before any work starts.
+fn folder_of(p: &Path) -> &Path {
+    p.parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+}
+
+/// The absolute path `p` names (its folder resolved; the file itself need not exist).
+fn resolved(p: &Path) -> Option<PathBuf> {
+    Some(std::fs::canonicalize(folder_of(p)).ok()?.join(p.file_name()?))
+}
+
+/// Checks that `out` can be written: it names a file, its folder exists, it is not a folder, it
+/// is not the input file and no other output of this run has the same path. Call before any
+/// work starts.
 pub fn check_output(out: &Path, input: &Path) -> Result<(), CliError> {
-    if same_file(out, input) {
+    if same_file(out, input) || (resolved(out).is_some() && resolved(out) == resolved(input)) {
         return Err(CliError::Bad(format!(
             "{}: refusing to write over the input file",
             out.display()
         )));
     }
-    if out.is_dir() {
+    if out.is_dir() || out.file_name().is_none() {
         return Err(CliError::Bad(format!(
             "{}: is a directory, not an output file",
             out.display()
         )));
     }
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
+    let parent = folder_of(out);
     if !parent.is_dir() {
         return Err(CliError::Bad(format!(
             "{}: the output folder {} does not exist",
@@ -84,46 +134,119 @@ pub fn check_output(out: &Path, input: &Path) -> Result<(), CliError> {
             parent.display()
         )));
     }
-    if let Ok(mut v) = OUTPUTS.lock() {
-        v.push(out.to_path_buf());
+    let mut st = state();
+    let me = resolved(out);
+    if st.outputs.iter().any(|o| resolved(o) == me) {
+        return Err(CliError::Bad(format!(
+            "{}: given as two different outputs",
+            out.display()
+        )));
     }
+    st.outputs.push(out.to_path_buf());
     Ok(())
 }
 
-/// Writes a text file atomically: `fill` writes into a temporary file beside `path`, which is
-/// renamed over `path` only when everything succeeded.
+/// Creates and registers the temporary file that becomes `out` on [`commit`]: it sits beside
+/// `out` and keeps its extension (so writers that pick the format from the name still do).
+fn create_staged(out: &Path) -> std::io::Result<(PathBuf, File)> {
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = out
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let tmp = out.with_file_name(format!(
+        ".{name}.pitsil-tmp-{}-{}{ext}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    // Register and create under the lock, so Ctrl-C either sees the file or stops us first.
+    let mut st = state();
+    let f = File::create(&tmp)?;
+    st.staged.push((tmp.clone(), out.to_path_buf()));
+    Ok((tmp, f))
+}
+
+fn forget_staged(tmp: &Path) {
+    let mut st = state();
+    st.staged.retain(|(t, _)| t != tmp);
+    let _ = std::fs::remove_file(tmp);
+}
+
+fn write_error(path: &Path, e: std::io::Error) -> CliError {
+    if e.kind() == std::io::ErrorKind::NotFound || e.kind() == std::io::ErrorKind::PermissionDenied {
+        CliError::Bad(format!("{}: cannot write: {e}", path.display()))
+    } else {
+        CliError::Internal(format!("{}: cannot write: {e}", path.display()))
+    }
+}
+
+/// Writes a file through a staged temporary: `fill` writes into it; it becomes `path` on
+/// [`commit`].
 pub fn write_atomic(
     path: &Path,
     fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
 ) -> Result<(), CliError> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.pitsil-tmp-{}", std::process::id()));
-    if let Ok(mut v) = TEMPORARIES.lock() {
-        v.push(tmp.clone());
-    }
-    let fail = |e: std::io::Error| CliError::Internal(format!("{}: cannot write: {e}", path.display()));
+    let (tmp, f) = create_staged(path).map_err(|e| write_error(path, e))?;
     let result = (|| -> std::io::Result<()> {
-        let f = File::create(&tmp)?;
         let mut w = BufWriter::with_capacity(1 << 20, f);
         fill(&mut w)?;
         w.flush()?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, path)
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()
     })();
     if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(
-            if e.kind() == std::io::ErrorKind::NotFound || e.kind() == std::io::ErrorKind::PermissionDenied {
-                CliError::Bad(format!("{}: cannot write: {e}", path.display()))
-            } else {
-                fail(e)
-            },
-        );
+        forget_staged(&tmp);
+        return Err(write_error(path, e));
     }
     Ok(())
+}
+
+/// Lets another writer (`pitsil-io`, the PNG encoder) produce `path` through a staged
+/// temporary: `write` gets the temporary's path (same folder and extension as `path`) and must
+/// write the whole file there; it becomes `path` on [`commit`].
+pub fn write_with(path: &Path, write: impl FnOnce(&Path) -> Result<(), CliError>) -> Result<(), CliError> {
+    let (tmp, f) = create_staged(path).map_err(|e| write_error(path, e))?;
+    drop(f);
+    if let Err(e) = write(&tmp) {
+        forget_staged(&tmp);
+        return Err(e);
+    }
+    Ok(())
+}
+
+/// Writes the selected records of `cloud` to `path` with `pitsil-io`, through a staged
+/// temporary; errors name `path`, not the temporary.
+pub fn write_cloud(
+    path: &Path,
+    cloud: &pitsil_io::Cloud,
+    selection: &[u32],
+    extra: &[pitsil_io::ExtraColumn],
+    opts: &pitsil_io::WriteOptions,
+) -> Result<(), CliError> {
+    let opts = pitsil_io::WriteOptions {
+        format: opts.format.or_else(|| pitsil_io::Format::from_path(path)),
+        ..opts.clone()
+    };
+    write_with(path, |tmp| {
+        pitsil_io::write(tmp, cloud, selection, extra, &opts).map_err(|e| {
+            let m = format!("{}: {}", path.display(), e.message());
+            if e.is_bad_input() {
+                CliError::Bad(m)
+            } else {
+                CliError::Internal(m)
+            }
+        })
+    })
+}
+
+/// Writes a PNG through a staged temporary.
+pub fn write_png(path: &Path, img: &crate::render::Image) -> Result<(), CliError> {
+    write_with(path, |tmp| {
+        crate::render::write_png(tmp, img)
+            .map_err(|e| CliError::Internal(format!("{}: cannot write: {e}", path.display())))
+    })
 }
 
 /// Writes indices, one per line.

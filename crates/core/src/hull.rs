@@ -468,14 +468,13 @@ impl HullBuilder {
     /// uncertain ones go to the exact predicate. The first face in horizon order wins: measured,
     /// this needs a third of the reassignments of starting at the last face hit, or of taking
     /// the face the point is farthest above.
-    #[inline]
+    #[inline(always)]
     fn classify(&mut self, points: &[DVec3], p: u32) {
         let q = points[p as usize];
         let n_chunks = self.chunks.len();
         let k_n = self.hot.len();
-        let mut c = 0;
         self.uncertain.clear();
-        for _ in 0..n_chunks {
+        for c in 0..n_chunks {
             let ch = &self.chunks[c];
             let mut val = [0.0; 4];
             let mut bnd = [0.0; 4];
@@ -508,7 +507,6 @@ impl HullBuilder {
                     self.uncertain.push(k as u32);
                 }
             }
-            c += 1;
         }
         let mut zero = false;
         for u in 0..self.uncertain.len() {

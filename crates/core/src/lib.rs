@@ -8,7 +8,7 @@
 //! * [`inversion`]: the exponential inversion `F_γ(p) = p‖p‖^(γ−1)` and Katz 2007 spherical
 //!   flipping.
 //! * [`operators`]: hidden point removal (HPR) and target point occlusion (TPO).
-//! * [`reduce`]: pits, silhouettes and the tone cascade (the paper's reduction).
+//! * [`mod@reduce`]: pits, silhouettes and the tone cascade (the paper's reduction).
 //!
 //! ```
 //! use pitsil_core::{hpr, DVec3, Inversion};

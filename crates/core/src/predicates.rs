@@ -177,7 +177,7 @@ mod tests {
             let (s, t) = (g.next() * 4.0 - 2.0, g.next() * 4.0 - 2.0);
             let on = a + (b - a) * s + (c - a) * t;
             // Perturb by a few ulps up to large offsets.
-            let scale = 10f64.powi(-((k % 18) as i32));
+            let scale = 10f64.powi(-(k % 18));
             let d = on + DVec3::new(g.next() - 0.5, g.next() - 0.5, g.next() - 0.5) * scale;
             if check(a, b, c, d) {
                 decided += 1;

@@ -56,13 +56,13 @@ pub const PAPER_PIT_LEVELS: [Level; 3] = [
 /// The paper's γv.
 pub const PAPER_GAMMA_V: f64 = -1e-5;
 
-/// Default silhouette cascade (the paper gives no numbers; chosen so that rims stay thin:
-/// see the README's gallery and `ARCHITECTURE.md`).
-pub const DEFAULT_SIL_LEVELS: [Level; 3] = [
-    Level::new(0.5, 1.0),
-    Level::new(0.25, 0.5),
-    Level::new(0.125, 0.25),
-];
+/// Default silhouette cascade: TPO exponents `|γv|`, `2|γv|`, `4|γv|` with tones 1, 0.5, 0.25
+/// (the paper gives no numbers, only `|γt| ≪ |γp|`). With the automatic γv
+/// ([`crate::gamma`]) the first level is a rim of 1–9% of the input whose median `|n·v|` is
+/// about half that of the visible set, and it changes little when the cloud is subsampled
+/// (`benches/ACCURACY.md`); `s = 1` is the thinnest rim the `s ≤ 1` range allows.
+pub const DEFAULT_SIL_LEVELS: [Level; 3] =
+    [Level::new(1.0, 1.0), Level::new(0.5, 0.5), Level::new(0.25, 0.25)];
 
 /// Options of [`reduce`], with builder-style setters.
 ///

@@ -18,7 +18,15 @@ fn brute(points: &[DVec3], c: DVec3, inv: Inversion) -> Vec<u32> {
 }
 
 fn random_scene(rng: &mut Rng, n: usize) -> Vec<DVec3> {
-    (0..n).map(|_| DVec3::new(rng.f64() * 2.0 - 1.0, rng.f64() * 2.0 - 1.0, rng.f64() * 2.0 - 1.0)).collect()
+    (0..n)
+        .map(|_| {
+            DVec3::new(
+                rng.f64() * 2.0 - 1.0,
+                rng.f64() * 2.0 - 1.0,
+                rng.f64() * 2.0 - 1.0,
+            )
+        })
+        .collect()
 }
 
 #[test]
@@ -52,12 +60,28 @@ fn hpr_and_tpo_match_brute_force_on_small_scenes() {
 #[test]
 fn parameters_out_of_range_are_errors() {
     let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
-    assert!(matches!(hpr(&pts, DVec3::ZERO, Inversion::Exponential { gamma: 0.1 }), Err(OperatorError::BadParameter(_))));
-    assert!(matches!(hpr(&pts, DVec3::ZERO, Inversion::SphericalFlip { radius: -1.0 }), Err(OperatorError::BadParameter(_))));
-    assert!(matches!(tpo(&pts, DVec3::ZERO, 1.0), Err(OperatorError::BadParameter(_))));
-    assert!(matches!(tpo(&pts, DVec3::ZERO, -0.1), Err(OperatorError::BadParameter(_))));
     assert!(matches!(
-        hpr(&pts, DVec3::new(f64::NAN, 0.0, 0.0), Inversion::Exponential { gamma: -0.1 }),
+        hpr(&pts, DVec3::ZERO, Inversion::Exponential { gamma: 0.1 }),
+        Err(OperatorError::BadParameter(_))
+    ));
+    assert!(matches!(
+        hpr(&pts, DVec3::ZERO, Inversion::SphericalFlip { radius: -1.0 }),
+        Err(OperatorError::BadParameter(_))
+    ));
+    assert!(matches!(
+        tpo(&pts, DVec3::ZERO, 1.0),
+        Err(OperatorError::BadParameter(_))
+    ));
+    assert!(matches!(
+        tpo(&pts, DVec3::ZERO, -0.1),
+        Err(OperatorError::BadParameter(_))
+    ));
+    assert!(matches!(
+        hpr(
+            &pts,
+            DVec3::new(f64::NAN, 0.0, 0.0),
+            Inversion::Exponential { gamma: -0.1 }
+        ),
         Err(OperatorError::NonFiniteViewpoint)
     ));
 }
@@ -109,10 +133,16 @@ fn symmetric_difference(a: &[u32], b: &[u32]) -> usize {
 #[test]
 fn extreme_coordinates_do_not_overflow() {
     for s in [1e-300, 1e-9, 1e9, 1e300] {
-        let pts: Vec<DVec3> = [DVec3::X, DVec3::Y, DVec3::Z, -DVec3::X, DVec3::new(0.1, 0.1, -0.5)]
-            .iter()
-            .map(|&p| p * s)
-            .collect();
+        let pts: Vec<DVec3> = [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            -DVec3::X,
+            DVec3::new(0.1, 0.1, -0.5),
+        ]
+        .iter()
+        .map(|&p| p * s)
+        .collect();
         let c = DVec3::new(0.0, 0.0, 4.0) * s;
         let v = hpr(&pts, c, Inversion::Exponential { gamma: -1e-3 }).unwrap();
         assert!(!v.is_empty(), "scale {s}");

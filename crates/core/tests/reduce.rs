@@ -4,7 +4,9 @@ mod common;
 
 use common::Rng;
 use pitsil_core::reduce::{cascade_jobs, combine, run_job, visible_mask};
-use pitsil_core::{hpr, operators::OperatorContext, rng::uniform, tpo, DVec3, GammaChoice, Inversion, Level, ReduceOptions};
+use pitsil_core::{
+    hpr, operators::OperatorContext, rng::uniform, tpo, DVec3, GammaChoice, Inversion, Level, ReduceOptions,
+};
 
 fn bumpy_sphere(n: usize, seed: u64) -> Vec<DVec3> {
     let mut r = Rng(seed);
@@ -49,9 +51,17 @@ fn reference(points: &[DVec3], c: DVec3, o: &ReduceOptions, g: f64) -> Expected 
     }
     for (j, l) in o.sil_levels.iter().enumerate() {
         let keep: Vec<usize> = if o.range {
-            tpo(points, c, -g / l.e).unwrap().iter().map(|&k| k as usize).collect()
+            tpo(points, c, -g / l.e)
+                .unwrap()
+                .iter()
+                .map(|&k| k as usize)
+                .collect()
         } else {
-            tpo(&vp, c, -g / l.e).unwrap().iter().map(|&k| vi[k as usize]).collect()
+            tpo(&vp, c, -g / l.e)
+                .unwrap()
+                .iter()
+                .map(|&k| vi[k as usize])
+                .collect()
         };
         for &i in &vi {
             if !keep.contains(&i) {
@@ -62,7 +72,12 @@ fn reference(points: &[DVec3], c: DVec3, o: &ReduceOptions, g: f64) -> Expected 
             }
         }
     }
-    Expected { visible: v, pit, sil, selected: sel }
+    Expected {
+        visible: v,
+        pit,
+        sil,
+        selected: sel,
+    }
 }
 
 fn check(points: &[DVec3], c: DVec3, o: &ReduceOptions) {
@@ -73,7 +88,9 @@ fn check(points: &[DVec3], c: DVec3, o: &ReduceOptions) {
     assert_eq!(r.pit_level, e.pit);
     assert_eq!(r.sil_level, e.sil);
     assert_eq!(r.selected, e.selected);
-    let idx: Vec<u32> = (0..points.len() as u32).filter(|&i| e.selected[i as usize]).collect();
+    let idx: Vec<u32> = (0..points.len() as u32)
+        .filter(|&i| e.selected[i as usize])
+        .collect();
     assert_eq!(r.selected_indices, idx);
 }
 
@@ -81,7 +98,13 @@ fn check(points: &[DVec3], c: DVec3, o: &ReduceOptions) {
 fn labels_match_the_slow_reference() {
     let pts = bumpy_sphere(1500, 3);
     let c = DVec3::new(0.2, 0.1, 4.0);
-    check(&pts, c, &ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(-1e-3)).with_seed(9));
+    check(
+        &pts,
+        c,
+        &ReduceOptions::default()
+            .with_gamma_v(GammaChoice::Fixed(-1e-3))
+            .with_seed(9),
+    );
     check(&pts, c, &ReduceOptions::paper().with_seed(1));
     check(&pts, c, &ReduceOptions::default());
 }
@@ -96,7 +119,9 @@ fn range_mode_matches_the_reference() {
             DVec3::new(x, y, 0.2 * (3.0 * x).sin() * (2.0 * y).cos())
         })
         .collect();
-    let o = ReduceOptions::default().with_range(true).with_gamma_v(GammaChoice::Fixed(-1e-3));
+    let o = ReduceOptions::default()
+        .with_range(true)
+        .with_gamma_v(GammaChoice::Fixed(-1e-3));
     check(&pts, DVec3::new(0.0, 0.0, 3.0), &o);
 }
 
@@ -107,7 +132,11 @@ fn levels_need_not_be_nested() {
     // Out-of-order divisors and tones.
     let o = ReduceOptions::default()
         .with_gamma_v(GammaChoice::Fixed(-2e-3))
-        .with_pit_levels(vec![Level::new(0.002, 0.3), Level::new(0.05, 1.0), Level::new(0.01, 0.0)])
+        .with_pit_levels(vec![
+            Level::new(0.002, 0.3),
+            Level::new(0.05, 1.0),
+            Level::new(0.01, 0.0),
+        ])
         .with_sil_levels(vec![Level::new(0.1, 0.2), Level::new(0.9, 1.0)]);
     check(&pts, c, &o);
 }
@@ -136,8 +165,10 @@ fn parallel_equals_sequential_and_the_pieces_equal_the_whole() {
     let mut ctx = OperatorContext::new();
     let g = par.gamma_v;
     let v = visible_mask(&mut ctx, &pts, c, g, &o).unwrap();
-    let sets: Vec<Vec<u32>> =
-        cascade_jobs(&o).into_iter().map(|j| run_job(&mut ctx, &pts, c, g, &v, &o, j).unwrap()).collect();
+    let sets: Vec<Vec<u32>> = cascade_jobs(&o)
+        .into_iter()
+        .map(|j| run_job(&mut ctx, &pts, c, g, &v, &o, j).unwrap())
+        .collect();
     assert_eq!(combine(&o, g, v, &sets), par);
 }
 

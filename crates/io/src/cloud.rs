@@ -94,6 +94,29 @@ impl Ty {
         }
     }
 
+    /// Encodes `v` little-endian (saturating for integers) into `out` (`size()` bytes).
+    #[inline]
+    pub(crate) fn write_le(self, v: f64, out: &mut [u8]) {
+        macro_rules! w {
+            ($e:expr) => {{
+                let b = $e.to_le_bytes();
+                if out.len() == b.len() {
+                    out.copy_from_slice(&b);
+                }
+            }};
+        }
+        match self {
+            Ty::I8 => w!(v as i8),
+            Ty::U8 => w!(v as u8),
+            Ty::I16 => w!(v as i16),
+            Ty::U16 => w!(v as u16),
+            Ty::I32 => w!(v as i32),
+            Ty::U32 => w!(v as u32),
+            Ty::F32 => w!(v as f32),
+            Ty::F64 => w!(v),
+        }
+    }
+
     /// Writes `v` as text in the shortest form that reads back to the same value of this type.
     pub(crate) fn put_text(self, v: f64, out: &mut Vec<u8>) {
         use std::io::Write;
@@ -145,6 +168,28 @@ impl Attrs {
     pub(crate) fn value(&self, i: usize, f: &Field) -> f64 {
         let rec = self.record(i);
         f.ty.get_le(rec.get(f.offset..).unwrap_or(&[]))
+    }
+
+    /// A copy without the fields whose names are in `names`.
+    pub(crate) fn without(&self, names: &[&str]) -> Attrs {
+        let keep: Vec<&Field> = self
+            .fields
+            .iter()
+            .filter(|f| !names.contains(&f.name.as_str()))
+            .collect();
+        let mut a = Attrs::default();
+        for f in &keep {
+            a.push_field(f.name.clone(), f.ty);
+        }
+        let n = self.data.len().checked_div(self.stride).unwrap_or(0);
+        a.data.reserve(n * a.stride);
+        for i in 0..n {
+            let r = self.record(i);
+            for f in &keep {
+                a.data.extend_from_slice(&r[f.offset..f.offset + f.ty.size()]);
+            }
+        }
+        a
     }
 
     /// Index of a field by (case-insensitive) name.

@@ -20,7 +20,21 @@
 //!   [`ReadOptions::bin_columns`] says otherwise; `*.pcd.bin` (nuScenes) defaults to 5
 //!   (x, y, z, intensity, ring). 6 columns are named x, y, z, red, green, blue (SUN RGB-D).
 //! - PLY: an element named `vertex` (or else the first element with an `x` property) holds the
-//!   points; list properties of the vertex element are skipped.
+//!   points; it must have `x`, `y` and `z` (2D files with only x, y are bad input, as are files
+//!   with no vertex element); list properties of the vertex element are skipped; other elements
+//!   (faces, tristrips, range_grid, ...) are skipped. A `range_grid` element with
+//!   `obj_info num_cols` / `num_rows` gives `grid`. Binary files are streamed from disk.
+//! - E57: every point cloud is read, posed into the file frame; each becomes a [`Scan`] whose
+//!   sensor is the pose translation, or the origin for an unposed scan with spherical
+//!   coordinates or a row/column grid (its own sensor frame); `grid` is (columns, rows).
+//!   Scans are listed only when one of them has a sensor or a grid.
+//! - PCD: an organized cloud (HEIGHT > 1) gets `grid` (WIDTH, HEIGHT) and one scan whose sensor
+//!   is the VIEWPOINT translation (the origin when VIEWPOINT is absent); `viewpoint` is set
+//!   whenever the header has a VIEWPOINT line.
+//! - LAS/LAZ: positions are the scaled coordinates; attributes are the standard fields plus the
+//!   extra bytes described by Extra Bytes VLRs (raw, unscaled values); the original records
+//!   are kept so LAS/LAZ output is byte-exact per record.
+//! - A panic inside the `las` or `e57` crates is caught and reported as bad input.
 
 use std::path::Path;
 
@@ -215,28 +229,27 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<Cloud, IoError> {
             opts.bin_columns = Some(5);
         }
     }
-    if !is_gz(path) {
-        if format == Format::Ply {
-            let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
-            let mut r = std::io::BufReader::with_capacity(1 << 16, f);
-            if let Some(c) =
-                ply::read_ply_stream(&mut r, meta.len()).map_err(|e| IoError::from_fail(path, e))?
-            {
-                return Ok(c);
-            }
+    let gz = is_gz(path);
+    if !gz && format == Format::Ply {
+        let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
+        let mut r = std::io::BufReader::with_capacity(1 << 16, f);
+        if let Some(c) = ply::read_ply_stream(&mut r, meta.len()).map_err(|e| IoError::from_fail(path, e))? {
+            return Ok(c);
         }
-        #[cfg(feature = "las")]
-        if matches!(format, Format::Las | Format::Laz) {
-            let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
-            return las_io::read_las(std::io::BufReader::new(f), meta.len(), format)
-                .map_err(|e| IoError::from_fail(path, e));
-        }
-        #[cfg(feature = "e57")]
-        if format == Format::E57 {
-            let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
-            return e57_io::read_e57(std::io::BufReader::new(f), meta.len())
-                .map_err(|e| IoError::from_fail(path, e));
-        }
+    }
+    #[cfg(feature = "las")]
+    if !gz && matches!(format, Format::Las | Format::Laz) {
+        let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
+        return guarded("LAS", || {
+            las_io::read_las(std::io::BufReader::new(f), meta.len(), format)
+        })
+        .map_err(|e| IoError::from_fail(path, e));
+    }
+    #[cfg(feature = "e57")]
+    if !gz && format == Format::E57 {
+        let f = std::fs::File::open(path).map_err(|e| IoError::from_read_io(path, &e))?;
+        return guarded("E57", || e57_io::read_e57(std::io::BufReader::new(f), meta.len()))
+            .map_err(|e| IoError::from_fail(path, e));
     }
     let bytes = std::fs::read(path).map_err(|e| IoError::from_read_io(path, &e))?;
     read_bytes(path, &bytes, format, &opts)
@@ -268,6 +281,16 @@ pub fn read_bytes(
     parse(path, bytes, format, opts)
 }
 
+/// Runs a third-party decoder, turning a panic inside it into an error.
+#[cfg(any(feature = "las", feature = "e57"))]
+pub(crate) fn guarded<T>(what: &str, f: impl FnOnce() -> Result<T, Fail>) -> Result<T, Fail> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|_| {
+        Err(Fail::bad(format!(
+            "the {what} decoder failed on this file (it is probably malformed)"
+        )))
+    })
+}
+
 fn parse(path: &Path, bytes: &[u8], format: Format, opts: &ReadOptions) -> Result<Cloud, IoError> {
     let r: Result<Cloud, Fail> = match format {
         Format::Ply => ply::read_ply(bytes),
@@ -279,11 +302,13 @@ fn parse(path: &Path, bytes: &[u8], format: Format, opts: &ReadOptions) -> Resul
         Format::Pcd => pcd::read_pcd(bytes),
         Format::Bin => pcd::read_bin(bytes, opts.bin_columns.unwrap_or(4)),
         #[cfg(feature = "las")]
-        Format::Las | Format::Laz => {
+        Format::Las | Format::Laz => guarded("LAS", || {
             las_io::read_las(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64, format)
-        }
+        }),
         #[cfg(feature = "e57")]
-        Format::E57 => e57_io::read_e57(std::io::Cursor::new(bytes), bytes.len() as u64),
+        Format::E57 => guarded("E57", || {
+            e57_io::read_e57(std::io::Cursor::new(bytes), bytes.len() as u64)
+        }),
         #[allow(unreachable_patterns)]
         other => Err(Fail::bad(format!(
             "{} support is not built in (enable the pitsil-io feature `{}`)",
@@ -292,4 +317,26 @@ fn parse(path: &Path, bytes: &[u8], format: Format, opts: &ReadOptions) -> Resul
         ))),
     };
     r.map_err(|e| IoError::from_fail(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_from_paths_and_names() {
+        let f = |p: &str| Format::from_path(Path::new(p));
+        assert_eq!(f("a/b.PLY"), Some(Format::Ply));
+        assert_eq!(f("d.ply.gz"), Some(Format::Ply));
+        assert_eq!(f("x.csv"), Some(Format::Xyz));
+        assert_eq!(f("x.txt"), Some(Format::Xyz));
+        assert_eq!(f("n.pcd.bin"), Some(Format::Bin));
+        assert_eq!(f("x.gz"), None);
+        assert_eq!(f("x"), None);
+        assert_eq!(f("x.doc"), None);
+        for fmt in Format::ALL {
+            assert_eq!(Format::from_name(fmt.name()), Some(fmt));
+        }
+        assert_eq!(Format::from_name("LAZ"), Some(Format::Laz));
+    }
 }

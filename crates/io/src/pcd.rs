@@ -231,6 +231,13 @@ pub(crate) fn read_pcd(bytes: &[u8]) -> PResult<Cloud> {
     if types.len() != nf {
         types = vec![b'F'; nf];
     }
+    // Every column takes at least a byte (binary) or a character (ascii) of the data.
+    let total_cols = counts.iter().fold(0usize, |a, &c| a.saturating_add(c));
+    if total_cols > bytes.len() {
+        return Err(Fail::bad(format!(
+            "PCD header: COUNT adds up to {total_cols} values per point, more than the file holds"
+        )));
+    }
     // Columns after COUNT expansion.
     let mut cols: Vec<Col> = Vec::new();
     let mut rec = 0usize;
@@ -523,4 +530,47 @@ pub(crate) fn read_bin(bytes: &[u8], columns: usize) -> PResult<Cloud> {
     }
     attrs.data = data;
     Ok(Cloud::new(Format::Bin, positions, attrs, Ty::F32))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lzf_literals_and_back_references() {
+        // "abcabcabcX": literal "abc", back reference (offset 3, length 6), literal "X".
+        let comp = [2, b'a', b'b', b'c', (4 << 5), 2, 0, b'X'];
+        assert_eq!(lzf_decompress(&comp, 10).unwrap(), b"abcabcabcX");
+        // Long match: length 7 + extra byte.
+        let comp = [0, b'z', (7 << 5), 3, 0];
+        assert_eq!(lzf_decompress(&comp, 13).unwrap(), vec![b'z'; 13]);
+        // Corrupt: reference before the start, wrong size, truncated.
+        assert!(lzf_decompress(&[(1 << 5), 5], 3).is_none());
+        assert!(lzf_decompress(&[0, b'a'], 2).is_none());
+        assert!(lzf_decompress(&[3, b'a'], 4).is_none());
+    }
+
+    #[test]
+    fn quaternion_rotation() {
+        let r = quat_to_matrix(1.0, 0.0, 0.0, 0.0);
+        assert_eq!(r, [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]);
+        // 90 degrees about z maps x to y.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let r = quat_to_matrix(h, 0.0, 0.0, h);
+        assert!((r[1][0] - 1.0).abs() < 1e-12 && r[0][0].abs() < 1e-12);
+    }
+
+    #[test]
+    fn pcd_ascii_rgb_and_count() {
+        let f = b"# c\nVERSION .7\nFIELDS x y z rgb n\nSIZE 4 4 4 4 4\nTYPE F F F U F\nCOUNT 1 1 1 1 2\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3 16711935 0.5 0.25\nnan nan nan 65280 1 2\n";
+        let c = read_pcd(f).unwrap();
+        assert_eq!(c.len(), 2);
+        assert_eq!(c.finite_count(), 1);
+        assert_eq!(c.attribute_names(), ["red", "green", "blue", "n_0", "n_1"]);
+        assert_eq!(c.attribute_values("red").unwrap(), [255.0, 0.0]);
+        assert_eq!(c.attribute_values("green").unwrap(), [0.0, 255.0]);
+        assert_eq!(c.attribute_values("blue").unwrap(), [255.0, 0.0]);
+        assert_eq!(c.attribute_values("n_1").unwrap(), [0.25, 2.0]);
+        assert!(c.scans.is_empty() && c.grid.is_none());
+    }
 }

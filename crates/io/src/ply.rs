@@ -51,8 +51,46 @@ fn get(ty: Ty, be: bool, b: &[u8]) -> f64 {
 
 fn header_fail(e: std::io::Error) -> Fail {
     let msg = e.to_string();
-    let msg = msg.split_whitespace().collect::<Vec<_>>().join(" ");
-    Fail::bad(format!("bad PLY header: {msg}"))
+    // ply-rs says "Line N: message\n\tString: 'line'\n\tError: ...".
+    let line = msg
+        .strip_prefix("Line ")
+        .and_then(|r| r.split(':').next())
+        .and_then(|n| n.trim().parse::<usize>().ok());
+    let what = msg
+        .split('\n')
+        .next()
+        .unwrap_or("")
+        .splitn(2, ": ")
+        .nth(1)
+        .unwrap_or("");
+    let text = msg.split("String: '").nth(1).map(|r| {
+        r.split("'\n")
+            .next()
+            .unwrap_or(r)
+            .trim_end_matches('\'')
+            .trim()
+            .to_string()
+    });
+    match (line, text) {
+        (Some(n), Some(t)) if t.is_empty() => {
+            Fail::at_line(n, "bad PLY header: the file ends before end_header")
+        }
+        (Some(n), Some(t)) => Fail::at_line(
+            n,
+            format!(
+                "bad PLY header: {} (found '{}')",
+                what.trim_end_matches('.'),
+                show(t.as_bytes())
+            ),
+        ),
+        _ if e.kind() == std::io::ErrorKind::InvalidData => {
+            Fail::bad("not a PLY file: the header is not text")
+        }
+        _ => Fail::bad(format!(
+            "bad PLY header: {}",
+            msg.split_whitespace().collect::<Vec<_>>().join(" ")
+        )),
+    }
 }
 
 /// What the header says about the points.
@@ -317,7 +355,7 @@ fn read_ascii(
         pos: 0,
         line: first_line,
     };
-    for e in &elems[..vi] {
+    for e in elems[..vi].iter().filter(|e| !e.props.is_empty()) {
         for _ in 0..e.count {
             for (_, p) in &e.props {
                 match p {

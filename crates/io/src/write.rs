@@ -45,7 +45,20 @@ pub fn write(
             format!("selection index {bad} is out of range for {n} records"),
         ));
     }
-    for x in extra {
+    for (k, x) in extra.iter().enumerate() {
+        let taken = extra[..k].iter().any(|y| y.name == x.name)
+            || ["x", "y", "z"].contains(&x.name)
+            || x.name.is_empty()
+            || x.name.contains(char::is_whitespace);
+        if taken {
+            return Err(IoError::internal(
+                path,
+                format!(
+                    "extra column name '{}' is empty, repeated, x/y/z or has spaces",
+                    x.name
+                ),
+            ));
+        }
         if x.values.len() != n {
             return Err(IoError::internal(
                 path,
@@ -139,6 +152,20 @@ fn write_ply<W: Write>(
     ascii: bool,
 ) -> std::io::Result<()> {
     let pt = position_type(cloud, selection);
+    // An extra column replaces an attribute of the same name.
+    let names: Vec<&str> = extra.iter().map(|x| x.name).collect();
+    let filtered;
+    let a = if cloud
+        .attrs
+        .fields
+        .iter()
+        .any(|f| names.contains(&f.name.as_str()))
+    {
+        filtered = cloud.attrs.without(&names);
+        &filtered
+    } else {
+        &cloud.attrs
+    };
     let mut h = String::new();
     h.push_str("ply\n");
     h.push_str(if ascii {
@@ -151,7 +178,7 @@ fn write_ply<W: Write>(
     for c in ["x", "y", "z"] {
         h.push_str(&format!("property {} {c}\n", pt.ply_name()));
     }
-    for f in &cloud.attrs.fields {
+    for f in &a.fields {
         h.push_str(&format!("property {} {}\n", f.ty.ply_name(), f.name));
     }
     for x in extra {
@@ -159,14 +186,13 @@ fn write_ply<W: Write>(
     }
     h.push_str("end_header\n");
     w.write_all(h.as_bytes())?;
-    let a = &cloud.attrs;
     let rec = 3 * pt.size() + a.stride + extra.len();
     const CHUNK: usize = 1 << 16;
     let mut buf: Vec<u8> =
         Vec::with_capacity(CHUNK.min(selection.len().max(1)) * rec.max(1) * if ascii { 4 } else { 1 });
     for chunk in selection.chunks(CHUNK) {
-        buf.clear();
         if ascii {
+            buf.clear();
             for &i in chunk {
                 let i = i as usize;
                 let p = &cloud.positions[i];
@@ -187,31 +213,31 @@ fn write_ply<W: Write>(
                 buf.push(b'\n');
             }
         } else {
-            match pt {
-                Ty::F32 => {
-                    for &i in chunk {
-                        let i = i as usize;
-                        let p = &cloud.positions[i];
-                        buf.extend_from_slice(&(p[0] as f32).to_le_bytes());
-                        buf.extend_from_slice(&(p[1] as f32).to_le_bytes());
-                        buf.extend_from_slice(&(p[2] as f32).to_le_bytes());
-                        buf.extend_from_slice(a.record(i));
-                        for x in extra {
-                            buf.push(x.values[i]);
-                        }
+            // Fixed-size records written in place (no per-value capacity checks).
+            // Every byte of a record is overwritten, so the buffer is only resized.
+            buf.resize(chunk.len() * rec, 0);
+            let ps = pt.size();
+            let astride = a.stride;
+            for (&i, out) in chunk.iter().zip(buf.chunks_exact_mut(rec)) {
+                let i = i as usize;
+                let p = &cloud.positions[i];
+                let (xyz, rest) = out.split_at_mut(3 * ps);
+                if pt == Ty::F32 {
+                    xyz[0..4].copy_from_slice(&(p[0] as f32).to_le_bytes());
+                    xyz[4..8].copy_from_slice(&(p[1] as f32).to_le_bytes());
+                    xyz[8..12].copy_from_slice(&(p[2] as f32).to_le_bytes());
+                } else {
+                    for (k, v) in p.iter().enumerate() {
+                        pt.write_le(*v, &mut xyz[k * ps..(k + 1) * ps]);
                     }
                 }
-                _ => {
-                    for &i in chunk {
-                        let i = i as usize;
-                        for v in &cloud.positions[i] {
-                            pt.put_le(*v, &mut buf);
-                        }
-                        buf.extend_from_slice(a.record(i));
-                        for x in extra {
-                            buf.push(x.values[i]);
-                        }
-                    }
+                let (attrs, labels) = rest.split_at_mut(astride);
+                let r = a.record(i);
+                if r.len() == astride {
+                    attrs.copy_from_slice(r);
+                }
+                for (l, x) in labels.iter_mut().zip(extra) {
+                    *l = x.values[i];
                 }
             }
         }
@@ -228,7 +254,19 @@ fn write_xyz<W: Write>(
     csv: bool,
 ) -> std::io::Result<()> {
     let sep = if csv { b',' } else { b' ' };
-    let a = &cloud.attrs;
+    let names: Vec<&str> = extra.iter().map(|x| x.name).collect();
+    let filtered;
+    let a = if cloud
+        .attrs
+        .fields
+        .iter()
+        .any(|f| names.contains(&f.name.as_str()))
+    {
+        filtered = cloud.attrs.without(&names);
+        &filtered
+    } else {
+        &cloud.attrs
+    };
     if csv {
         let mut names: Vec<&str> = vec!["x", "y", "z"];
         names.extend(a.fields.iter().map(|f| f.name.as_str()));

@@ -109,6 +109,16 @@ const FAILS: &[(&str, &[&str])] = &[
     ("edge_cases/plyrs_leading_spaces_ok_ascii.ply", &["no z property"]),
 ];
 
+/// Whether the reader for this file's format is compiled in.
+#[allow(clippy::match_like_matches_macro)] // with all features the cfg! arms are all `true`
+fn built_in(rel: &str) -> bool {
+    match Format::from_path(std::path::Path::new(rel)) {
+        Some(Format::Las | Format::Laz) => cfg!(feature = "las"),
+        Some(Format::E57) => cfg!(feature = "e57"),
+        _ => true,
+    }
+}
+
 fn is_data_file(name: &str) -> bool {
     name != "README.md"
 }
@@ -148,6 +158,11 @@ fn files_load_with_readme_counts() {
     let Some(dir) = common::data_dir() else { return };
     let mut bad = Vec::new();
     for &(rel, points, finite, cols) in LOADS {
+        let compiled = built_in(rel);
+        if !compiled {
+            println!("skipped {rel}: format not built in");
+            continue;
+        }
         let opts = ReadOptions {
             format: None,
             bin_columns: cols,
@@ -197,18 +212,11 @@ fn malformed_files_give_clear_errors() {
     }
 }
 
+#[cfg(feature = "e57")]
 #[test]
-fn range_scans_have_sensors_and_grids() {
+fn e57_scans() {
     let Some(dir) = common::data_dir() else { return };
     let o = ReadOptions::default();
-    let c = read(&dir.join("pcl_table_scene_mug_stereo_textured.pcd"), &o).unwrap();
-    assert_eq!(c.grid, Some((640, 480)));
-    assert_eq!(c.viewpoint, Some([0.0; 3]));
-    assert_eq!(c.scans.len(), 1);
-    assert_eq!(c.scans[0].sensor, Some([0.0; 3]));
-    assert_eq!((c.scans[0].start, c.scans[0].len), (0, 307200));
-    assert!(c.attribute_names().contains(&"red".to_string()));
-
     let c = read(&dir.join("libe57_pumpAVisualReferenceImage.e57"), &o).unwrap();
     assert_eq!(c.scans.len(), 1);
     assert_eq!(c.scans[0].sensor, Some([0.0; 3]));
@@ -232,9 +240,6 @@ fn range_scans_have_sensors_and_grids() {
         "{lo} {hi}"
     );
 
-    let c = read(&dir.join("stanford_bun000_rangegrid.ply"), &o).unwrap();
-    assert_eq!(c.grid, Some((512, 400)));
-
     let c = read(&dir.join("libe57_bunnyDouble.e57"), &o).unwrap();
     assert!(c.scans.is_empty());
     let c2 = read(&dir.join("extra/libe57_bunnyInt32.e57"), &o).unwrap();
@@ -243,6 +248,24 @@ fn range_scans_have_sensors_and_grids() {
             assert!((p[k] - q[k]).abs() < 1e-5, "{p:?} {q:?}");
         }
     }
+    let c = read(&dir.join("e57rs_tiny_spherical.e57"), &o).unwrap();
+    assert_eq!(c.scans[0].sensor, Some([0.0; 3]));
+}
+
+#[test]
+fn range_scans_have_sensors_and_grids() {
+    let Some(dir) = common::data_dir() else { return };
+    let o = ReadOptions::default();
+    let c = read(&dir.join("pcl_table_scene_mug_stereo_textured.pcd"), &o).unwrap();
+    assert_eq!(c.grid, Some((640, 480)));
+    assert_eq!(c.viewpoint, Some([0.0; 3]));
+    assert_eq!(c.scans.len(), 1);
+    assert_eq!(c.scans[0].sensor, Some([0.0; 3]));
+    assert_eq!((c.scans[0].start, c.scans[0].len), (0, 307200));
+    assert!(c.attribute_names().contains(&"red".to_string()));
+
+    let c = read(&dir.join("stanford_bun000_rangegrid.ply"), &o).unwrap();
+    assert_eq!(c.grid, Some((512, 400)));
 
     let c = read(&dir.join("kitti_000008_velodyne_reduced.bin"), &o).unwrap();
     assert_eq!(c.format, Format::Bin);

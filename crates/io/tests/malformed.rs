@@ -261,3 +261,39 @@ fn write_errors_leave_no_file() {
         .collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+/// Mutated real LAS, LAZ and E57 files: errors, never panics (the decoders are guarded).
+#[test]
+fn mutated_library_formats_never_panic() {
+    let d = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    let files = [
+        ("laspy_simple.las", Format::Las),
+        ("laspy_simple.laz", Format::Laz),
+        ("e57rs_tiny_spherical.e57", Format::E57),
+    ];
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    for (f, fmt) in files {
+        let Ok(good) = std::fs::read(d.join(f)) else {
+            println!("skipped: shared data missing at {}", d.display());
+            return;
+        };
+        for round in 0..60 {
+            let mut b = good.clone();
+            if round % 3 == 0 {
+                b.truncate((rnd() as usize) % b.len());
+            } else {
+                for _ in 0..1 + rnd() % 8 {
+                    let k = (rnd() as usize) % b.len();
+                    b[k] = rnd() as u8;
+                }
+            }
+            let _ = read_bytes(Path::new("m"), &b, fmt, &ReadOptions::default());
+        }
+    }
+}

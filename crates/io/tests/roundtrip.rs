@@ -245,3 +245,43 @@ fn info_text_and_json() {
     assert!(t.contains("3 (2 finite, 1 invalid)"), "{t}");
     assert!(t.lines().count() >= 5, "{t}");
 }
+
+#[test]
+fn extra_column_replaces_same_named_attribute() {
+    let tmp = tempfile::tempdir().unwrap();
+    let c = pitsil_io::read_bytes(
+        Path::new("m.csv"),
+        b"//X,Y,Z,visible,r\n1,2,3,1,9\n4,5,6,0,8\n",
+        Format::Xyz,
+        &ReadOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(c.attribute_names(), ["visible", "r"]);
+    let labels = [7u8, 5];
+    let extra = [ExtraColumn {
+        name: "visible",
+        values: &labels,
+    }];
+    for out in ["a.ply", "a.csv"] {
+        let out = tmp.path().join(out);
+        write(&out, &c, &[1, 0], &extra, &WriteOptions::default()).unwrap();
+        let b = read(&out, &ReadOptions::default()).unwrap();
+        assert_eq!(b.attribute_names(), ["r", "visible"]);
+        assert_eq!(b.attribute_values("visible").unwrap(), [5.0, 7.0]);
+        assert_eq!(b.attribute_values("r").unwrap(), [8.0, 9.0]);
+        assert_eq!(b.positions, vec![[4.0, 5.0, 6.0], [1.0, 2.0, 3.0]]);
+    }
+    let bad = [ExtraColumn {
+        name: "x",
+        values: &labels,
+    }];
+    let e = write(
+        &tmp.path().join("b.ply"),
+        &c,
+        &[0],
+        &bad,
+        &WriteOptions::default(),
+    )
+    .unwrap_err();
+    assert!(!e.is_bad_input(), "{e}");
+}

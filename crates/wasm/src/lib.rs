@@ -123,6 +123,39 @@ impl Options {
         self.inner.range = range;
     }
 
+    /// γv: the number set, or `undefined` for the automatic choice.
+    #[wasm_bindgen(getter, js_name = gammaV)]
+    pub fn gamma_v(&self) -> Option<f64> {
+        match self.inner.gamma_v {
+            GammaChoice::Fixed(g) => Some(g),
+            GammaChoice::Auto => None,
+        }
+    }
+
+    /// The pit levels' divisors `e` (the core's defaults until set).
+    #[wasm_bindgen(getter, js_name = pitE)]
+    pub fn pit_e(&self) -> Vec<f64> {
+        self.inner.pit_levels.iter().map(|l| l.e).collect()
+    }
+
+    /// The pit levels' tones.
+    #[wasm_bindgen(getter, js_name = pitTones)]
+    pub fn pit_tones(&self) -> Vec<f64> {
+        self.inner.pit_levels.iter().map(|l| l.tone).collect()
+    }
+
+    /// The silhouette levels' divisors `s`.
+    #[wasm_bindgen(getter, js_name = silE)]
+    pub fn sil_e(&self) -> Vec<f64> {
+        self.inner.sil_levels.iter().map(|l| l.e).collect()
+    }
+
+    /// The silhouette levels' tones.
+    #[wasm_bindgen(getter, js_name = silTones)]
+    pub fn sil_tones(&self) -> Vec<f64> {
+        self.inner.sil_levels.iter().map(|l| l.tone).collect()
+    }
+
     /// Throws the core's message when an option is out of range.
     pub fn validate(&self) -> Result<(), JsError> {
         self.inner.validate().map_err(|e| JsError::new(&e.to_string()))
@@ -562,7 +595,11 @@ mod tests {
     fn levels_need_one_tone_each() {
         let mut o = Options::new();
         assert!(o.try_set_pit_levels(&[0.1, 0.2], &[1.0]).is_err());
+        assert_eq!(o.pit_e().len(), o.core().pit_levels.len());
+        assert_eq!(o.sil_tones().len(), o.core().sil_levels.len());
+        assert_eq!(o.gamma_v(), None);
         o.try_set_sil_levels(&[0.5], &[1.0]).unwrap();
+        assert_eq!(o.sil_e(), vec![0.5]);
         assert_eq!(o.core().sil_levels, vec![Level::new(0.5, 1.0)]);
         assert!(!o.core().parallel);
     }

@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""The paper's default cascade (7 hulls) with pitsil vs the same cascade in numpy + scipy (qhull).
+
+Usage: python3 benches/scripts/compare_reduce.py [--pitsil target/release/pitsil] [--repeat 3]
+       [--model ../shared/data/extra/stanford_dragon_vrip.ply.gz]
+
+The model is converted once to a binary little-endian PLY (float64 x,y,z) so that parsers are not
+what is timed. Both sides use the paper's parameters: gamma_v = -1e-5, pit e = (0.01, 0.002, 0.001),
+silhouette s = pitsil's defaults, tones (1, 0.5, 0.25). pitsil is timed as a whole process
+(`pitsil reduce ... --indices`), with the default thread pool and with RAYON_NUM_THREADS=1; the
+reference is timed in-process (the hulls and set logic). It prints medians, the ratio, and how
+well the two label sets agree (qhull is not exact, so a few near-degenerate points may differ).
+"""
+import argparse, gzip, os, statistics, subprocess, sys, tempfile, time
+import numpy as np
+from scipy.spatial import ConvexHull
+
+GAMMA_V = -1e-5
+PIT_E = (0.01, 0.002, 0.001)
+SIL_E = (0.5, 0.25, 0.125)
+TONES = (1.0, 0.5, 0.25)
+
+
+def read_ascii_ply(path):
+    op = gzip.open if path.endswith(".gz") else open
+    with op(path, "rb") as f:
+        n = None
+        props = []
+        while True:
+            line = f.readline().decode("ascii", "replace").strip()
+            if line.startswith("element vertex"):
+                n = int(line.split()[2])
+            elif line.startswith("property") and n is not None and len(props) >= 0 and "list" not in line:
+                props.append(line.split()[-1])
+            elif line.startswith("element") and n is not None:
+                props.append(None)
+            if line == "end_header":
+                break
+        data = np.loadtxt(f, max_rows=n, usecols=(0, 1, 2))
+    return data
+
+
+def write_ply(path, pts):
+    with open(path, "wb") as f:
+        f.write(b"ply\nformat binary_little_endian 1.0\nelement vertex %d\n" % len(pts))
+        f.write(b"property double x\nproperty double y\nproperty double z\nend_header\n")
+        f.write(np.ascontiguousarray(pts, dtype="<f8").tobytes())
+
+
+def hull_set(pts, c, gamma):
+    d = pts - c
+    r = np.linalg.norm(d, axis=1, keepdims=True)
+    img = d * r ** (gamma - 1.0)
+    img = np.vstack([img, np.zeros((1, 3))])
+    v = ConvexHull(img).vertices
+    return v[v < len(pts)]
+
+
+def reference(pts, c):
+    n = len(pts)
+    vis = np.zeros(n, bool)
+    vis[hull_set(pts, c, GAMMA_V)] = True
+    vi = np.flatnonzero(vis)
+    pit = np.zeros(n, np.uint8)
+    sil = np.zeros(n, np.uint8)
+    for j, e in enumerate(PIT_E):
+        keep = np.zeros(n, bool)
+        keep[hull_set(pts, c, GAMMA_V / e)] = True
+        m = vis & ~keep & (pit == 0)
+        pit[m] = j + 1
+    vp = pts[vi]
+    for j, s in enumerate(SIL_E):
+        keep = np.zeros(n, bool)
+        keep[vi[hull_set(vp, c, -GAMMA_V / s)]] = True
+        m = vis & ~keep & (sil == 0)
+        sil[m] = j + 1
+    return vis, pit, sil
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--pitsil", default=os.path.join(here, "../../target/release/pitsil"))
+    ap.add_argument("--model", default=os.path.join(here, "../../../shared/data/extra/stanford_dragon_vrip.ply.gz"))
+    ap.add_argument("--repeat", type=int, default=3)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="pitsil-reduce-")
+    pts = read_ascii_ply(a.model)
+    ply = os.path.join(tmp, "model.ply")
+    write_ply(ply, pts)
+    lo, hi = pts.min(0), pts.max(0)
+    c = (lo + hi) / 2 + np.array([0.0, 0.0, 1.5 * np.linalg.norm(hi - lo)])
+    vp = ",".join(repr(float(x)) for x in c)
+    cmd = [a.pitsil, "reduce", ply, "--viewpoint", vp, "--gamma-v", str(GAMMA_V),
+           "--pit-e", ",".join(map(str, PIT_E)), "--tones", ",".join(map(str, TONES)),
+           "--sil-e", ",".join(map(str, SIL_E)), "--sil-tones", ",".join(map(str, TONES)),
+           "--seed", "1", "--indices", os.path.join(tmp, "sel.txt"), "--labels", os.path.join(tmp, "labels.csv"), "-q"]
+    times = {"2 threads": [], "1 thread": []}
+    for _ in range(a.repeat):
+        for key, env in (("2 threads", {}), ("1 thread", {"RAYON_NUM_THREADS": "1"})):
+            t = time.perf_counter()
+            p = subprocess.run(cmd, env={**os.environ, **env}, capture_output=True, text=True)
+            times[key].append(time.perf_counter() - t)
+            if p.returncode:
+                sys.exit(p.stderr)
+    ref = []
+    for _ in range(a.repeat):
+        t = time.perf_counter()
+        vis, pit, sil = reference(pts, c)
+        ref.append(time.perf_counter() - t)
+    lab = np.loadtxt(os.path.join(tmp, "labels.csv"), delimiter=",", skiprows=1, dtype=np.int64)
+    agree_v = np.mean(lab[:, 1].astype(bool) == vis)
+    agree_p = np.mean(lab[:, 2] == pit)
+    agree_s = np.mean(lab[:, 3] == sil)
+    m2, m1, mr = (statistics.median(times["2 threads"]), statistics.median(times["1 thread"]), statistics.median(ref))
+    print(f"model: {os.path.basename(a.model)} ({len(pts):,} points), viewpoint {vp}")
+    print("| run | median wall | vs numpy+scipy |")
+    print("|---|---|---|")
+    print(f"| numpy + scipy.spatial.ConvexHull, 7 hulls (in-process) | {mr:.3f} s | 1.0x |")
+    print(f"| pitsil reduce, whole process, 2 threads | {m2:.3f} s | {mr / m2:.1f}x |")
+    print(f"| pitsil reduce, whole process, RAYON_NUM_THREADS=1 | {m1:.3f} s | {mr / m1:.1f}x |")
+    print(f"parallel speed-up of the levels (1 thread / 2 threads): {m1 / m2:.2f}x")
+    print(f"label agreement with the qhull reference: visible {agree_v:.5f}, pit_level {agree_p:.5f}, sil_level {agree_s:.5f}")
+
+
+if __name__ == "__main__":
+    main()
