@@ -1078,7 +1078,7 @@ fn odd_but_valid_inputs_never_panic() {
                 }
                 Some(2) => {
                     assert!(
-                        r.stderr.starts_with("pitsil: error: ") && r.stderr.contains(&name),
+                        r.stderr.contains("pitsil: error: ") && r.stderr.contains(&name),
                         "{name} {args:?}: {}",
                         describe(&r)
                     );

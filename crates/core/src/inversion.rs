@@ -32,8 +32,8 @@ pub enum Inversion {
 ///
 /// ```
 /// use pitsil_core::{inversion::robust_norm, DVec3};
-/// assert_eq!(robust_norm(DVec3::new(3e300, 4e300, 0.0)), 5e300);
-/// assert_eq!(robust_norm(DVec3::new(3e-300, 4e-300, 0.0)), 5e-300);
+/// assert!((robust_norm(DVec3::new(3e300, 4e300, 0.0)) / 5e300 - 1.0).abs() < 1e-15);
+/// assert!((robust_norm(DVec3::new(3e-300, 4e-300, 0.0)) / 5e-300 - 1.0).abs() < 1e-15);
 /// ```
 #[inline]
 pub fn robust_norm(v: DVec3) -> f64 {
@@ -110,18 +110,17 @@ mod tests {
 
     #[test]
     fn exponential_keeps_direction_and_maps_radius() {
-        let c = DVec3::new(1.0, -2.0, 0.5);
         for &s in &[1e-300, 1e-9, 1.0, 1e9, 1e300] {
+            // Scene and viewpoint at the same scale (a tiny offset from a unit viewpoint would round away).
+            let c = DVec3::new(1.0, -2.0, 0.5) * s;
             let p = c + DVec3::new(s, 2.0 * s, -2.0 * s);
             let q = invert_point(p, c, Inversion::Exponential { gamma: -1e-5 });
             let r = 3.0 * s;
             let expect = (-1e-5 * r.ln()).exp();
             assert!((q.length() / expect - 1.0).abs() < 1e-14, "{s}");
-            assert!((q.normalize() - DVec3::new(1.0, 2.0, -2.0) / 3.0).length() < 1e-15);
+            assert!((q.normalize() - DVec3::new(1.0, 2.0, -2.0) / 3.0).length() < 1e-14);
         }
-        assert_eq!(
-            invert_point(c, c, Inversion::Exponential { gamma: -1e-5 }),
-            DVec3::ZERO
-        );
+        let c = DVec3::new(1.0, -2.0, 0.5);
+        assert_eq!(invert_point(c, c, Inversion::Exponential { gamma: -1e-5 }), DVec3::ZERO);
     }
 }

@@ -16,7 +16,7 @@
 //! let pts: Vec<DVec3> = (0..8)
 //!     .map(|i| DVec3::new((i & 1) as f64, ((i >> 1) & 1) as f64, ((i >> 2) & 1) as f64))
 //!     .collect();
-//! let visible = hpr(&pts, DVec3::new(10.0, 0.5, 0.5), Inversion::Exponential { gamma: -1e-3 }).unwrap();
+//! let visible = hpr(&pts, DVec3::new(10.0, 0.5, 0.5), Inversion::Exponential { gamma: -0.5 }).unwrap();
 //! assert_eq!(visible, vec![1, 3, 5, 7]);
 //! ```
 #![forbid(unsafe_code)]

@@ -56,13 +56,8 @@ fn header_fail(e: std::io::Error) -> Fail {
         .strip_prefix("Line ")
         .and_then(|r| r.split(':').next())
         .and_then(|n| n.trim().parse::<usize>().ok());
-    let what = msg
-        .split('\n')
-        .next()
-        .unwrap_or("")
-        .splitn(2, ": ")
-        .nth(1)
-        .unwrap_or("");
+    let first = msg.split('\n').next().unwrap_or("");
+    let what = first.split_once(": ").map_or("", |(_, w)| w);
     let text = msg.split("String: '").nth(1).map(|r| {
         r.split("'\n")
             .next()

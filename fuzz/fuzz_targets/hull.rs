@@ -1,0 +1,75 @@
+//! The exact hull against the validator and the brute-force oracle on small decoded sets.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use pitsil_core::validate::{check_hull, is_extreme_brute_force};
+use pitsil_core::{hull::HullBuilder, ConvexHull, DVec3, HullError};
+use pitsil_fuzz::{all_collinear, all_coplanar, decode_points, distinct, Bytes};
+
+fuzz_target!(|data: &[u8]| {
+    let Some((&flags, rest)) = data.split_first() else { return };
+    let pts = decode_points(&mut Bytes::new(rest), 4, 40).points;
+    check(&pts);
+    // Bit 0: the same set reversed must give the same vertex set.
+    if flags & 1 != 0 {
+        let n = pts.len() as u32;
+        let rev: Vec<DVec3> = pts.iter().rev().copied().collect();
+        if let (Ok(a), Ok(b)) = (ConvexHull::new(&pts), ConvexHull::new(&rev)) {
+            let mut mapped: Vec<u32> = b.vertices.iter().map(|&v| n - 1 - v).collect();
+            mapped.sort_unstable();
+            assert_eq!(a.vertices, mapped, "vertex set depends on the input order");
+        }
+    }
+    // Bit 1: repeat the set past the presort threshold (4096 points): every copy of an
+    // extreme point is a vertex, nothing else.
+    if flags & 2 != 0 {
+        let n = pts.len();
+        let copies = 4096 / n + 1;
+        let big: Vec<DVec3> = (0..copies).flat_map(|_| pts.iter().copied()).collect();
+        match (ConvexHull::new(&pts), ConvexHull::new(&big)) {
+            (Ok(small), Ok(h)) => {
+                let expect: Vec<u32> = (0..big.len() as u32)
+                    .filter(|&i| small.vertices.binary_search(&(i % n as u32)).is_ok())
+                    .collect();
+                assert_eq!(h.vertices, expect, "presorted build differs on {copies} copies");
+                check_hull(&big, &h).unwrap_or_else(|e| panic!("presorted hull invalid: {e}"));
+            }
+            (Err(a), Err(b)) => assert_eq!(a, b, "copies change the error"),
+            (a, b) => panic!("copies change the outcome: {:?} vs {:?}", a.err(), b.err()),
+        }
+    }
+});
+
+fn check(pts: &[DVec3]) {
+    let result = ConvexHull::new(pts);
+    let first_bad = pts.iter().position(|p| !p.is_finite());
+    if let Some(i) = first_bad {
+        assert_eq!(result, Err(HullError::NonFinite { index: i }), "points {pts:?}");
+        return;
+    }
+    let d = distinct(pts);
+    match result {
+        Ok(h) => {
+            check_hull(pts, &h).unwrap_or_else(|e| panic!("invalid hull: {e}\npoints {pts:?}"));
+            let brute: Vec<u32> = (0..pts.len())
+                .filter(|&i| is_extreme_brute_force(pts, i))
+                .map(|i| i as u32)
+                .collect();
+            assert_eq!(h.vertices, brute, "vertices differ from brute force\npoints {pts:?}");
+            let only = HullBuilder::new().vertices(pts).expect("vertices-only build failed");
+            assert_eq!(only, h.vertices, "vertices-only build differs");
+            assert!(d.len() >= 4 && !all_coplanar(&d), "hull of a flat set\npoints {pts:?}");
+        }
+        Err(HullError::TooFewPoints { distinct: k }) => {
+            assert_eq!(k, d.len(), "wrong distinct count\npoints {pts:?}");
+            assert!(k < 4, "TooFewPoints with {k} distinct points");
+        }
+        Err(HullError::Collinear) => {
+            assert!(d.len() >= 4 && all_collinear(&d), "Collinear for non-collinear\npoints {pts:?}")
+        }
+        Err(HullError::Coplanar) => assert!(
+            d.len() >= 4 && !all_collinear(&d) && all_coplanar(&d),
+            "Coplanar for a non-coplanar or collinear set\npoints {pts:?}"
+        ),
+        Err(e) => panic!("unexpected error {e:?}\npoints {pts:?}"),
+    }
+}

@@ -1,0 +1,9 @@
+//! XYZ/TXT/CSV and PTS.
+#![no_main]
+use libfuzzer_sys::fuzz_target;
+use pitsil_io::{Format, ReadOptions};
+
+fuzz_target!(|data: &[u8]| {
+    pitsil_fuzz::read_and_check(data, Format::Xyz, &ReadOptions::default());
+    pitsil_fuzz::read_and_check(data, Format::Pts, &ReadOptions::default());
+});
