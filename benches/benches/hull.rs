@@ -42,10 +42,9 @@ fn cascade(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group! {
-    #![allow(missing_docs)]
-    name = benches;
-    config = Criterion::default();
-    targets = hulls, cascade
+#[allow(missing_docs)]
+mod group {
+    use super::*;
+    criterion_group!(benches, hulls, cascade);
 }
-criterion_main!(benches);
+criterion_main!(group::benches);

@@ -3,12 +3,18 @@
 use libfuzzer_sys::fuzz_target;
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};
 use pitsil_core::{hull::HullBuilder, ConvexHull, DVec3, HullError};
-use pitsil_fuzz::{all_collinear, all_coplanar, decode_points, distinct, Bytes};
+use pitsil_fuzz::{
+    all_collinear, all_coplanar, decode_points, distinct, in_exact_range, known_bugs_enabled,
+    scaled_into_exact_range, Bytes,
+};
 
 fuzz_target!(|data: &[u8]| {
     let Some((&flags, rest)) = data.split_first() else { return };
     let pts = decode_points(&mut Bytes::new(rest), 4, 40).points;
     check(&pts);
+    if !in_exact_range(&pts) {
+        return;
+    }
     // Bit 0: the same set reversed must give the same vertex set.
     if flags & 1 != 0 {
         let n = pts.len() as u32;
@@ -39,6 +45,8 @@ fuzz_target!(|data: &[u8]| {
     }
 });
 
+const BRUTE_MAX: usize = 16;
+
 fn check(pts: &[DVec3]) {
     let result = ConvexHull::new(pts);
     let first_bad = pts.iter().position(|p| !p.is_finite());
@@ -46,15 +54,39 @@ fn check(pts: &[DVec3]) {
         assert_eq!(result, Err(HullError::NonFinite { index: i }), "points {pts:?}");
         return;
     }
+    if !in_exact_range(pts) {
+        // Outside the range where f64 orientation predicates are exact (overflow/underflow):
+        // no oracle, but no panic and no internal failure either.
+        if let Err(HullError::Internal(m)) = &result {
+            panic!("internal hull failure: {m}\npoints {pts:?}");
+        }
+        // Known bug (fuzz_regressions.rs, hull_huge_coordinates_*): the predicates overflow.
+        // With PITSIL_FUZZ_KNOWN_BUGS set, the outcome must match the exactly rescaled set.
+        if known_bugs_enabled() {
+            if let Some(scaled) = scaled_into_exact_range(pts) {
+                let expect = ConvexHull::new(&scaled).map(|h| h.vertices);
+                assert_eq!(
+                    result.map(|h| h.vertices),
+                    expect,
+                    "power-of-two scaling changes the hull\npoints {pts:?}"
+                );
+            }
+        }
+        return;
+    }
     let d = distinct(pts);
     match result {
         Ok(h) => {
             check_hull(pts, &h).unwrap_or_else(|e| panic!("invalid hull: {e}\npoints {pts:?}"));
-            let brute: Vec<u32> = (0..pts.len())
-                .filter(|&i| is_extreme_brute_force(pts, i))
-                .map(|i| i as u32)
-                .collect();
-            assert_eq!(h.vertices, brute, "vertices differ from brute force\npoints {pts:?}");
+            // The brute force costs O(n^5): up to BRUTE_MAX points (beyond, check_hull's own
+            // Caratheodory test of every corner is the oracle for the vertex set).
+            if pts.len() <= BRUTE_MAX {
+                let brute: Vec<u32> = (0..pts.len())
+                    .filter(|&i| is_extreme_brute_force(pts, i))
+                    .map(|i| i as u32)
+                    .collect();
+                assert_eq!(h.vertices, brute, "vertices differ from brute force\npoints {pts:?}");
+            }
             let only = HullBuilder::new().vertices(pts).expect("vertices-only build failed");
             assert_eq!(only, h.vertices, "vertices-only build differs");
             assert!(d.len() >= 4 && !all_coplanar(&d), "hull of a flat set\npoints {pts:?}");

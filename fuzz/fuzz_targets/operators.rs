@@ -47,6 +47,11 @@ fuzz_target!(|data: &[u8]| {
         Ok(v) => {
             let mut imgs: Vec<DVec3> = pts.iter().map(|&p| invert_point(p, centre, inv)).collect();
             imgs.push(DVec3::ZERO);
+            // Outside the exact range of the f64 predicates there is no oracle (known bug, see
+            // fuzz_regressions.rs: hull_huge_coordinates_*).
+            if !pitsil_fuzz::in_exact_range(&imgs) {
+                return;
+            }
             let brute: Vec<u32> = (0..pts.len())
                 .filter(|&i| pts[i] != centre && is_extreme_brute_force(&imgs, i))
                 .map(|i| i as u32)

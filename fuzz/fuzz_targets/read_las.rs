@@ -5,6 +5,7 @@ use pitsil_io::{Format, ReadOptions};
 
 fuzz_target!(|data: &[u8]| {
     pitsil_fuzz::tolerate_caught_panics();
-    let fmt = if data.first().is_some_and(|b| b & 1 == 1) { Format::Laz } else { Format::Las };
-    pitsil_fuzz::read_and_check(data, fmt, &ReadOptions::default());
+    // `Format::Las` and `Format::Laz` take the same path: the `las` crate sees compression in
+    // the header; the format only labels the cloud.
+    pitsil_fuzz::read_and_check(data, Format::Las, &ReadOptions::default());
 });

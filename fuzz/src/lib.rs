@@ -236,3 +236,36 @@ pub fn scratch_file(ext: &str, data: &[u8]) -> std::path::PathBuf {
     std::fs::write(&path, data).expect("cannot write the scratch file");
     path
 }
+
+/// Whether every coordinate is 0 or of magnitude in `[2^-250, 2^250]`: there the `robust`
+/// predicates neither overflow nor underflow, so the exact oracles are trustworthy.
+pub fn in_exact_range(points: &[DVec3]) -> bool {
+    let (lo, hi) = (pow2(-250), pow2(250));
+    points
+        .iter()
+        .flat_map(|p| p.to_array())
+        .all(|c| c == 0.0 || (c.abs() >= lo && c.abs() <= hi))
+}
+
+/// The set scaled by a power of two into [`in_exact_range`] (largest magnitude near 2^100),
+/// when its dynamic range allows; scaling by `2^k` is exact there and keeps every orientation.
+pub fn scaled_into_exact_range(points: &[DVec3]) -> Option<Vec<DVec3>> {
+    let max = points.iter().flat_map(|p| p.to_array()).fold(0.0f64, |m, c| m.max(c.abs()));
+    if max == 0.0 || !max.is_finite() {
+        return None;
+    }
+    let e = max.log2().floor() as i32;
+    let s = pow2(100 - e);
+    let scaled: Vec<DVec3> = points.iter().map(|&p| p * s).collect();
+    // Exactness of the scaling: scaling back must restore every coordinate.
+    let back = pow2(e - 100);
+    let exact = scaled.iter().zip(points).all(|(q, p)| *q * back == *p);
+    (exact && in_exact_range(&scaled)).then_some(scaled)
+}
+
+/// `PITSIL_FUZZ_KNOWN_BUGS=1` turns on checks that fail on already reported bugs (so that by
+/// default the fuzzer keeps looking for new ones).
+pub fn known_bugs_enabled() -> bool {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ON.get_or_init(|| std::env::var_os("PITSIL_FUZZ_KNOWN_BUGS").is_some())
+}

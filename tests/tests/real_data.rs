@@ -20,7 +20,8 @@ fn check_model(points: &[DVec3], name: &str) {
     {
         let c = centre + *dir * 1.5 * diag;
         // One exponent per view keeps the O(points x faces) containment check affordable.
-        for gamma in [[-1e-5, -1e-4][k]] {
+        {
+            let gamma = [-1e-5, -1e-4][k];
             let inv = Inversion::Exponential { gamma };
             let mut imgs: Vec<DVec3> = points.iter().map(|&p| invert_point(p, c, inv)).collect();
             imgs.push(DVec3::ZERO);

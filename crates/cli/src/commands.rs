@@ -80,7 +80,9 @@ fn operator_error(input: &Path, e: OperatorError, points: &[DVec3]) -> CliError 
     match e {
         OperatorError::Hull(h) => hull_error(input, h, points),
         OperatorError::BadParameter(m) => CliError::Bad(m),
-        OperatorError::NonFiniteViewpoint => CliError::Bad("the viewpoint is not finite".into()),
+        OperatorError::NonFiniteViewpoint => {
+            CliError::Bad(format!("{}: the viewpoint is not finite", input.display()))
+        }
     }
 }
 
@@ -101,6 +103,22 @@ fn check_outputs(input: &Path, outs: &[Option<&Path>], json: bool) -> Result<(),
         check_output(o, input)?;
     }
     Ok(())
+}
+
+/// Checks up front that `-o` names a format pitsil can write.
+fn check_cloud_format(out: &OutputArgs) -> Result<(), CliError> {
+    let Some(p) = &out.output else { return Ok(()) };
+    match pitsil_io::Format::from_path(p) {
+        Some(f) if f.can_write() => Ok(()),
+        Some(f) => Err(CliError::Bad(format!(
+            "{}: cannot write {f}: output formats are ply, xyz, txt, csv, las and laz",
+            p.display()
+        ))),
+        None => Err(CliError::Bad(format!(
+            "{}: unknown output format: use an extension .ply, .xyz, .txt, .csv, .las or .laz",
+            p.display()
+        ))),
+    }
 }
 
 fn write_selection(loaded: &Loaded, out: &OutputArgs, file_indices: &[u32]) -> Result<(), CliError> {
@@ -181,6 +199,7 @@ pub fn hull(a: HullArgs) -> Result<(), CliError> {
 pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
     check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()], a.json)?;
+    check_cloud_format(&a.out)?;
     if let Some(g) = a.gamma {
         if !(g < 0.0 && g.is_finite()) {
             return Err(CliError::Bad(format!(
@@ -238,6 +257,7 @@ pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
 pub fn occluding(a: OccludingArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
     check_outputs(inp, &[a.out.output.as_deref(), a.out.indices.as_deref()], a.json)?;
+    check_cloud_format(&a.out)?;
     let target = parse_point("--target", &a.target)?;
     if !(a.gamma > 0.0 && a.gamma < 1.0) {
         return Err(CliError::Bad(format!(
@@ -506,6 +526,7 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
         ],
         a.json,
     )?;
+    check_cloud_format(&a.out)?;
     if a.render.is_some() {
         check_size(a.size)?;
     }

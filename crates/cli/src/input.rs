@@ -163,10 +163,23 @@ pub fn viewpoint(view: &ViewArgs, points: &[DVec3]) -> Result<(DVec3, ViewSource
     };
     let (lo, hi) = bbox(points);
     let centre = (lo + hi) * 0.5;
-    let diag = (hi - lo).length().max(f64::MIN_POSITIVE);
+    // Scaled so that extents near f64::MAX do not overflow.
+    let ext = hi - lo;
+    let m = ext.max_element();
+    let diag = if m > 0.0 {
+        m * (ext / m).length()
+    } else {
+        f64::MIN_POSITIVE
+    };
     let (a, e) = (az.to_radians(), el.to_radians());
     let dir = DVec3::new(a.sin() * e.cos(), e.sin(), a.cos() * e.cos());
-    Ok((centre + dir * dist * diag, src))
+    let vp = centre + dir * dist * diag;
+    if !vp.is_finite() {
+        return Err(CliError::Bad(format!(
+            "the viewpoint of --view {az},{el},{dist} is beyond the range of f64 for this cloud; give --viewpoint X,Y,Z"
+        )));
+    }
+    Ok((vp, src))
 }
 
 /// Display helper for a path.

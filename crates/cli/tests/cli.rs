@@ -269,6 +269,16 @@ fn hull_indices_are_zero_based_ascending_one_per_line() {
     assert_ok(&pitsil(&["hull", &s(&inp), "--indices", &s(&out)]));
     let text = fs::read_to_string(&out).unwrap();
     assert_eq!(text, "1\n2\n3\n4\n5\n6\n7\n8\n");
+    // Running again replaces the earlier output.
+    fs::write(&out, "old\n").unwrap();
+    assert_ok(&pitsil(&["hull", &s(&inp), "--indices", &s(&out)]));
+    assert_eq!(fs::read_to_string(&out).unwrap(), text);
+    // --json alone is a valid request: a summary, no file.
+    let r = pitsil(&["hull", &s(&inp), "--json"]);
+    assert_ok(&r);
+    let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
+    assert_eq!((v["points"].as_u64(), v["vertices"].as_u64()), (Some(9), Some(8)));
+    assert_eq!(files_in(d.path()), ["cube.ply", "hull.txt"]);
 }
 
 #[test]
@@ -763,7 +773,7 @@ fn errors_on_bad_input_files() {
     expect_reduce_error(&p("truncated.ply"), &[], &["truncated.ply", "truncated"]);
     let text = String::from_utf8_lossy(&full[..200]).replace("vertex 100", "vertex 250");
     let cut = text.find("end_header\n").unwrap() + 11;
-    let mut more = text[..cut].as_bytes().to_vec();
+    let mut more = text.as_bytes()[..cut].to_vec();
     more.extend_from_slice(&full[full.windows(11).position(|w| w == b"end_header\n").unwrap() + 11..]);
     fs::write(p("count.ply"), &more).unwrap();
     expect_reduce_error(&p("count.ply"), &[], &["count.ply", "250"]);
@@ -864,6 +874,23 @@ fn errors_on_bad_arguments() {
         &["twice.txt"],
     );
     assert!(files_in(d.path()).is_empty());
+    // Output formats pitsil cannot write are refused before any work, and nothing is left.
+    for ext in ["foo", "e57", "pcd"] {
+        let o = d.path().join(format!("out.{ext}"));
+        let i = d.path().join("idx.txt");
+        let r = pitsil(&[
+            "reduce",
+            &s(&b),
+            "--viewpoint",
+            "0,0,1",
+            "--indices",
+            &s(&i),
+            "-o",
+            &s(&o),
+        ]);
+        assert_bad(&r, &[&format!("out.{ext}"), "format"]);
+        assert!(files_in(d.path()).is_empty());
+    }
 }
 
 #[test]
@@ -1105,9 +1132,11 @@ fn sigint_leaves_no_partial_output() {
     write_binary_ply(&inp, &bumpy_sphere(2_000_000, 11));
     let outdir = d.path().join("out");
     fs::create_dir(&outdir).unwrap();
+    // An output from an earlier run must survive an interrupted one unchanged.
+    fs::write(outdir.join("out.csv"), "old\n").unwrap();
     // Interrupt at a few moments: while reading / computing, and later.
     for delay_ms in [300u64, 1500] {
-        let mut child = cmd()
+        let child = cmd()
             .args([
                 "reduce",
                 &s(&inp),
@@ -1144,9 +1173,75 @@ fn sigint_leaves_no_partial_output() {
         assert!(!stderr.contains("panicked"), "{stderr}");
         assert_eq!(out.status.code(), Some(130), "after {delay_ms} ms: {stderr}");
         assert!(stderr.contains("interrupted"), "{stderr}");
+        // Only the labels file from before is there, with its old content.
         let left = files_in(&outdir);
-        assert!(left.is_empty(), "after {delay_ms} ms, files left: {left:?}");
+        assert_eq!(left, ["out.csv"], "after {delay_ms} ms, files left: {left:?}");
+        assert_eq!(fs::read_to_string(outdir.join("out.csv")).unwrap(), "old\n");
     }
+}
+
+#[test]
+fn sigint_while_pitsil_io_writes_removes_its_temporary() {
+    if Command::new("kill").arg("-l").output().is_err() {
+        println!("skipped: no `kill` command");
+        return;
+    }
+    let d = tmp();
+    let inp = d.path().join("cap.ply");
+    // A hemisphere facing the viewer: nearly every point is visible, so the ASCII output is
+    // large and takes a while to write.
+    let cap: Vec<[f32; 3]> = bumpy_sphere(1_000_000, 5)
+        .into_iter()
+        .map(|p| [p[0], p[1], p[2].abs()])
+        .collect();
+    write_binary_ply(&inp, &cap);
+    let outdir = d.path().join("out");
+    fs::create_dir(&outdir).unwrap();
+    let mut child = cmd()
+        .args([
+            "visible",
+            &s(&inp),
+            "--viewpoint",
+            "0,0,50",
+            "--gamma=-1e-3",
+            "--ascii",
+            "-o",
+            &s(&outdir.join("out.ply")),
+            "--indices",
+            &s(&outdir.join("out.txt")),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the writer's own temporary (named after the file it was given) appears.
+    let t = Instant::now();
+    let mut seen = Vec::new();
+    while t.elapsed() < Duration::from_secs(30) {
+        seen = files_in(&outdir);
+        if seen.iter().any(|n| n.contains(".tmp-")) || child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(
+        seen.iter().any(|n| n.contains(".tmp-")),
+        "never saw pitsil-io's temporary file (saw {seen:?}); the test needs a slower write"
+    );
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    let left = files_in(&outdir);
+    assert!(
+        left.is_empty(),
+        "files left after SIGINT while writing: {left:?} (saw {seen:?})"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -221,10 +221,11 @@ impl HullBuilder {
         if let Some(index) = points.iter().position(|p| !p.is_finite()) {
             return Err(HullError::NonFinite { index });
         }
-        if points.len() < PRESORT_MIN {
+        let scale = power_of_two_scale(points);
+        if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
-        self.presort(points);
+        self.presort(points, scale);
         let sorted = std::mem::take(&mut self.sorted);
         let result = self.build_in_order(&sorted, triangles);
         self.sorted = sorted;
@@ -250,7 +251,7 @@ impl HullBuilder {
     /// Puts the points in Morton order (10 bits per axis over the bounding box, LSD radix sort
     /// in two 15-bit passes; stable, so ties keep input order) into `self.sorted`, with
     /// `self.perm[i]` the input index of sorted point `i`.
-    fn presort(&mut self, points: &[DVec3]) {
+    fn presort(&mut self, points: &[DVec3], scale_by: (f64, f64)) {
         let (mut lo, mut hi) = (points[0], points[0]);
         for &p in points {
             lo = lo.min(p);
@@ -301,7 +302,11 @@ impl HullBuilder {
         self.perm.clear();
         self.perm.extend(self.keys.iter().map(|&(_, i)| i));
         self.sorted.clear();
-        self.sorted.extend(self.perm.iter().map(|&i| points[i as usize]));
+        self.sorted.extend(
+            self.perm
+                .iter()
+                .map(|&i| points[i as usize] * scale_by.0 * scale_by.1),
+        );
         // Release the sort buffers: they are as large as the input.
         self.keys = Vec::new();
         self.keys_spare = Vec::new();
@@ -772,6 +777,40 @@ impl HullBuilder {
             }
         }
     }
+}
+
+/// A power of two that brings the largest coordinate near 1 when coordinates are so large or so
+/// small that the predicates' products would overflow or underflow (beyond 2^±200), or 1; as
+/// two factors applied one after the other, so that neither is subnormal or infinite.
+/// Multiplying by a power of two is exact and keeps every orientation sign, so the hull of the
+/// scaled points is the hull of the input. When scaling would make some coordinate subnormal
+/// (and so round it), no scaling is done.
+fn power_of_two_scale(points: &[DVec3]) -> (f64, f64) {
+    let mut max = 0.0f64;
+    let mut min_nonzero = f64::INFINITY;
+    for p in points {
+        for c in p.to_array() {
+            let a = c.abs();
+            max = max.max(a);
+            if a > 0.0 {
+                min_nonzero = min_nonzero.min(a);
+            }
+        }
+    }
+    if max == 0.0 {
+        return (1.0, 1.0);
+    }
+    let e = max.log2().floor() as i32;
+    if (-200..=200).contains(&e) {
+        return (1.0, 1.0);
+    }
+    // 2^-e in two steps so that neither factor is subnormal or infinite.
+    let half = 2f64.powi(-e / 2);
+    let rest = 2f64.powi(-e - (-e / 2));
+    if min_nonzero * half * rest < f64::MIN_POSITIVE {
+        return (1.0, 1.0);
+    }
+    (half, rest)
 }
 
 /// Four points spanning a tetrahedron (exactly), or why none exist.

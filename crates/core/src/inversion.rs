@@ -121,6 +121,9 @@ mod tests {
             assert!((q.normalize() - DVec3::new(1.0, 2.0, -2.0) / 3.0).length() < 1e-14);
         }
         let c = DVec3::new(1.0, -2.0, 0.5);
-        assert_eq!(invert_point(c, c, Inversion::Exponential { gamma: -1e-5 }), DVec3::ZERO);
+        assert_eq!(
+            invert_point(c, c, Inversion::Exponential { gamma: -1e-5 }),
+            DVec3::ZERO
+        );
     }
 }

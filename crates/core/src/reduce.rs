@@ -459,8 +459,9 @@ pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: 
 pub fn reduce(points: &[DVec3], viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
     options.validate()?;
     let gamma_v = resolve_gamma(points, viewpoint, options);
+    // V's workspace is dropped before the cascade, so it does not sit beside the level hulls.
+    let visible = visible_mask(&mut OperatorContext::new(), points, viewpoint, gamma_v, options)?;
     let mut ctx = OperatorContext::new();
-    let visible = visible_mask(&mut ctx, points, viewpoint, gamma_v, options)?;
     let jobs = cascade_jobs(options);
     let run = |ctx: &mut OperatorContext, job: CascadeJob| {
         run_job(ctx, points, viewpoint, gamma_v, &visible, options, job)

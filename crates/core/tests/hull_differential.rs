@@ -140,3 +140,28 @@ fn larger_structured_sets_validate() {
     let h = ConvexHull::new(&shell).unwrap();
     check_hull(&shell, &h).unwrap();
 }
+
+#[test]
+fn huge_and_tiny_coordinates_keep_the_answer() {
+    let mut rng = Rng(3);
+    for case in 0..200 {
+        let pts = small_case(&mut rng, case % 6);
+        let base = ConvexHull::new(&pts).map(|h| h.vertices);
+        for e in [-1060, -900, -600, -300, 300, 600, 900, 1000] {
+            let s = 2f64.powi(e / 2) * 2f64.powi(e - e / 2);
+            let scaled: Vec<DVec3> = pts
+                .iter()
+                .map(|&p| p * 2f64.powi(e / 2) * 2f64.powi(e - e / 2))
+                .collect();
+            if scaled.iter().any(|p| !p.is_finite()) {
+                continue;
+            }
+            let got = ConvexHull::new(&scaled).map(|h| h.vertices);
+            // Subnormal results are rounded; only compare where the scaling was exact.
+            let exact = pts.iter().zip(&scaled).all(|(p, q)| (*q / s) == *p);
+            if exact {
+                assert_eq!(got, base, "case {case} scale 2^{e}");
+            }
+        }
+    }
+}

@@ -42,7 +42,12 @@ fn main() {
     drop(src);
     println!("generated {n} points in {:.3} s", t.elapsed().as_secs_f64());
     let sel: Vec<u32> = (0..n as u32).collect();
+    // Each write goes to a path where no file is (the previous one is removed untimed):
+    // deleting a 270 MB file that the kernel is still flushing to disk takes the kernel up to
+    // seconds on this machine, whoever deletes it. One last write over the existing file shows
+    // that case.
     for run in 1..=3 {
+        let _ = std::fs::remove_file(&path);
         let t = Instant::now();
         write(&path, &cloud, &sel, &[], &WriteOptions::default()).expect("write");
         let tw = t.elapsed().as_secs_f64();
@@ -50,10 +55,17 @@ fn main() {
         let back = read(&path, &ReadOptions::default()).expect("read");
         let tr = t.elapsed().as_secs_f64();
         assert_eq!(back.len(), n);
+        drop(back);
         let mb = std::fs::metadata(&path).map(|m| m.len()).unwrap_or(0) as f64 / 1e6;
         println!(
             "run {run}: write {tw:.3} s, read {tr:.3} s ({mb:.0} MB, {})",
             path.display()
         );
     }
+    let t = Instant::now();
+    write(&path, &cloud, &sel, &[], &WriteOptions::default()).expect("write");
+    println!(
+        "write over the file just written: {:.3} s",
+        t.elapsed().as_secs_f64()
+    );
 }

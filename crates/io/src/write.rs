@@ -119,18 +119,10 @@ pub fn write(
         }
     })();
     match result {
-        Ok(()) => {
-            // Renaming over an existing file makes ext4 (auto_da_alloc) flush the new file to
-            // disk before the rename, which costs seconds for big files; the complete new file
-            // is already written, so the old one is removed first.
-            if path.is_file() {
-                let _ = std::fs::remove_file(path);
-            }
-            std::fs::rename(&tmp, path).map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                IoError::internal(path, format!("cannot rename the temporary file into place: {e}"))
-            })
-        }
+        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            IoError::internal(path, format!("cannot rename the temporary file into place: {e}"))
+        }),
         Err(e) => {
             let _ = std::fs::remove_file(&tmp);
             Err(e)

@@ -1,0 +1,172 @@
+//! Regression tests for the findings of the fuzz targets in `fuzz/` (see `FUZZING.md`).
+//!
+//! Each test holds the (minimized) input as fixed data. Tests of bugs that are not fixed yet are
+//! `#[ignore = "bug: ..."]`: run them with `cargo test -p pitsil-tests --test fuzz_regressions --
+//! --include-ignored`. The last test replays every seed file of the fuzz corpora.
+
+use pitsil_core::inversion::{invert_point, Inversion};
+use pitsil_core::validate::{check_hull, is_extreme_brute_force};
+use pitsil_core::{hpr, ConvexHull, DVec3};
+use pitsil_io::{Format, ReadOptions};
+use std::path::Path;
+
+/// `2^e` exactly, for `e` in -1074..=1023.
+fn pow2(e: i32) -> f64 {
+    let mut s = 1.0;
+    let step = if e >= 0 { 2.0 } else { 0.5 };
+    for _ in 0..e.unsigned_abs() {
+        s *= step;
+    }
+    s
+}
+
+fn lattice(coords: &[[i32; 3]]) -> Vec<DVec3> {
+    coords
+        .iter()
+        .map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64))
+        .collect()
+}
+
+/// The brute-force vertex set of a small set.
+fn brute(points: &[DVec3]) -> Vec<u32> {
+    (0..points.len())
+        .filter(|&i| is_extreme_brute_force(points, i))
+        .map(|i| i as u32)
+        .collect()
+}
+
+/// Found by `fuzz/hull` (input `000a0b7e000000 8979 85fe f804 2792 bcfe 5425 c15a 336b 0ae8
+/// 9856 2c83 6f92 1445 c16b f63b`): ten lattice points and four copies of the origin, scaled by
+/// 2^1008 (exactly). The hull must be that of the unscaled set; instead `ConvexHull::new` says
+/// `Coplanar`, because `robust::orient3d` overflows to inf/NaN on coordinates this large and
+/// `predicates::above` maps a NaN determinant to `Ordering::Equal`.
+const HUGE_SET: [[i32; 3]; 14] = [
+    [-119, 121, -123],
+    [-2, -8, 4],
+    [39, -110, -68],
+    [-2, 84, 37],
+    [-63, 90, 51],
+    [107, 10, -24],
+    [-104, 86, 44],
+    [-125, 111, -110],
+    [20, 69, -63],
+    [107, -10, 59],
+    [0, 0, 0],
+    [0, 0, 0],
+    [0, 0, 0],
+    [0, 0, 0],
+];
+
+#[test]
+fn hull_huge_coordinates_reference_is_sound() {
+    // The unscaled set is an ordinary hull: the ignored tests below compare against it.
+    let small = lattice(&HUGE_SET);
+    let h = ConvexHull::new(&small).unwrap();
+    check_hull(&small, &h).unwrap();
+    assert_eq!(h.vertices, brute(&small));
+}
+
+#[test]
+#[ignore = "bug: orientation predicates overflow for |coordinates| >~ 1e100 and the hull reports Coplanar \
+            (pitsil-core predicates.rs `above`: NaN/inf determinant taken as 0) (found by fuzzing)"]
+fn hull_huge_coordinates_power_of_two_scaling() {
+    let small = lattice(&HUGE_SET);
+    let expect = ConvexHull::new(&small).unwrap().vertices;
+    for e in [340, 700, 1008] {
+        let s = pow2(e);
+        let big: Vec<DVec3> = small.iter().map(|&p| p * s).collect();
+        let h = ConvexHull::new(&big)
+            .unwrap_or_else(|err| panic!("scale 2^{e}: {err} (the set is not coplanar)"));
+        assert_eq!(h.vertices, expect, "scale 2^{e}");
+    }
+}
+
+#[test]
+#[ignore = "bug: orientation predicates underflow for tiny coordinates and the hull reports Coplanar \
+            (pitsil-core predicates.rs `above`/robust orient3d products underflow) (found by fuzzing)"]
+fn hull_tiny_coordinates_power_of_two_scaling() {
+    let small = lattice(&HUGE_SET);
+    let expect = ConvexHull::new(&small).unwrap().vertices;
+    for e in [-340, -700, -1000] {
+        let s = pow2(e);
+        let tiny: Vec<DVec3> = small.iter().map(|&p| p * s).collect();
+        assert!(
+            tiny.iter().zip(&small).all(|(t, p)| *t * pow2(-e) == *p),
+            "inexact scaling"
+        );
+        let h = ConvexHull::new(&tiny)
+            .unwrap_or_else(|err| panic!("scale 2^{e}: {err} (the set is not coplanar)"));
+        assert_eq!(h.vertices, expect, "scale 2^{e}");
+    }
+}
+
+/// Found by `fuzz/operators` (artifact `crash-9a55d41d7ec7603eedd26ec242c646855e5833f5`:
+/// spherical flipping, R = 10, of points of size ~2.7e303, whose images are as large): the hull
+/// of the images overflows the predicates as above. Scaling the scene and the radius by 2^k
+/// about the viewpoint scales every image by 2^k exactly, so the visible set must not change.
+#[test]
+#[ignore = "bug: hpr on huge coordinates: hull predicates overflow (same cause as \
+            hull_huge_coordinates_power_of_two_scaling) (found by fuzzing)"]
+fn hpr_huge_coordinates_power_of_two_scaling() {
+    let small = lattice(&HUGE_SET[..10]);
+    let expect = hpr(&small, DVec3::ZERO, Inversion::SphericalFlip { radius: 256.0 }).unwrap();
+    assert!(!expect.is_empty());
+    for e in [300, 1000] {
+        let s = pow2(e);
+        let big: Vec<DVec3> = small.iter().map(|&p| p * s).collect();
+        let inv = Inversion::SphericalFlip { radius: 256.0 * s };
+        // The images really are the scaled images of the small scene.
+        for (p, q) in small.iter().zip(&big) {
+            let (a, b) = (
+                invert_point(*p, DVec3::ZERO, Inversion::SphericalFlip { radius: 256.0 }),
+                invert_point(*q, DVec3::ZERO, inv),
+            );
+            assert_eq!(a * s, b, "image scaling is not exact at 2^{e}");
+        }
+        let got = hpr(&big, DVec3::ZERO, inv).unwrap_or_else(|err| panic!("scale 2^{e}: {err}"));
+        assert_eq!(got, expect, "scale 2^{e}");
+    }
+}
+
+/// Every seed of the fuzz corpora (fuzz/seeds/<target>/) goes through the readers without a
+/// panic, with the format its target uses.
+#[test]
+fn fuzz_seeds_never_panic() {
+    let seeds = pitsil_tests::repo_root().join("fuzz/seeds");
+    let targets: [(&str, &[Format]); 8] = [
+        ("read_ply", &[Format::Ply]),
+        ("read_pcd", &[Format::Pcd]),
+        ("read_text", &[Format::Xyz, Format::Pts]),
+        ("read_obj_off", &[Format::Obj, Format::Off]),
+        ("read_ptx", &[Format::Ptx]),
+        ("read_bin", &[Format::Bin]),
+        ("read_las", &[Format::Las]),
+        ("read_e57", &[Format::E57]),
+    ];
+    let mut n = 0;
+    for (target, formats) in targets {
+        let Ok(dir) = std::fs::read_dir(seeds.join(target)) else {
+            continue;
+        };
+        for entry in dir {
+            let path = entry.unwrap().path();
+            let bytes = std::fs::read(&path).unwrap();
+            for &f in formats {
+                let (bytes, opts) = if f == Format::Bin {
+                    // The read_bin target takes the column count from the first byte.
+                    let cols = bytes[0] % 17;
+                    let opts = ReadOptions {
+                        bin_columns: (cols != 0).then_some(cols as usize),
+                        ..Default::default()
+                    };
+                    (&bytes[1..], opts)
+                } else {
+                    (&bytes[..], ReadOptions::default())
+                };
+                let _ = pitsil_io::read_bytes(Path::new("seed"), bytes, f, &opts);
+                n += 1;
+            }
+        }
+    }
+    assert!(n > 0 || !seeds.is_dir(), "no seeds found in {}", seeds.display());
+}
