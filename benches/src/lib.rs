@@ -5,11 +5,8 @@
 //! assert_eq!(pts.len(), 1001);
 //! ```
 
-/// Accuracy-benchmark helpers: models, viewpoints, scores.
 pub mod accuracy;
-/// Triangle-mesh loading for the accuracy benchmarks.
 pub mod mesh;
-/// Triangle BVH and ray-cast ground-truth visibility.
 pub mod raycast;
 
 use pitsil_core::inversion::{invert_point, Inversion};

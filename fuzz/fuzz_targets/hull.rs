@@ -57,8 +57,12 @@ fn check(pts: &[DVec3]) {
     if !in_exact_range(pts) {
         // Outside the range where f64 orientation predicates are exact (overflow/underflow):
         // no oracle, but no panic and no internal failure either.
+        // Known bug (fuzz_regressions.rs, hull_subnormal_coordinates_internal_error): underflow
+        // in the predicates can break the horizon ("horizon is not a simple cycle").
         if let Err(HullError::Internal(m)) = &result {
-            panic!("internal hull failure: {m}\npoints {pts:?}");
+            if known_bugs_enabled() || !m.contains("horizon") {
+                panic!("internal hull failure: {m}\npoints {pts:?}");
+            }
         }
         // Known bug (fuzz_regressions.rs, hull_huge_coordinates_*): the predicates overflow.
         // With PITSIL_FUZZ_KNOWN_BUGS set, the outcome must match the exactly rescaled set.

@@ -4,6 +4,12 @@ use libfuzzer_sys::fuzz_target;
 use pitsil_io::{Format, ReadOptions};
 
 fuzz_target!(|data: &[u8]| {
+    // Known bug (fuzz_regressions.rs, ply_header_number_overflow_*): ply-rs 0.1.3 panics on a
+    // header number beyond u64 and our front end does not catch it. Skipped unless
+    // PITSIL_FUZZ_KNOWN_BUGS is set, so the fuzzer keeps looking for other bugs.
+    if !pitsil_fuzz::known_bugs_enabled() && pitsil_fuzz::ply_header_number_overflows(data) {
+        return;
+    }
     let mem = pitsil_fuzz::read_and_check(data, Format::Ply, &ReadOptions::default());
     // The streaming reader (binary PLY from disk) must agree with the in-memory one.
     if data.is_empty() || data.starts_with(&[0x1f, 0x8b]) {

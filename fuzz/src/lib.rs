@@ -269,3 +269,20 @@ pub fn known_bugs_enabled() -> bool {
     static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     *ON.get_or_init(|| std::env::var_os("PITSIL_FUZZ_KNOWN_BUGS").is_some())
 }
+
+/// Whether a PLY header line starting with `element` or `format` holds a run of digits beyond
+/// `u64` (ply-rs 0.1.3 unwraps that parse and panics).
+pub fn ply_header_number_overflows(data: &[u8]) -> bool {
+    let end = data
+        .windows(10)
+        .position(|w| w == b"end_header")
+        .unwrap_or(data.len());
+    data[..end]
+        .split(|&b| b == b'\n' || b == b'\r')
+        .filter(|l| l.starts_with(b"element") || l.starts_with(b"format"))
+        .any(|l| {
+            l.split(|b| !b.is_ascii_digit())
+                .filter(|run| !run.is_empty())
+                .any(|run| std::str::from_utf8(run).ok().and_then(|s| s.parse::<u64>().ok()).is_none())
+        })
+}

@@ -128,6 +128,82 @@ fn hpr_huge_coordinates_power_of_two_scaling() {
     }
 }
 
+/// Found by `fuzz/hull` (artifact `crash-beb459bb61fe72fea42052d580b6c49e3335eae5`): subnormal
+/// and huge coordinates mixed with small lattice points. `ConvexHull::new` returns
+/// `Err(Internal("horizon is not a simple cycle at point 1"))`, which its docs call a bug: the
+/// predicates underflow/overflow and give inconsistent signs. Any outcome but `Internal` (a
+/// valid hull, or a documented error) would be acceptable here.
+#[test]
+#[ignore = "bug: HullError::Internal(\"horizon is not a simple cycle\") on subnormal coordinates \
+            (pitsil-core hull.rs, predicates underflow) (found by fuzzing)"]
+fn hull_subnormal_coordinates_internal_error() {
+    let pts = [
+        DVec3::new(5.432309223626e-312, -1.0, -1.0),
+        DVec3::new(8.46509716041852e-308, 0.0, -1.0),
+        DVec3::new(-1.0, -1.0, 1.1063927031522029e74),
+        DVec3::new(-1.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 0.0, 0.9999999999999999),
+        DVec3::new(0.0, 0.0, -1.5e-323),
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(0.0, 3.310369715525099e-28, 1.0),
+        DVec3::new(0.0, 0.0, 0.0),
+    ];
+    match ConvexHull::new(&pts) {
+        Ok(h) => check_hull(&pts, &h).unwrap(),
+        Err(pitsil_core::HullError::Internal(m)) => panic!("internal hull failure: {m}"),
+        Err(_) => {}
+    }
+}
+
+/// A PLY header whose element count has more digits than `u64` holds (hex of the file:
+/// `706c790a666f726d617420617363696920312e300a656c656d656e74207665727465782039393939393939
+/// 393939393939393939393939390a70726f706572747920666c6f617420780a70726f706572747920666c6f6174
+/// 20790a70726f706572747920666c6f6174207a0a656e645f6865616465720a`).
+const PLY_HUGE_COUNT: &[u8] = b"ply\nformat ascii 1.0\nelement vertex 99999999999999999999\n\
+property float x\nproperty float y\nproperty float z\nend_header\n";
+
+/// Same, in the version number of the format line.
+const PLY_HUGE_VERSION: &[u8] = b"ply\nformat binary_little_endian 99999999999999999999.0\n\
+element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+
+/// Found by `fuzz/read_ply` (artifact `crash-7ff0fa4766c3e9b9a5617ca25601fde23971c8b6`, minimized by
+/// hand): ply-rs 0.1.3 panics in `ply_grammar.rs:23` (`n.parse().unwrap()`, `ParseIntError {
+/// kind: PosOverflow }`) inside `Parser::read_header`, called unguarded from pitsil-io
+/// `ply.rs` `read_ply` (in memory) and `read_ply_stream` (files). It must be an error.
+#[test]
+#[ignore = "bug: PLY header number beyond u64 panics in ply-rs read_header, not caught by \
+            pitsil-io ply.rs read_ply (found by fuzzing)"]
+fn ply_header_number_overflow_in_memory() {
+    for bytes in [PLY_HUGE_COUNT, PLY_HUGE_VERSION] {
+        let r = std::panic::catch_unwind(|| {
+            pitsil_io::read_bytes(Path::new("x.ply"), bytes, Format::Ply, &ReadOptions::default())
+                .map(|c| c.positions.len())
+        });
+        let r = r.unwrap_or_else(|_| panic!("read_bytes panicked on {:?}", String::from_utf8_lossy(bytes)));
+        assert!(r.is_err(), "{r:?}");
+    }
+}
+
+#[test]
+#[ignore = "bug: PLY header number beyond u64 panics in ply-rs read_header, not caught by \
+            pitsil-io ply.rs read_ply_stream (found by fuzzing)"]
+fn ply_header_number_overflow_from_file() {
+    let dir = std::env::temp_dir().join(format!("pitsil-fuzz-regr-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (k, bytes) in [PLY_HUGE_COUNT, PLY_HUGE_VERSION].into_iter().enumerate() {
+        let path = dir.join(format!("huge{k}.ply"));
+        std::fs::write(&path, bytes).unwrap();
+        let r = std::panic::catch_unwind(|| {
+            pitsil_io::read(&path, &ReadOptions::default()).map(|c| c.positions.len())
+        });
+        let _ = std::fs::remove_file(&path);
+        let r = r.unwrap_or_else(|_| panic!("read panicked on {:?}", String::from_utf8_lossy(bytes)));
+        assert!(r.is_err(), "{r:?}");
+    }
+    let _ = std::fs::remove_dir(&dir);
+}
+
 /// Every seed of the fuzz corpora (fuzz/seeds/<target>/) goes through the readers without a
 /// panic, with the format its target uses.
 #[test]

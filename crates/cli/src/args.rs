@@ -163,7 +163,8 @@ pub struct ReduceParams {
     /// Parameter preset.
     #[arg(long, value_enum, default_value_t = Preset::Auto)]
     pub preset: Preset,
-    /// Pit level divisors e_j (0 < e <= 1): level j uses γ = γv / e_j [default: 0.01,0.002,0.001].
+    /// Pit level divisors e_j (0 < e <= 1): level j uses γ = γv / e_j with a fixed --gamma-v (the
+    /// paper), γ = −3e−3 · 0.01 / e_j with automatic γv [default: 0.01,0.002,0.001].
     #[arg(long, value_name = "a,b,c")]
     pub pit_e: Option<String>,
     /// Pit level tones (fraction kept per level) [default: 1,0.5,0.25].

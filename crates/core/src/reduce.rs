@@ -1,7 +1,9 @@
 //! The Katz & Tal reduction: pits, silhouettes and the tone cascade (paper §4–5).
 //!
 //! Generic clouds (paper Eq. 4–6):
-//! `V = HPR_γv(P)`, pit level j `V \ HPR_{γv/e_j}(P)`, silhouette level j `V \ TPO_{−γv/s_j}(V)`.
+//! `V = HPR_γv(P)`, pit level j `V \ HPR_{γp_j}(P)`, silhouette level j `V \ TPO_{−γv/s_j}(V)`,
+//! with `γp_j = γv/e_j` for a fixed γv (the paper) and `γp_j = −3e−3·0.01/e_j` for the
+//! automatic γv ([`AUTO_PIT_GAMMA`] says why).
 //! Range data (one scan from one sensor, paper §5): `V = P`, pits `P \ HPR_{γv/e_j}(P)`,
 //! silhouettes `P \ TPO_{−γv/s_j}(P)`.
 //!
@@ -272,16 +274,35 @@ pub fn cascade_jobs(options: &ReduceOptions) -> Vec<CascadeJob> {
         .collect()
 }
 
-/// The exponent of a job's inversion: `γv/e_j` (HPR) or `−γv/s_j` (TPO).
+/// Pit exponent of the level with divisor `e = 0.01` when γv is automatic: pit level `e` uses
+/// `γ = AUTO_PIT_GAMMA · 0.01 / e` (−3e−3, −1.5e−2, −3e−2 for the paper's divisors), or γv if that
+/// is stronger.
+///
+/// Why not `γv / e`: γv is tuned to the sampling density (it must hide back points between front
+/// samples, `crate::gamma`), but what a pit level removes — places whose radius of curvature,
+/// seen from C, is below about `|γ|·r` — does not depend on the sampling. Tying pits to an
+/// automatic γv made them grow with density; with fixed pit exponents the kept fraction stays in
+/// the paper's range (8–30%) and changes little when the cloud is subsampled
+/// (`benches/ACCURACY.md`). With a fixed γv (`--gamma-v G`, `--preset paper`) the paper's literal
+/// `γv / e` is used.
+pub const AUTO_PIT_GAMMA: f64 = -3e-3;
+
+/// The exponent of a job's inversion: for pits `γv/e_j` (fixed γv, the paper's Eq. 5) or
+/// `AUTO_PIT_GAMMA·0.01/e_j` (automatic γv, see [`AUTO_PIT_GAMMA`]); for silhouettes `−γv/s_j`.
 ///
 /// ```
 /// use pitsil_core::reduce::{job_gamma, CascadeJob};
 /// let o = pitsil_core::ReduceOptions::paper();
 /// assert_eq!(job_gamma(-1e-5, &o, CascadeJob::Pit(0)), -1e-3);
+/// let auto = pitsil_core::ReduceOptions::default();
+/// assert!((job_gamma(-1e-4, &auto, CascadeJob::Pit(1)) + 1.5e-2).abs() < 1e-12);
 /// ```
 pub fn job_gamma(gamma_v: f64, options: &ReduceOptions, job: CascadeJob) -> f64 {
     match job {
-        CascadeJob::Pit(j) => gamma_v / options.pit_levels[j].e,
+        CascadeJob::Pit(j) => match options.gamma_v {
+            GammaChoice::Fixed(_) => gamma_v / options.pit_levels[j].e,
+            GammaChoice::Auto => (AUTO_PIT_GAMMA * 0.01 / options.pit_levels[j].e).min(gamma_v),
+        },
         CascadeJob::Sil(j) => -gamma_v / options.sil_levels[j].e,
     }
 }

@@ -39,7 +39,11 @@ fn reference(points: &[DVec3], c: DVec3, o: &ReduceOptions, g: f64) -> Expected 
     let mut sil = vec![0u8; n];
     let mut sel = vec![false; n];
     for (j, l) in o.pit_levels.iter().enumerate() {
-        let keep = hpr(points, c, Inversion::Exponential { gamma: g / l.e }).unwrap();
+        let gp = match o.gamma_v {
+            GammaChoice::Fixed(_) => g / l.e,
+            GammaChoice::Auto => (pitsil_core::reduce::AUTO_PIT_GAMMA * 0.01 / l.e).min(g),
+        };
+        let keep = hpr(points, c, Inversion::Exponential { gamma: gp }).unwrap();
         for &i in &vi {
             if !keep.contains(&(i as u32)) {
                 if pit[i] == 0 {
