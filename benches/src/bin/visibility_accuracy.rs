@@ -4,8 +4,8 @@
 //! cargo run --release -p pitsil-benches --bin visibility_accuracy -- [--models a,b] [--no-write] [--dump DIR]
 //! ```
 //!
-//! For each mesh of [`pitsil_benches::models`] (vertices welded and cleaned, see
-//! [`pitsil_benches::mesh`]) and each view of [`pitsil_benches::views`], the ground truth comes
+//! For each mesh of [`pitsil_benches::accuracy::models`] (vertices welded and cleaned, see
+//! [`pitsil_benches::mesh`]) and each view of [`pitsil_benches::accuracy::views`], the ground truth comes
 //! from [`pitsil_benches::raycast`]; HPR runs with the fixed γ sweep, spherical flipping with
 //! radius 100× the bounding-box diagonal, and the automatic γ. The markdown tables go to stdout
 //! and replace the `visibility_accuracy` section of `benches/ACCURACY.md` (unless `--no-write`).
