@@ -9,7 +9,9 @@ use pitsil_fuzz::{
 };
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&flags, rest)) = data.split_first() else { return };
+    let Some((&flags, rest)) = data.split_first() else {
+        return;
+    };
     let pts = decode_points(&mut Bytes::new(rest), 4, 40).points;
     check(&pts);
     if !in_exact_range(&pts) {
@@ -64,14 +66,15 @@ fn check(pts: &[DVec3]) {
                 panic!("internal hull failure: {m}\npoints {pts:?}");
             }
         }
-        // Known bug (fuzz_regressions.rs, hull_huge_coordinates_*): the predicates overflow.
-        // With PITSIL_FUZZ_KNOWN_BUGS set, the outcome must match the exactly rescaled set.
-        if known_bugs_enabled() {
-            if let Some(scaled) = scaled_into_exact_range(pts) {
-                let expect = ConvexHull::new(&scaled).map(|h| h.vertices);
+        // The hull prescales huge or tiny sets by a power of two (exact): the outcome must be
+        // that of the set scaled into the exact range, when its dynamic range allows
+        // (regression: fuzz_regressions.rs, hull_huge_coordinates_*).
+        if let Some(scaled) = scaled_into_exact_range(pts) {
+            let expect = ConvexHull::new(&scaled).map(|h| h.vertices);
+            let got = result.map(|h| h.vertices);
+            if !matches!(expect, Err(HullError::Internal(_))) {
                 assert_eq!(
-                    result.map(|h| h.vertices),
-                    expect,
+                    got, expect,
                     "power-of-two scaling changes the hull\npoints {pts:?}"
                 );
             }
@@ -89,18 +92,29 @@ fn check(pts: &[DVec3]) {
                     .filter(|&i| is_extreme_brute_force(pts, i))
                     .map(|i| i as u32)
                     .collect();
-                assert_eq!(h.vertices, brute, "vertices differ from brute force\npoints {pts:?}");
+                assert_eq!(
+                    h.vertices, brute,
+                    "vertices differ from brute force\npoints {pts:?}"
+                );
             }
-            let only = HullBuilder::new().vertices(pts).expect("vertices-only build failed");
+            let only = HullBuilder::new()
+                .vertices(pts)
+                .expect("vertices-only build failed");
             assert_eq!(only, h.vertices, "vertices-only build differs");
-            assert!(d.len() >= 4 && !all_coplanar(&d), "hull of a flat set\npoints {pts:?}");
+            assert!(
+                d.len() >= 4 && !all_coplanar(&d),
+                "hull of a flat set\npoints {pts:?}"
+            );
         }
         Err(HullError::TooFewPoints { distinct: k }) => {
             assert_eq!(k, d.len(), "wrong distinct count\npoints {pts:?}");
             assert!(k < 4, "TooFewPoints with {k} distinct points");
         }
         Err(HullError::Collinear) => {
-            assert!(d.len() >= 4 && all_collinear(&d), "Collinear for non-collinear\npoints {pts:?}")
+            assert!(
+                d.len() >= 4 && all_collinear(&d),
+                "Collinear for non-collinear\npoints {pts:?}"
+            )
         }
         Err(HullError::Coplanar) => assert!(
             d.len() >= 4 && !all_collinear(&d) && all_coplanar(&d),

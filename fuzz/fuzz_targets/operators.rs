@@ -18,17 +18,17 @@ fuzz_target!(|data: &[u8]| {
         DVec3::new(b.f64_bits(), b.f64_bits(), b.f64_bits())
     } else {
         let e = (b.u8() as i8 as i32) / 8;
-        DVec3::new(
-            b.u8() as i8 as f64,
-            b.u8() as i8 as f64,
-            b.u8() as i8 as f64,
-        ) * pow2(e)
+        DVec3::new(b.u8() as i8 as f64, b.u8() as i8 as f64, b.u8() as i8 as f64) * pow2(e)
     };
     let raw_param = op & 0x40 != 0;
     let pts = decode_points(&mut b, 4, 16).points;
     let (inv, result) = match op % 3 {
         0 => {
-            let g = if raw_param { f64::from_bits(0xbf00_0000_0000_0000 | (param as u64) << 44) } else { GAMMAS_HPR[param as usize % 6] };
+            let g = if raw_param {
+                f64::from_bits(0xbf00_0000_0000_0000 | (param as u64) << 44)
+            } else {
+                GAMMAS_HPR[param as usize % 6]
+            };
             let inv = Inversion::Exponential { gamma: g };
             (inv, hpr(&pts, centre, inv))
         }
@@ -38,7 +38,11 @@ fuzz_target!(|data: &[u8]| {
             (inv, hpr(&pts, centre, inv))
         }
         _ => {
-            let g = if raw_param { f64::from_bits(0x3f00_0000_0000_0000 | (param as u64) << 44) } else { GAMMAS_TPO[param as usize % 5] };
+            let g = if raw_param {
+                f64::from_bits(0x3f00_0000_0000_0000 | (param as u64) << 44)
+            } else {
+                GAMMAS_TPO[param as usize % 5]
+            };
             let inv = Inversion::Exponential { gamma: g };
             (inv, tpo(&pts, centre, g))
         }
@@ -47,16 +51,23 @@ fuzz_target!(|data: &[u8]| {
         Ok(v) => {
             let mut imgs: Vec<DVec3> = pts.iter().map(|&p| invert_point(p, centre, inv)).collect();
             imgs.push(DVec3::ZERO);
-            // Outside the exact range of the f64 predicates there is no oracle (known bug, see
-            // fuzz_regressions.rs: hull_huge_coordinates_*).
+            // Outside the exact range of the f64 predicates the brute force runs on the images
+            // scaled by a power of two (exact, keeps extremeness), when their dynamic range
+            // allows; otherwise there is no oracle.
             if !pitsil_fuzz::in_exact_range(&imgs) {
-                return;
+                match pitsil_fuzz::scaled_into_exact_range(&imgs) {
+                    Some(s) => imgs = s,
+                    None => return,
+                }
             }
             let brute: Vec<u32> = (0..pts.len())
                 .filter(|&i| pts[i] != centre && is_extreme_brute_force(&imgs, i))
                 .map(|i| i as u32)
                 .collect();
-            assert_eq!(v, brute, "{inv:?} centre {centre:?}\npoints {pts:?}\nimages {imgs:?}");
+            assert_eq!(
+                v, brute,
+                "{inv:?} centre {centre:?}\npoints {pts:?}\nimages {imgs:?}"
+            );
         }
         Err(OperatorError::NonFiniteViewpoint) => assert!(!centre.is_finite()),
         Err(OperatorError::BadParameter(m)) => panic!("valid parameter {inv:?} rejected: {m}"),

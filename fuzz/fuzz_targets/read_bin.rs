@@ -4,7 +4,9 @@ use libfuzzer_sys::fuzz_target;
 use pitsil_io::{Format, ReadOptions};
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&k, rest)) = data.split_first() else { return };
+    let Some((&k, rest)) = data.split_first() else {
+        return;
+    };
     let cols = k % 17;
     let opts = ReadOptions {
         bin_columns: if cols == 0 { None } else { Some(cols as usize) },

@@ -22,10 +22,16 @@ fuzz_target!(|data: &[u8]| {
     }
     match (&mem, &disk) {
         (Some(a), Ok(b)) => {
-            assert_eq!(a.positions.len(), b.positions.len(), "stream and memory readers differ");
+            assert_eq!(
+                a.positions.len(),
+                b.positions.len(),
+                "stream and memory readers differ"
+            );
             for (p, q) in a.positions.iter().zip(&b.positions) {
                 assert!(
-                    p.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())),
+                    p.iter()
+                        .zip(q)
+                        .all(|(x, y)| x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan())),
                     "stream and memory readers differ: {p:?} vs {q:?}"
                 );
             }
@@ -36,7 +42,10 @@ fuzz_target!(|data: &[u8]| {
         (a, b) => panic!(
             "stream and memory readers disagree: memory {} / stream {}",
             if a.is_some() { "ok" } else { "error" },
-            match b { Ok(_) => "ok".to_string(), Err(e) => format!("error: {e}") }
+            match b {
+                Ok(_) => "ok".to_string(),
+                Err(e) => format!("error: {e}"),
+            }
         ),
     }
 });

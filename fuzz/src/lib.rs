@@ -36,7 +36,12 @@ pub fn check_cloud(c: &Cloud) {
         let v = c
             .attribute_values(&name)
             .unwrap_or_else(|| panic!("attribute {name} is listed but has no values"));
-        assert_eq!(v.len(), n, "attribute {name} has {} values for {n} records", v.len());
+        assert_eq!(
+            v.len(),
+            n,
+            "attribute {name} has {} values for {n} records",
+            v.len()
+        );
     }
     assert!(c.finite_count() <= n);
     let _ = c.bounding_box();
@@ -86,14 +91,22 @@ impl<'a> Bytes<'a> {
 /// `2^e` for any `e` (0 or infinity outside the f64 range), exactly.
 pub fn pow2(e: i32) -> f64 {
     let mut s = 1.0f64;
-    let (step, k) = if e >= 0 { (2f64.powi(64), e) } else { (2f64.powi(-64), -e) };
+    let (step, k) = if e >= 0 {
+        (2f64.powi(64), e)
+    } else {
+        (2f64.powi(-64), -e)
+    };
     let mut k = k;
     while k >= 64 {
         s *= step;
         k -= 64;
     }
     let last = 2f64.powi(k);
-    if e >= 0 { s * last } else { s / last }
+    if e >= 0 {
+        s * last
+    } else {
+        s / last
+    }
 }
 
 /// A decoded point set with what the decoder did.
@@ -130,11 +143,7 @@ pub fn decode_points(b: &mut Bytes, min: usize, max: usize) -> PointSet {
         1.0
     };
     let shift = if mode & 16 != 0 {
-        DVec3::new(
-            off[0] as i8 as f64,
-            off[1] as i8 as f64,
-            off[2] as i8 as f64,
-        ) * pow2(e / 2)
+        DVec3::new(off[0] as i8 as f64, off[1] as i8 as f64, off[2] as i8 as f64) * pow2(e / 2)
     } else {
         DVec3::ZERO
     };
@@ -197,7 +206,11 @@ pub fn distinct(points: &[DVec3]) -> Vec<DVec3> {
 }
 
 fn orient3d(a: DVec3, b: DVec3, c: DVec3, d: DVec3) -> f64 {
-    let k = |p: DVec3| robust::Coord3D { x: p.x, y: p.y, z: p.z };
+    let k = |p: DVec3| robust::Coord3D {
+        x: p.x,
+        y: p.y,
+        z: p.z,
+    };
     robust::orient3d(k(a), k(b), k(c), k(d))
 }
 
@@ -208,7 +221,9 @@ pub fn all_collinear(d: &[DVec3]) -> bool {
     }
     let a = d[0];
     let b = d[1];
-    d[2..].iter().all(|&c| pitsil_core::predicates::collinear(a, b, c))
+    d[2..]
+        .iter()
+        .all(|&c| pitsil_core::predicates::collinear(a, b, c))
 }
 
 /// Exact: are all points in one plane?
@@ -218,7 +233,10 @@ pub fn all_coplanar(d: &[DVec3]) -> bool {
     }
     let a = d[0];
     let b = d[1];
-    let Some(&c) = d[2..].iter().find(|&&c| !pitsil_core::predicates::collinear(a, b, c)) else {
+    let Some(&c) = d[2..]
+        .iter()
+        .find(|&&c| !pitsil_core::predicates::collinear(a, b, c))
+    else {
         return true;
     };
     d.iter().all(|&p| orient3d(a, b, c, p) == 0.0)
@@ -250,7 +268,10 @@ pub fn in_exact_range(points: &[DVec3]) -> bool {
 /// The set scaled by a power of two into [`in_exact_range`] (largest magnitude near 2^100),
 /// when its dynamic range allows; scaling by `2^k` is exact there and keeps every orientation.
 pub fn scaled_into_exact_range(points: &[DVec3]) -> Option<Vec<DVec3>> {
-    let max = points.iter().flat_map(|p| p.to_array()).fold(0.0f64, |m, c| m.max(c.abs()));
+    let max = points
+        .iter()
+        .flat_map(|p| p.to_array())
+        .fold(0.0f64, |m, c| m.max(c.abs()));
     if max == 0.0 || !max.is_finite() {
         return None;
     }
@@ -283,6 +304,37 @@ pub fn ply_header_number_overflows(data: &[u8]) -> bool {
         .any(|l| {
             l.split(|b| !b.is_ascii_digit())
                 .filter(|run| !run.is_empty())
-                .any(|run| std::str::from_utf8(run).ok().and_then(|s| s.parse::<u64>().ok()).is_none())
+                .any(|run| {
+                    std::str::from_utf8(run)
+                        .ok()
+                        .and_then(|s| s.parse::<u64>().ok())
+                        .is_none()
+                })
         })
+}
+
+/// Whether `data` is a LAZ file whose chunk table claims more chunks than the file could hold
+/// (laz 0.13 `ChunkTable::read` allocates `16 x count` bytes up front).
+pub fn laz_chunk_count_absurd(data: &[u8]) -> bool {
+    let u32_at = |o: usize| {
+        data.get(o..o + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    let (Some(pdo), Some(&pf)) = (u32_at(96), data.get(104)) else {
+        return false;
+    };
+    if pf & 0xc0 == 0 {
+        return false;
+    }
+    let Some(b) = data.get(pdo as usize..pdo as usize + 8) else {
+        return false;
+    };
+    let ct = i64::from_le_bytes(b.try_into().unwrap());
+    if ct < 0 || ct as u64 > data.len() as u64 {
+        return false;
+    }
+    match u32_at(ct as usize + 4) {
+        Some(count) => count as u64 > data.len() as u64,
+        None => false,
+    }
 }

@@ -10,6 +10,46 @@ use pitsil_core::{hpr, ConvexHull, DVec3};
 use pitsil_io::{Format, ReadOptions};
 use std::path::Path;
 
+/// Records the largest single allocation request of this test binary, so tests can check that
+/// no header count makes a reader reserve absurd amounts (with overcommit the reservation itself
+/// succeeds, but it aborts where memory is limited: `ulimit -v`, wasm32, containers).
+#[allow(unsafe_code)]
+mod alloc_probe {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    pub static LARGEST: AtomicUsize = AtomicUsize::new(0);
+
+    pub struct Probe;
+
+    // SAFETY: every call is forwarded unchanged to the system allocator.
+    unsafe impl GlobalAlloc for Probe {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
+            System.alloc(layout)
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            System.dealloc(ptr, layout)
+        }
+        unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+            LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
+            System.alloc_zeroed(layout)
+        }
+        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+            LARGEST.fetch_max(new_size, Ordering::Relaxed);
+            System.realloc(ptr, layout, new_size)
+        }
+    }
+
+    #[global_allocator]
+    static GLOBAL: Probe = Probe;
+}
+
+/// Largest single allocation request so far in this test binary.
+fn largest_allocation() -> usize {
+    alloc_probe::LARGEST.load(std::sync::atomic::Ordering::Relaxed)
+}
+
 /// `2^e` exactly, for `e` in -1074..=1023.
 fn pow2(e: i32) -> f64 {
     let mut s = 1.0;
@@ -37,9 +77,11 @@ fn brute(points: &[DVec3]) -> Vec<u32> {
 
 /// Found by `fuzz/hull` (input `000a0b7e000000 8979 85fe f804 2792 bcfe 5425 c15a 336b 0ae8
 /// 9856 2c83 6f92 1445 c16b f63b`): ten lattice points and four copies of the origin, scaled by
-/// 2^1008 (exactly). The hull must be that of the unscaled set; instead `ConvexHull::new` says
-/// `Coplanar`, because `robust::orient3d` overflows to inf/NaN on coordinates this large and
-/// `predicates::above` maps a NaN determinant to `Ordering::Equal`.
+/// 2^1008 (exactly). The hull must be that of the unscaled set; `ConvexHull::new` said
+/// `Coplanar`, because `robust::orient3d` overflowed to inf/NaN on coordinates this large and
+/// `predicates::above` maps a NaN determinant to `Ordering::Equal`. Fixed in 094aa06 (exact
+/// power-of-two prescaling in `HullBuilder::build`); these tests keep it fixed, for tiny
+/// coordinates too.
 const HUGE_SET: [[i32; 3]; 14] = [
     [-119, 121, -123],
     [-2, -8, 4],
@@ -59,7 +101,7 @@ const HUGE_SET: [[i32; 3]; 14] = [
 
 #[test]
 fn hull_huge_coordinates_reference_is_sound() {
-    // The unscaled set is an ordinary hull: the ignored tests below compare against it.
+    // The unscaled set is an ordinary hull: the scaling tests below compare against it.
     let small = lattice(&HUGE_SET);
     let h = ConvexHull::new(&small).unwrap();
     check_hull(&small, &h).unwrap();
@@ -67,8 +109,6 @@ fn hull_huge_coordinates_reference_is_sound() {
 }
 
 #[test]
-#[ignore = "bug: orientation predicates overflow for |coordinates| >~ 1e100 and the hull reports Coplanar \
-            (pitsil-core predicates.rs `above`: NaN/inf determinant taken as 0) (found by fuzzing)"]
 fn hull_huge_coordinates_power_of_two_scaling() {
     let small = lattice(&HUGE_SET);
     let expect = ConvexHull::new(&small).unwrap().vertices;
@@ -82,8 +122,6 @@ fn hull_huge_coordinates_power_of_two_scaling() {
 }
 
 #[test]
-#[ignore = "bug: orientation predicates underflow for tiny coordinates and the hull reports Coplanar \
-            (pitsil-core predicates.rs `above`/robust orient3d products underflow) (found by fuzzing)"]
 fn hull_tiny_coordinates_power_of_two_scaling() {
     let small = lattice(&HUGE_SET);
     let expect = ConvexHull::new(&small).unwrap().vertices;
@@ -102,11 +140,9 @@ fn hull_tiny_coordinates_power_of_two_scaling() {
 
 /// Found by `fuzz/operators` (artifact `crash-9a55d41d7ec7603eedd26ec242c646855e5833f5`:
 /// spherical flipping, R = 10, of points of size ~2.7e303, whose images are as large): the hull
-/// of the images overflows the predicates as above. Scaling the scene and the radius by 2^k
+/// of the images overflowed the predicates as above (fixed by the same prescaling). Scaling the scene and the radius by 2^k
 /// about the viewpoint scales every image by 2^k exactly, so the visible set must not change.
 #[test]
-#[ignore = "bug: hpr on huge coordinates: hull predicates overflow (same cause as \
-            hull_huge_coordinates_power_of_two_scaling) (found by fuzzing)"]
 fn hpr_huge_coordinates_power_of_two_scaling() {
     let small = lattice(&HUGE_SET[..10]);
     let expect = hpr(&small, DVec3::ZERO, Inversion::SphericalFlip { radius: 256.0 }).unwrap();
@@ -156,10 +192,7 @@ fn hull_subnormal_coordinates_internal_error() {
     }
 }
 
-/// A PLY header whose element count has more digits than `u64` holds (hex of the file:
-/// `706c790a666f726d617420617363696920312e300a656c656d656e74207665727465782039393939393939
-/// 393939393939393939393939390a70726f706572747920666c6f617420780a70726f706572747920666c6f6174
-/// 20790a70726f706572747920666c6f6174207a0a656e645f6865616465720a`).
+/// A PLY header whose element count has more digits than `u64` holds.
 const PLY_HUGE_COUNT: &[u8] = b"ply\nformat ascii 1.0\nelement vertex 99999999999999999999\n\
 property float x\nproperty float y\nproperty float z\nend_header\n";
 
@@ -202,6 +235,74 @@ fn ply_header_number_overflow_from_file() {
         assert!(r.is_err(), "{r:?}");
     }
     let _ = std::fs::remove_dir(&dir);
+}
+
+/// Found by `fuzz/read_las` (artifact `crash-b0ee86fc15b9dda8ba67dcd3f307aabb4e3b6dd9`, 606
+/// bytes): a LAZ file (point format byte 130 = compressed pf 2) whose chunk table pointer (8
+/// bytes at `offset_to_point_data` = 475) points to byte 512, where the chunk count reads
+/// 2,793,866,852. laz 0.13.0 `ChunkTable::read` (chunk_table.rs:154 -> `with_capacity`,
+/// chunk_table.rs:279) allocates 16 bytes per chunk up front: 44.7 GB (0xa68706640 bytes),
+/// from `las::Reader::new` called by pitsil-io `las_io.rs:73` `read_las`. An allocation
+/// failure aborts the process (`guarded` cannot catch it): `pitsil info x.laz` dies with
+/// "memory allocation of 44701869632 bytes failed" (SIGABRT). Where the kernel grants the
+/// untouched reservation (overcommit), the read fails cleanly later, so the test also checks the
+/// largest allocation request. pitsil-io should check the chunk count against the file size
+/// before handing the file to `las` (each chunk entry takes at least one byte of the file) and
+/// report bad input.
+///
+/// While the bug is present this test aborts the whole test binary: run it alone
+/// (`cargo test -p pitsil-tests --test fuzz_regressions laz -- --ignored`).
+const LAZ_HUGE_CHUNK_TABLE: [&str; 13] = [
+    "4c41534600000300000000000000f5000000000000000000010400000000000000000000000000000000000000000000",
+    "0000000000000000000070697473696c0000020000000000000000000000000000000000000000007700000000000001",
+    "db01000001000000821a0007000000070000000000000000000000000000000000000000000000000000000000000000",
+    "00000000007069740000000000000000000000000000000000000000fffffff700000000000000000000000000000000",
+    "000000000000000000000000000000000000000000000000000200000000000000000000000000000000000000000000",
+    "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000",
+    "0000000000006c61737a697020656e636f6465640000bc562e0068747470733a2f2f6c61737a69702e6f726700000000",
+    "0000000000000000000002000000020200000000000050c300000000000000000000000000000000006c61737a697020",
+    "656e636f6465640000bc562e0068747470733a2f2f6c61737a69702e6f72670000000000000000000000000000020000",
+    "00020200000000000050c30000ffffffffffffffffffffffffffffffff02000600140002000800060002510002000000",
+    "000000404b4c00c0b4b3ffc0b4b3ff000009010000000001010202030302f4e24d1e19e5640687a6efa32dd57e000000",
+    "014e41ae57831d8d722e030000000000000000000000000000000000000000000000000000000000008732acf33247b8",
+    "1c404500848979ffdfa7d6c116d5ffffffff000000010000003ce7000000",
+];
+
+fn hex(lines: &[&str]) -> Vec<u8> {
+    let s: String = lines.concat();
+    (0..s.len())
+        .step_by(2)
+        .map(|i| u8::from_str_radix(&s[i..i + 2], 16).unwrap())
+        .collect()
+}
+
+#[test]
+#[ignore = "bug: LAZ chunk count from the file makes the laz crate allocate 44.7 GB (aborts where memory \
+            is limited); pitsil-io las_io.rs read_las must validate it first (found by fuzzing)"]
+fn laz_absurd_chunk_count_is_an_error() {
+    let bytes = hex(&LAZ_HUGE_CHUNK_TABLE);
+    assert_eq!(bytes.len(), 606);
+    for f in [Format::Las, Format::Laz] {
+        let r = pitsil_io::read_bytes(Path::new("x.laz"), &bytes, f, &ReadOptions::default());
+        assert!(r.is_err(), "{:?}", r.map(|c| c.positions.len()));
+        let big = largest_allocation();
+        assert!(
+            big < 1 << 30,
+            "a 606-byte file made a reader request {big} bytes at once"
+        );
+    }
+    // From a file, as `pitsil info x.laz` reads it: this aborts today with "memory allocation
+    // of 44701869632 bytes failed" when the kernel refuses the reservation.
+    let path = std::env::temp_dir().join(format!("pitsil-fuzz-regr-{}.laz", std::process::id()));
+    std::fs::write(&path, &bytes).unwrap();
+    let r = pitsil_io::read(&path, &ReadOptions::default());
+    let _ = std::fs::remove_file(&path);
+    assert!(r.is_err(), "{:?}", r.map(|c| c.positions.len()));
+    let big = largest_allocation();
+    assert!(
+        big < 1 << 30,
+        "a 606-byte file made a reader request {big} bytes at once"
+    );
 }
 
 /// Every seed of the fuzz corpora (fuzz/seeds/<target>/) goes through the readers without a
