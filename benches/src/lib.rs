@@ -12,30 +12,18 @@ pub mod raycast;
 use pitsil_core::inversion::{invert_point, Inversion};
 use pitsil_core::DVec3;
 
-/// SplitMix64 stream.
-pub struct SplitMix(pub u64);
-
-impl SplitMix {
-    /// Next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in `[0, 1)`.
-    pub fn f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use pitsil_core::rng::SplitMix64;
 
 /// `n` points uniform in `[1,3]^3` inverted with γ = −1e−5 about the origin, plus the origin.
 pub fn thin_shell(n: usize, seed: u64) -> Vec<DVec3> {
-    let mut r = SplitMix(seed);
+    let mut r = SplitMix64(seed);
     let mut v: Vec<DVec3> = (0..n)
         .map(|_| {
-            let p = DVec3::new(1.0 + 2.0 * r.f64(), 1.0 + 2.0 * r.f64(), 1.0 + 2.0 * r.f64());
+            let p = DVec3::new(
+                1.0 + 2.0 * r.next_f64(),
+                1.0 + 2.0 * r.next_f64(),
+                1.0 + 2.0 * r.next_f64(),
+            );
             invert_point(p, DVec3::ZERO, Inversion::Exponential { gamma: -1e-5 })
         })
         .collect();
@@ -45,10 +33,14 @@ pub fn thin_shell(n: usize, seed: u64) -> Vec<DVec3> {
 
 /// `n` points uniform on the unit sphere.
 pub fn sphere(n: usize, seed: u64) -> Vec<DVec3> {
-    let mut r = SplitMix(seed);
+    let mut r = SplitMix64(seed);
     (0..n)
         .map(|_| loop {
-            let v = DVec3::new(2.0 * r.f64() - 1.0, 2.0 * r.f64() - 1.0, 2.0 * r.f64() - 1.0);
+            let v = DVec3::new(
+                2.0 * r.next_f64() - 1.0,
+                2.0 * r.next_f64() - 1.0,
+                2.0 * r.next_f64() - 1.0,
+            );
             let l = v.length_squared();
             if l > 1e-6 && l <= 1.0 {
                 break v / l.sqrt();
@@ -59,8 +51,14 @@ pub fn sphere(n: usize, seed: u64) -> Vec<DVec3> {
 
 /// `n` points uniform in the cube `[-1, 1]^3`.
 pub fn cube(n: usize, seed: u64) -> Vec<DVec3> {
-    let mut r = SplitMix(seed);
+    let mut r = SplitMix64(seed);
     (0..n)
-        .map(|_| DVec3::new(2.0 * r.f64() - 1.0, 2.0 * r.f64() - 1.0, 2.0 * r.f64() - 1.0))
+        .map(|_| {
+            DVec3::new(
+                2.0 * r.next_f64() - 1.0,
+                2.0 * r.next_f64() - 1.0,
+                2.0 * r.next_f64() - 1.0,
+            )
+        })
         .collect()
 }

@@ -192,6 +192,37 @@ fn hull_subnormal_coordinates_internal_error() {
     }
 }
 
+/// Found by `fuzz/hull` (artifact `crash-f01e4940dc7c1e514d95fe7eba059c44584c30c3`, input
+/// `0201955bab000200010203820302ffffffffffffffffffffff75d0dec0172dfc03a36a949a5b0e73f193cab5d027
+/// 56000102380102020202`): five finite points whose coordinates range from 1.3e-212 to 1.4e290, too
+/// wide for the power-of-two prescaling. `ConvexHull::new` panics: "index out of bounds: the len
+/// is 5 but the index is 4294967295" at pitsil-core `hull.rs:587` (`add_point`, `points[apex]`
+/// with `apex = face.furthest == NONE` for a face whose `conf_len != 0`, reached from `run`,
+/// hull.rs:577). It must return a valid hull or a documented error, never panic.
+#[test]
+#[ignore = "bug: ConvexHull::new panics (index out of bounds, hull.rs:587 add_point, furthest == NONE) on \
+            coordinates spanning 1e-212..1e290 (found by fuzzing)"]
+fn hull_wide_dynamic_range_index_out_of_bounds() {
+    let pts = [
+        DVec3::new(-1.4175917101810074e290, -2.4758800785707605e27, 70368744177664.0),
+        DVec3::new(-2990671627550720.0, -4.951760157141521e27, -4.951760157141451e27),
+        DVec3::new(-2990671627550720.5, -4.951760157141521e27, -4.951760157141451e27),
+        DVec3::new(
+            -1.2958194961337075e-212,
+            -4.951760157141521e27,
+            -4.951760157141451e27,
+        ),
+        DVec3::new(2.47588007856777e27, -4.951760157141521e27, 2.4758800785708315e27),
+    ];
+    let r = std::panic::catch_unwind(|| ConvexHull::new(&pts));
+    match r {
+        Err(_) => panic!("ConvexHull::new panicked"),
+        Ok(Ok(h)) => assert!(h.vertices.len() >= 4),
+        Ok(Err(pitsil_core::HullError::Internal(m))) => panic!("internal hull failure: {m}"),
+        Ok(Err(_)) => {}
+    }
+}
+
 /// A PLY header whose element count has more digits than `u64` holds.
 const PLY_HUGE_COUNT: &[u8] = b"ply\nformat ascii 1.0\nelement vertex 99999999999999999999\n\
 property float x\nproperty float y\nproperty float z\nend_header\n";

@@ -144,21 +144,8 @@ fn assert_ascending(v: &[u32]) {
     );
 }
 
-/// SplitMix64: a tiny deterministic generator, so the generated clouds never change.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    fn f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+/// The core's SplitMix64: a tiny deterministic generator, so the generated clouds never change.
+use pitsil_core::rng::SplitMix64 as SplitMix;
 
 /// Writes x, y, z as float32 binary little-endian PLY.
 fn write_binary_ply(path: &Path, pts: &[[f32; 3]]) {
@@ -194,8 +181,8 @@ fn bumpy_sphere(n: usize, seed: u64) -> Vec<[f32; 3]> {
     let mut rng = SplitMix(seed);
     (0..n)
         .map(|_| {
-            let z = 2.0 * rng.f64() - 1.0;
-            let phi = std::f64::consts::TAU * rng.f64();
+            let z = 2.0 * rng.next_f64() - 1.0;
+            let phi = std::f64::consts::TAU * rng.next_f64();
             let r = (1.0 - z * z).sqrt();
             let d = DVec3::new(r * phi.cos(), r * phi.sin(), z);
             let bump = 1.0 - 0.15 * (5.0 * d.x).sin().powi(2) * (4.0 * d.y).cos().powi(2);
@@ -655,7 +642,7 @@ fn hull_matches_brute_force_on_lattice_and_random_points() {
     }
     // Random points in and around the lattice, on a 1/64 grid so float32 holds them exactly.
     for _ in 0..28 {
-        let c = |r: &mut SplitMix| ((r.f64() * 3.0 - 0.5) * 64.0).round() as f32 / 64.0;
+        let c = |r: &mut SplitMix| ((r.next_f64() * 3.0 - 0.5) * 64.0).round() as f32 / 64.0;
         pts.push([c(&mut rng), c(&mut rng), c(&mut rng)]);
     }
     // Exact duplicates of a corner and of an inner point.
@@ -1005,7 +992,7 @@ fn odd_but_valid_inputs_never_panic() {
     add(
         "coplanar.ply",
         (0..200)
-            .map(|_| format!("{} {} 0.5", rng.f64(), rng.f64()))
+            .map(|_| format!("{} {} 0.5", rng.next_f64(), rng.next_f64()))
             .collect(),
     );
     add(
@@ -1018,9 +1005,9 @@ fn odd_but_valid_inputs_never_panic() {
             .map(|_| {
                 format!(
                     "{:e} {:e} {:e}",
-                    rng.f64() * 1e300,
-                    rng.f64() * 1e300,
-                    rng.f64() * 1e300
+                    rng.next_f64() * 1e300,
+                    rng.next_f64() * 1e300,
+                    rng.next_f64() * 1e300
                 )
             })
             .collect(),
@@ -1031,9 +1018,9 @@ fn odd_but_valid_inputs_never_panic() {
             .map(|_| {
                 format!(
                     "{:e} {:e} {:e}",
-                    rng.f64() * 1e-300,
-                    rng.f64() * 1e-300,
-                    rng.f64() * 1e-300
+                    rng.next_f64() * 1e-300,
+                    rng.next_f64() * 1e-300,
+                    rng.next_f64() * 1e-300
                 )
             })
             .collect(),

@@ -9,19 +9,8 @@ use std::path::{Path, PathBuf};
 use pitsil::render::{encode_png, render_panels, render_points, write_png, Camera, Image, RenderOptions};
 use pitsil_core::DVec3;
 
-/// SplitMix64: a tiny deterministic generator, so the cloud never changes.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+/// The core's SplitMix64: a tiny deterministic generator, so the cloud never changes.
+use pitsil_core::rng::SplitMix64 as SplitMix;
 
 const EYE: DVec3 = DVec3::new(1.2, 1.6, 3.4);
 

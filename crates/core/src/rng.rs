@@ -27,6 +27,29 @@ pub fn uniform(seed: u64, index: u64) -> f64 {
     (h >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
+/// A seeded SplitMix64 stream, for generators in tests and benchmarks (the per-point draws of
+/// the reduction use [`uniform`], which does not depend on order).
+///
+/// ```
+/// let mut r = pitsil_core::rng::SplitMix64(1);
+/// let t = r.next_f64();
+/// assert!((0.0..1.0).contains(&t));
+/// ```
+#[derive(Clone, Debug)]
+pub struct SplitMix64(pub u64);
+
+impl SplitMix64 {
+    /// Next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        mix64(self.0)
+    }
+    /// Uniform in `[0, 1)` (53 random bits).
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

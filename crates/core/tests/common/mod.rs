@@ -3,16 +3,15 @@
 
 use pitsil_core::DVec3;
 
-/// SplitMix64: small, seeded, reproducible.
+/// Seeded generator for fixtures, on the core's SplitMix64.
 pub struct Rng(pub u64);
 
 impl Rng {
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
+        let mut r = pitsil_core::rng::SplitMix64(self.0);
+        let v = r.next_u64();
+        self.0 = r.0;
+        v
     }
     pub fn f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
