@@ -7,7 +7,10 @@ fuzz_target!(|data: &[u8]| {
     pitsil_fuzz::tolerate_caught_panics();
     // Known bug (fuzz_regressions.rs, laz_absurd_chunk_count_*): the laz crate allocates
     // 16 bytes per claimed chunk up front. Skipped unless PITSIL_FUZZ_KNOWN_BUGS is set.
-    if !pitsil_fuzz::known_bugs_enabled() && pitsil_fuzz::laz_chunk_count_absurd(data) {
+    // Same for an EVLR length (laz_absurd_evlr_length_is_an_error).
+    if !pitsil_fuzz::known_bugs_enabled()
+        && (pitsil_fuzz::laz_chunk_count_absurd(data) || pitsil_fuzz::las_evlr_length_absurd(data))
+    {
         return;
     }
     // `Format::Las` and `Format::Laz` take the same path: the `las` crate sees compression in

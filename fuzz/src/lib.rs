@@ -338,3 +338,25 @@ pub fn laz_chunk_count_absurd(data: &[u8]) -> bool {
         None => false,
     }
 }
+
+/// Whether `data` is a LAS 1.4 file whose first EVLR claims more bytes than the file has
+/// (las 0.11 `Vlr::read_from` resizes a buffer to that length before reading it).
+pub fn las_evlr_length_absurd(data: &[u8]) -> bool {
+    let u64_at = |o: usize| {
+        data.get(o..o + 8)
+            .map(|b| u64::from_le_bytes(b.try_into().unwrap()))
+    };
+    if data.len() < 247 || &data[..4] != b"LASF" || data[25] < 4 {
+        return false;
+    }
+    let (Some(start), Some(n)) = (u64_at(235), data.get(243..247)) else {
+        return false;
+    };
+    if u32::from_le_bytes(n.try_into().unwrap()) == 0 || start > data.len() as u64 {
+        return false;
+    }
+    match u64_at(start as usize + 20) {
+        Some(len) => len > data.len() as u64,
+        None => false,
+    }
+}

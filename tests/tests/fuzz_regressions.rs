@@ -223,6 +223,49 @@ fn hull_wide_dynamic_range_index_out_of_bounds() {
     }
 }
 
+/// Found by `fuzz/hull` (artifact `crash-30bf620e528791a33c8fbe697ca1528a8f648a7c`): a cluster
+/// of points near 10878 (differences down to 1.8e-12) plus one point at x = 1.19e103. The
+/// largest coordinate is beyond 2^200, so `HullBuilder::build` prescales (094aa06,
+/// `power_of_two_scale`) to bring it near 1: the cluster's differences become ~1e-115 and the
+/// products of three of them (~1e-345) underflow, so the predicates call non-coplanar points
+/// coplanar. `ConvexHull::new` gives vertices [2, 3, 7, 11, 14]; the exact answer (brute
+/// force in rational arithmetic, and `ConvexHull::new` of the same set scaled by 2^-242) is
+/// [0, 2, 3, 7, 11, 14]. Prescaling the largest coordinate to about 2^100..2^300 instead of 1
+/// would leave room for small differences (products of three differences must stay within
+/// the normal range).
+#[test]
+#[ignore = "bug: hull prescaling to max ~1 underflows small differences: a vertex is missed \
+            (pitsil-core hull.rs power_of_two_scale) (found by fuzzing)"]
+fn hull_prescaling_underflows_small_differences() {
+    let pts = [
+        DVec3::new(10877.999999999998, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10877.999999999998, 10877.999999999998, 10878.0),
+        DVec3::new(1.1944584885748615e103, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10879.0, 10878.0),
+        DVec3::new(10878.000000000002, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10880.000000000002, 10878.0, 10881.0),
+        DVec3::new(10879.0, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10878.0, 10878.0),
+        DVec3::new(10878.0, 10881.0, 10881.0),
+    ];
+    let exact = vec![0, 2, 3, 7, 11, 14];
+    // The same set scaled by 2^-242 (exact) stays away from overflow and underflow.
+    let scaled: Vec<DVec3> = pts.iter().map(|&p| p * pow2(-242)).collect();
+    assert!(scaled.iter().zip(&pts).all(|(s, p)| *s * pow2(242) == *p));
+    assert_eq!(
+        ConvexHull::new(&scaled).unwrap().vertices,
+        exact,
+        "scaled reference"
+    );
+    assert_eq!(ConvexHull::new(&pts).unwrap().vertices, exact);
+}
+
 /// A PLY header whose element count has more digits than `u64` holds.
 const PLY_HUGE_COUNT: &[u8] = b"ply\nformat ascii 1.0\nelement vertex 99999999999999999999\n\
 property float x\nproperty float y\nproperty float z\nend_header\n";
@@ -333,6 +376,74 @@ fn laz_absurd_chunk_count_is_an_error() {
     assert!(
         big < 1 << 30,
         "a 606-byte file made a reader request {big} bytes at once"
+    );
+}
+
+/// Found by `fuzz/read_las` (artifact `crash-0d8b632fa231d11880fe2e14f873fa93a89f47d4`, 606
+/// bytes): a LAS 1.4 header with one EVLR at byte 514 whose `record_length_after_header` reads
+/// 0x74f1032e728d1d (32.9 PB). las 0.11.2 `raw::Vlr::read_from` (`raw/vlr.rs:86`, called from
+/// `header/mod.rs:178`) resizes a buffer to that length before reading: `las::Reader::new` at
+/// pitsil-io `las_io.rs:73` aborts the process ("memory allocation of 32916093264891165 bytes
+/// failed"; `pitsil info x.las` dies the same way). pitsil-io should check the EVLR lengths
+/// (start of first EVLR at byte 235, count at 243, each EVLR's u64 length 20 bytes into it)
+/// against the file size before handing the file to `las`.
+///
+/// While the bug is present this test aborts the whole test binary: run it alone
+/// (`cargo test -p pitsil-tests --test fuzz_regressions evlr -- --ignored`).
+const LAS_HUGE_EVLR: [&str; 13] = [
+    "4c4153460000000000000000000000000000000000000000010400000000000000000000000000000000000000000000",
+    "0000000000000000000070697473696c0000000000000000000000000000000000000000000000000000000000007701",
+    "db01000001000000821a0007000000070000000000000000000000000000000000000048afbc9af2d77a3e48afbc9af2",
+    "d77a3e48afbc9af2d77a3e000000000000e03f000000000000e03f000000000000e03f0061737a697020656e636f6465",
+    "640000bc562e0068747470733ad9d0939e737a69702e6f72670000000000000000000000000000020000000202000000",
+    "00000050c30000ffffffffffffffffffffffffffffffff02000600140002000800060002005102000000000000404b4c",
+    "00c0b4b3ffc0b4b3ff000009010000000001010202030302f4e24d1e19e5640687a6efa32dd57e000000014e41ae5783",
+    "1d8d722e03f1740000027927972c71b41e877aa982794338648ab4147d0d73516f1caa8732acf33247b91c4045697020",
+    "656e636f6465640000bc562e0068747470733ad9d0939e737a69702e6f72670000000000000000000000000000020000",
+    "00020200000000000050c30000ffffffffffffffffffffffffffffffff02000600140002000800060002005102000000",
+    "000000404b4c00c0b4b3ffc0b4b3ff000009010000000001010202030302f4e24d1e19e5640687a6efa32dd57e000000",
+    "014e41ae57831d8d722e03f1740000027927972c71b41e877aa982794338648ab4147d0d73516f1caa8732acf33247b9",
+    "1c404500848979ffdfa7303ee92a00000000000000000000000000e03f00",
+];
+
+#[test]
+#[ignore = "bug: a LAS 1.4 EVLR length from the file makes the las crate allocate 32.9 PB (aborts); \
+            pitsil-io las_io.rs read_las must validate it first (found by fuzzing)"]
+fn las_absurd_evlr_length_is_an_error() {
+    let bytes = hex(&LAS_HUGE_EVLR);
+    assert_eq!(bytes.len(), 606);
+    let r = pitsil_io::read_bytes(Path::new("x.las"), &bytes, Format::Las, &ReadOptions::default());
+    assert!(r.is_err(), "{:?}", r.map(|c| c.positions.len()));
+    let big = largest_allocation();
+    assert!(
+        big < 1 << 30,
+        "a 606-byte file made a reader request {big} bytes at once"
+    );
+}
+
+/// Found by `fuzz/operators` (artifact `crash-ec0c7b775a97616cfc62ee4a22b30d7530383106`): TPO
+/// (γ = 0.5) about the origin of (0, 0, −5e-324), (0, 0, 0) ×3 returned
+/// `Hull(NonFinite { index: 0 })` for finite input. Cause: pitsil-core `inversion.rs`
+/// `robust_norm` (lines 39–51): for a largest component below 2^-1023 (subnormal) it scales by
+/// `2f64.powi(-e)` with `e = floor(log2 m) <= -1024`, which is infinite, so the norm is NaN and
+/// `invert_point` gives a NaN image. (Scaling in two steps, or by 2^1022 first, would fix it.)
+#[test]
+#[ignore = "bug: robust_norm of a vector with only subnormal components is NaN (pitsil-core \
+            inversion.rs:49-51, 2f64.powi(-e) overflows), so TPO/HPR report NonFinite for finite \
+            input (found by fuzzing)"]
+fn robust_norm_of_subnormal_vector_is_finite() {
+    use pitsil_core::inversion::robust_norm;
+    use pitsil_core::{tpo, HullError, OperatorError};
+    let tiny = f64::from_bits(1); // 5e-324
+    assert_eq!(robust_norm(DVec3::new(0.0, 0.0, -tiny)), tiny);
+    assert_eq!(robust_norm(DVec3::new(3.0 * tiny, 4.0 * tiny, 0.0)), 5.0 * tiny);
+    let pts = [DVec3::new(0.0, 0.0, -tiny), DVec3::ZERO, DVec3::ZERO, DVec3::ZERO];
+    let img = invert_point(pts[0], DVec3::ZERO, Inversion::Exponential { gamma: 0.5 });
+    assert!(img.is_finite(), "image {img:?}");
+    let r = tpo(&pts, DVec3::ZERO, 0.5);
+    assert!(
+        !matches!(r, Err(OperatorError::Hull(HullError::NonFinite { .. }))),
+        "{r:?} for finite input"
     );
 }
 

@@ -185,6 +185,9 @@ pub fn in_hull_of(p: DVec3, set: &[DVec3]) -> bool {
     if set.contains(&p) {
         return true;
     }
+    if separated(p, set) {
+        return false;
+    }
     for i in 0..m {
         for j in i + 1..m {
             if on_segment(p, set[i], set[j]) {
@@ -218,6 +221,30 @@ pub fn is_extreme_brute_force(points: &[DVec3], i: usize) -> bool {
     let p = points[i];
     let others: Vec<DVec3> = points.iter().copied().filter(|&q| q != p).collect();
     !in_hull_of(p, &others)
+}
+
+/// A quick exact certificate that `p` is outside `conv(set)`: a plane through `p` (spanned by
+/// `p` and two rounded points beside it, so the plane itself is exact) with every point of `set`
+/// strictly on one side. The normal is guessed from the centroid; when the guess fails the caller
+/// falls back to the full Carathéodory enumeration.
+fn separated(p: DVec3, set: &[DVec3]) -> bool {
+    if set.is_empty() {
+        return true;
+    }
+    let centroid = set.iter().fold(DVec3::ZERO, |a, &q| a + q) / set.len() as f64;
+    let w = p - centroid;
+    if w.length_squared() == 0.0 || !w.is_finite() {
+        return false;
+    }
+    let u = w.any_orthonormal_vector();
+    let v = w.normalize().cross(u);
+    let scale = set.iter().map(|&q| (q - p).length()).fold(0.0, f64::max);
+    let (b, c) = (p + u * scale, p + v * scale);
+    if collinear(p, b, c) {
+        return false;
+    }
+    let first = above(p, b, c, set[0]);
+    first != Ordering::Equal && set.iter().all(|&q| above(p, b, c, q) == first)
 }
 
 fn on_segment(p: DVec3, a: DVec3, b: DVec3) -> bool {
