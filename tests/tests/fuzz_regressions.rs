@@ -1,8 +1,9 @@
 //! Regression tests for the findings of the fuzz targets in `fuzz/` (see `FUZZING.md`).
 //!
-//! Each test holds the (minimized) input as fixed data. Tests of bugs that are not fixed yet are
+//! Each test holds its input as fixed data. Tests of bugs that are not fixed yet are
 //! `#[ignore = "bug: ..."]`: run them with `cargo test -p pitsil-tests --test fuzz_regressions --
-//! --include-ignored`. The last test replays every seed file of the fuzz corpora.
+//! --ignored --skip laz --skip evlr`, and those two alone (while open they abort the test binary
+//! on a failed allocation). The last test replays every seed file of the fuzz corpora.
 
 use pitsil_core::inversion::{invert_point, Inversion};
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};

@@ -63,3 +63,46 @@ fn shared_models() {
         check_model(&pts, f);
     }
 }
+
+/// HPR and TPO are invariant under scaling the scene about C and under moving scene and C
+/// together; in floating point only near-ties may flip. Reports how many points differ.
+#[test]
+fn scaling_and_translation_flip_only_near_ties_on_real_data() {
+    let pts = load_points(&repo_root().join("data/bunny.ply"));
+    let c = DVec3::new(0.0, 0.1, 0.6);
+    for inv in [
+        Inversion::Exponential { gamma: -1e-4 },
+        Inversion::Exponential { gamma: -1e-5 },
+    ] {
+        let base = hpr(&pts, c, inv).unwrap();
+        let mut report = Vec::new();
+        for k in [-20, -3, 1, 4, 30] {
+            let s = 2f64.powi(k);
+            let scaled: Vec<DVec3> = pts.iter().map(|&p| c + (p - c) * s).collect();
+            let got = hpr(&scaled, c, inv).unwrap();
+            let d = differ(&base, &got);
+            report.push(format!("2^{k}: {d}"));
+            assert!(
+                d * 1000 <= base.len(),
+                "{inv:?} scale 2^{k}: {d} of {} differ",
+                base.len()
+            );
+        }
+        let t = DVec3::new(64.0, -32.0, 16.0);
+        let moved: Vec<DVec3> = pts.iter().map(|&p| p + t).collect();
+        let d = differ(&base, &hpr(&moved, c + t, inv).unwrap());
+        report.push(format!("translated: {d}"));
+        assert!(d * 1000 <= base.len());
+        eprintln!(
+            "bunny {inv:?}: {} visible; points that differ: {}",
+            base.len(),
+            report.join(", ")
+        );
+    }
+}
+
+fn differ(a: &[u32], b: &[u32]) -> usize {
+    let sa: std::collections::HashSet<_> = a.iter().collect();
+    let sb: std::collections::HashSet<_> = b.iter().collect();
+    sa.symmetric_difference(&sb).count()
+}
