@@ -137,6 +137,10 @@ fn check(pts: &[DVec3]) {
             d.len() >= 4 && !all_collinear(&d) && all_coplanar(&d),
             "Coplanar for a non-coplanar or collinear set\npoints {pts:?}"
         ),
+        Err(HullError::OutOfRange { min, max }) => assert!(
+            min < f64::MIN_POSITIVE || max > 2f64.powi(340),
+            "OutOfRange for coordinates from {min:e} to {max:e}\npoints {pts:?}"
+        ),
         Err(e) => panic!("unexpected error {e:?}\npoints {pts:?}"),
     }
 }

@@ -60,6 +60,18 @@ fuzz_target!(|data: &[u8]| {
                     None => return,
                 }
             }
+            // Known bug (fuzz_regressions.rs, hpr_images_of_mixed_magnitude_miss_a_vertex):
+            // images spanning more than 2^250 in magnitude can lose a vertex. Checked only with
+            // PITSIL_FUZZ_KNOWN_BUGS set.
+            let mags = imgs
+                .iter()
+                .flat_map(|p| p.to_array())
+                .map(f64::abs)
+                .filter(|&a| a > 0.0);
+            let (lo, hi) = mags.fold((f64::INFINITY, 0.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
+            if !pitsil_fuzz::known_bugs_enabled() && hi > lo * pitsil_fuzz::pow2(250) {
+                return;
+            }
             let brute: Vec<u32> = (0..pts.len())
                 .filter(|&i| pts[i] != centre && is_extreme_brute_force(&imgs, i))
                 .map(|i| i as u32)

@@ -32,7 +32,9 @@ pub fn check_cloud(c: &Cloud) {
             "scan {s:?} runs past the {n} records"
         );
     }
-    for name in c.attribute_names() {
+    // At most 64 attributes: a LAS file may describe thousands of extra bytes, and checking
+    // every one over every record made inputs time out in this check, not in the reader.
+    for name in c.attribute_names().into_iter().take(64) {
         let v = c
             .attribute_values(&name)
             .unwrap_or_else(|| panic!("attribute {name} is listed but has no values"));

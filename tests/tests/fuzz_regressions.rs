@@ -171,8 +171,6 @@ fn hpr_huge_coordinates_power_of_two_scaling() {
 /// predicates underflow/overflow and give inconsistent signs. Any outcome but `Internal` (a
 /// valid hull, or a documented error) would be acceptable here.
 #[test]
-#[ignore = "bug: HullError::Internal(\"horizon is not a simple cycle\") on subnormal coordinates \
-            (pitsil-core hull.rs, predicates underflow) (found by fuzzing)"]
 fn hull_subnormal_coordinates_internal_error() {
     let pts = [
         DVec3::new(5.432309223626e-312, -1.0, -1.0),
@@ -201,8 +199,6 @@ fn hull_subnormal_coordinates_internal_error() {
 /// with `apex = face.furthest == NONE` for a face whose `conf_len != 0`, reached from `run`,
 /// hull.rs:577). It must return a valid hull or a documented error, never panic.
 #[test]
-#[ignore = "bug: ConvexHull::new panics (index out of bounds, hull.rs:587 add_point, furthest == NONE) on \
-            coordinates spanning 1e-212..1e290 (found by fuzzing)"]
 fn hull_wide_dynamic_range_index_out_of_bounds() {
     let pts = [
         DVec3::new(-1.4175917101810074e290, -2.4758800785707605e27, 70368744177664.0),
@@ -235,8 +231,6 @@ fn hull_wide_dynamic_range_index_out_of_bounds() {
 /// would leave room for small differences (products of three differences must stay within
 /// the normal range).
 #[test]
-#[ignore = "bug: hull prescaling to max ~1 underflows small differences: a vertex is missed \
-            (pitsil-core hull.rs power_of_two_scale) (found by fuzzing)"]
 fn hull_prescaling_underflows_small_differences() {
     let pts = [
         DVec3::new(10877.999999999998, 10878.0, 10878.0),
@@ -267,6 +261,35 @@ fn hull_prescaling_underflows_small_differences() {
     assert_eq!(ConvexHull::new(&pts).unwrap().vertices, exact);
 }
 
+/// Found by `fuzz/operators` (artifact `crash-4c8815af642ec687cbf80b52f3456c33b832a30a`): HPR
+/// with spherical flipping (R = 10) from (0, 100, 0) of four points, one of them at
+/// y = 1.19e103. The images range from 1.1e-73 to 1.7e30 (below the prescaling threshold).
+/// `hpr` returns [0, 2, 3]; the exact answer (rational brute force on the images; also
+/// `is_extreme_brute_force`) is [0, 1, 2, 3]. `ConvexHull::new` of the images misses vertex 1.
+#[test]
+fn hpr_images_of_mixed_magnitude_miss_a_vertex() {
+    let pts = [
+        DVec3::new(-1.0, -1.0, -1.0),
+        DVec3::new(-1.0, -1.0, 0.0),
+        DVec3::new(0.0, 1.1945440842213002e103, -1.0),
+        DVec3::new(-1.0, -1.0, 1.0),
+    ];
+    let c = DVec3::new(0.0, 100.0, 0.0);
+    let inv = Inversion::SphericalFlip { radius: 10.0 };
+    let imgs: Vec<DVec3> = pts
+        .iter()
+        .map(|&p| invert_point(p, c, inv))
+        .chain([DVec3::ZERO])
+        .collect();
+    assert_eq!(brute(&imgs), vec![0, 1, 2, 3, 4], "reference");
+    assert_eq!(
+        ConvexHull::new(&imgs).unwrap().vertices,
+        vec![0, 1, 2, 3, 4],
+        "hull of the images"
+    );
+    assert_eq!(hpr(&pts, c, inv).unwrap(), vec![0, 1, 2, 3]);
+}
+
 /// A PLY header whose element count has more digits than `u64` holds.
 const PLY_HUGE_COUNT: &[u8] = b"ply\nformat ascii 1.0\nelement vertex 99999999999999999999\n\
 property float x\nproperty float y\nproperty float z\nend_header\n";
@@ -280,8 +303,6 @@ element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_head
 /// kind: PosOverflow }`) inside `Parser::read_header`, called unguarded from pitsil-io
 /// `ply.rs` `read_ply` (in memory) and `read_ply_stream` (files). It must be an error.
 #[test]
-#[ignore = "bug: PLY header number beyond u64 panics in ply-rs read_header, not caught by \
-            pitsil-io ply.rs read_ply (found by fuzzing)"]
 fn ply_header_number_overflow_in_memory() {
     for bytes in [PLY_HUGE_COUNT, PLY_HUGE_VERSION] {
         let r = std::panic::catch_unwind(|| {
@@ -294,8 +315,6 @@ fn ply_header_number_overflow_in_memory() {
 }
 
 #[test]
-#[ignore = "bug: PLY header number beyond u64 panics in ply-rs read_header, not caught by \
-            pitsil-io ply.rs read_ply_stream (found by fuzzing)"]
 fn ply_header_number_overflow_from_file() {
     let dir = std::env::temp_dir().join(format!("pitsil-fuzz-regr-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -429,9 +448,6 @@ fn las_absurd_evlr_length_is_an_error() {
 /// `2f64.powi(-e)` with `e = floor(log2 m) <= -1024`, which is infinite, so the norm is NaN and
 /// `invert_point` gives a NaN image. (Scaling in two steps, or by 2^1022 first, would fix it.)
 #[test]
-#[ignore = "bug: robust_norm of a vector with only subnormal components is NaN (pitsil-core \
-            inversion.rs:49-51, 2f64.powi(-e) overflows), so TPO/HPR report NonFinite for finite \
-            input (found by fuzzing)"]
 fn robust_norm_of_subnormal_vector_is_finite() {
     use pitsil_core::inversion::robust_norm;
     use pitsil_core::{tpo, HullError, OperatorError};

@@ -19,7 +19,7 @@ use std::fmt;
 const NONE: u32 = u32::MAX;
 
 /// Why a hull could not be built.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum HullError {
     /// Point `index` has a NaN or infinite coordinate.
     NonFinite {
@@ -35,6 +35,16 @@ pub enum HullError {
     Collinear,
     /// All points lie in one plane.
     Coplanar,
+    /// The coordinates span too wide a range of magnitudes for exact f64 orientation signs:
+    /// products of coordinate differences would overflow or lose bits to underflow (subnormal
+    /// coordinates beside large ones, or magnitudes beyond 2^340 beside tiny ones), and no
+    /// power-of-two scaling brings them into range.
+    OutOfRange {
+        /// Smallest nonzero coordinate magnitude.
+        min: f64,
+        /// Largest coordinate magnitude.
+        max: f64,
+    },
     /// More points than 32-bit indices can address.
     TooManyPoints {
         /// Number of points given.
@@ -53,6 +63,11 @@ impl fmt::Display for HullError {
             }
             HullError::Collinear => write!(f, "all points are collinear: the hull is not 3-dimensional"),
             HullError::Coplanar => write!(f, "all points are coplanar: the hull is not 3-dimensional"),
+            HullError::OutOfRange { min, max } => write!(
+                f,
+                "coordinate magnitudes from {min:e} to {max:e} are too far apart for exact predicates \
+                 (rescale the cloud or drop outliers)"
+            ),
             HullError::TooManyPoints { count } => {
                 write!(
                     f,
@@ -221,7 +236,7 @@ impl HullBuilder {
         if let Some(index) = points.iter().position(|p| !p.is_finite()) {
             return Err(HullError::NonFinite { index });
         }
-        let scale = power_of_two_scale(points);
+        let scale = power_of_two_scale(points)?;
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
@@ -461,7 +476,9 @@ impl HullBuilder {
     #[inline]
     fn assign(&mut self, p: u32, k: usize, value: f64) {
         self.pending.push((p, k as u32));
-        if value > self.best[k] {
+        // `!(value <= best)` also takes a NaN value (inputs whose products overflow), so a face
+        // with conflicts always has a farthest point.
+        if value > self.best[k] || value.is_nan() {
             self.best[k] = value;
             let f = self.new_faces[k] as usize;
             self.faces[f].furthest = p;
@@ -573,7 +590,11 @@ impl HullBuilder {
             if face.mark == DEAD || face.conf_len == 0 {
                 continue;
             }
-            let apex = face.furthest;
+            let apex = if face.furthest == NONE {
+                self.arena[face.conf_start as usize]
+            } else {
+                face.furthest
+            };
             self.add_point(points, f, apex)?;
             let garbage = self.arena.len() - self.live_conflicts;
             if garbage > self.live_conflicts && garbage > points.len() / 2 + 1024 {
@@ -779,13 +800,15 @@ impl HullBuilder {
     }
 }
 
-/// A power of two that brings the largest coordinate near 1 when coordinates are so large or so
-/// small that the predicates' products would overflow or underflow (beyond 2^±200), or 1; as
-/// two factors applied one after the other, so that neither is subnormal or infinite.
+/// A power of two that brings the largest coordinate to about 2^300 when coordinates are so
+/// large or so small that the predicates' products would overflow or underflow (beyond 2^300,
+/// below 2^-200, or subnormal), or 1; as
+/// two factors applied one after the other, so that neither is subnormal or infinite. When no
+/// exact scaling can help, [`HullError::OutOfRange`].
 /// Multiplying by a power of two is exact and keeps every orientation sign, so the hull of the
 /// scaled points is the hull of the input. When scaling would make some coordinate subnormal
-/// (and so round it), no scaling is done.
-fn power_of_two_scale(points: &[DVec3]) -> (f64, f64) {
+/// (and so round it), no scaling is done, or the input is refused as out of range.
+fn power_of_two_scale(points: &[DVec3]) -> Result<(f64, f64), HullError> {
     let mut max = 0.0f64;
     let mut min_nonzero = f64::INFINITY;
     for p in points {
@@ -798,19 +821,31 @@ fn power_of_two_scale(points: &[DVec3]) -> (f64, f64) {
         }
     }
     if max == 0.0 {
-        return (1.0, 1.0);
+        return Ok((1.0, 1.0));
     }
     let e = max.log2().floor() as i32;
-    if (-200..=200).contains(&e) {
-        return (1.0, 1.0);
+    let subnormal = min_nonzero < f64::MIN_POSITIVE;
+    if (-200..=300).contains(&e) && !subnormal {
+        return Ok((1.0, 1.0));
     }
-    // 2^-e in two steps so that neither factor is subnormal or infinite.
-    let half = 2f64.powi(-e / 2);
-    let rest = 2f64.powi(-e - (-e / 2));
-    if min_nonzero * half * rest < f64::MIN_POSITIVE {
-        return (1.0, 1.0);
+    // Bring the largest coordinate to about 2^300: products of three differences stay below
+    // 2^1023, and small differences keep as much room above the underflow threshold as possible.
+    // 2^(300-e) in two steps so that neither factor is subnormal or infinite.
+    let shift = 300 - e;
+    let half = 2f64.powi(shift / 2);
+    let rest = 2f64.powi(shift - shift / 2);
+    let scaled_min = min_nonzero * half * rest;
+    if scaled_min < f64::MIN_POSITIVE {
+        // Scaling would round small coordinates; unscaled, large ones overflow or small ones underflow.
+        if e > 340 || subnormal {
+            return Err(HullError::OutOfRange {
+                min: min_nonzero,
+                max,
+            });
+        }
+        return Ok((1.0, 1.0));
     }
-    (half, rest)
+    Ok((half, rest))
 }
 
 /// Four points spanning a tetrahedron (exactly), or why none exist.

@@ -44,10 +44,11 @@ pub fn robust_norm(v: DVec3) -> f64 {
     if !m.is_finite() {
         return m;
     }
-    // Scale by a power of two (exact) so the largest component is near 1.
+    // Scale by a power of two (exact) so the largest component is near 1, in two steps so that
+    // neither factor overflows (m may be subnormal).
     let e = m.log2().floor() as i32;
-    let s = 2f64.powi(-e);
-    (v * s).length() / s
+    let (s1, s2) = (2f64.powi(-e / 2), 2f64.powi(-e - (-e / 2)));
+    (v * s1 * s2).length() / s1 / s2
 }
 
 /// Image of one point under `inversion` about `center`.

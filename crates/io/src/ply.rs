@@ -203,8 +203,39 @@ fn finish(lay: Layout, positions: Vec<[f64; 3]>, data: Vec<u8>) -> Cloud {
     cloud
 }
 
+/// Rejects header numbers that ply-rs 0.1.3 would panic on (it unwraps integer parses): every
+/// all-digit token of the `format` and `element` lines must fit in a u64. `header` is the file's
+/// beginning (the header and possibly more); scanning stops at `end_header`.
+fn precheck_header(header: &[u8]) -> PResult<()> {
+    for (i, line) in header.split(|&b| b == b'\n').enumerate() {
+        let line = String::from_utf8_lossy(line);
+        let line = line.trim();
+        if line == "end_header" {
+            break;
+        }
+        if !(line.starts_with("element") || line.starts_with("format")) {
+            continue;
+        }
+        for tok in line.split_whitespace().skip(1) {
+            for part in tok.split('.') {
+                if !part.is_empty()
+                    && part.bytes().all(|b| b.is_ascii_digit())
+                    && part.parse::<u64>().is_err()
+                {
+                    return Err(Fail::at_line(
+                        i + 1,
+                        format!("PLY header number {tok} is out of range"),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Reads a PLY file held in memory (ASCII, binary little or big endian).
 pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
+    precheck_header(&bytes[..bytes.len().min(1 << 20)])?;
     let mut cursor: &[u8] = bytes;
     let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
     let header = parser.read_header(&mut cursor).map_err(header_fail)?;
@@ -224,6 +255,20 @@ pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
 /// holding the file in memory. `Ok(None)` when the file needs the in-memory reader (ASCII, list
 /// properties before or in the vertex element).
 pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PResult<Option<Cloud>> {
+    {
+        use std::io::Read;
+        let start = r
+            .stream_position()
+            .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
+        let mut head = Vec::new();
+        (&mut *r)
+            .take(1 << 20)
+            .read_to_end(&mut head)
+            .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
+        precheck_header(&head)?;
+        r.seek(std::io::SeekFrom::Start(start))
+            .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
+    }
     let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
     let header = parser.read_header(r).map_err(header_fail)?;
     let lay = layout(&header)?;
