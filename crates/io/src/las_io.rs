@@ -69,8 +69,12 @@ pub(crate) fn read_las<R: Read + Seek + Send + Sync + 'static>(
     file_len: u64,
     format: Format,
 ) -> PResult<Cloud> {
-    let mut reader =
-        las::Reader::new(source).map_err(|e| Fail::bad(format!("not a valid LAS/LAZ file: {e}")))?;
+    let mut reader = las::Reader::with_options(
+        source,
+        // LAZ chunks are decoded on all cores (the `laz-parallel` feature of `las`).
+        las::ReaderOptions::default().with_laz_parallelism(las::LazParallelism::Yes),
+    )
+    .map_err(|e| Fail::bad(format!("not a valid LAS/LAZ file: {e}")))?;
     let header = reader.header().clone();
     let pf = *header.point_format();
     let record_len = pf.len() as usize;
