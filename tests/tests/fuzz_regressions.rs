@@ -371,8 +371,6 @@ fn hex(lines: &[&str]) -> Vec<u8> {
 }
 
 #[test]
-#[ignore = "bug: LAZ chunk count from the file makes the laz crate allocate 44.7 GB (aborts where memory \
-            is limited); pitsil-io las_io.rs read_las must validate it first (found by fuzzing)"]
 fn laz_absurd_chunk_count_is_an_error() {
     let bytes = hex(&LAZ_HUGE_CHUNK_TABLE);
     assert_eq!(bytes.len(), 606);
@@ -427,8 +425,6 @@ const LAS_HUGE_EVLR: [&str; 13] = [
 ];
 
 #[test]
-#[ignore = "bug: a LAS 1.4 EVLR length from the file makes the las crate allocate 32.9 PB (aborts); \
-            pitsil-io las_io.rs read_las must validate it first (found by fuzzing)"]
 fn las_absurd_evlr_length_is_an_error() {
     let bytes = hex(&LAS_HUGE_EVLR);
     assert_eq!(bytes.len(), 606);

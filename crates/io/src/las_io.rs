@@ -63,12 +63,84 @@ fn extra_bytes_layout(header: &las::Header, extra: usize) -> Vec<(String, Option
     out
 }
 
+fn le_u32(b: &[u8], at: usize) -> Option<u32> {
+    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+}
+
+fn le_u64(b: &[u8], at: usize) -> Option<u64> {
+    Some(u64::from_le_bytes(b.get(at..at + 8)?.try_into().ok()?))
+}
+
+/// Reads `len` bytes at `at` (fewer at the end of the file).
+fn read_at<R: Read + Seek>(src: &mut R, at: u64, len: usize) -> Vec<u8> {
+    let mut buf = Vec::new();
+    if src.seek(std::io::SeekFrom::Start(at)).is_ok() {
+        let _ = src.by_ref().take(len as u64).read_to_end(&mut buf);
+    }
+    buf
+}
+
+/// Checks the sizes that the `las` and `laz` crates allocate from before trusting them: the LAZ
+/// chunk count and the LAS 1.4 extended VLR lengths must fit in the file (found by fuzzing:
+/// without this, a 606-byte file made `laz` reserve 44.7 GB and the process abort).
+fn precheck_las<R: Read + Seek>(src: &mut R, file_len: u64) -> PResult<()> {
+    let h = read_at(src, 0, 375);
+    let result = (|| {
+        let (Some(offset_to_points), Some(&point_format)) = (le_u32(&h, 96), h.get(104)) else {
+            return Ok(());
+        };
+        if point_format & 0xC0 != 0 {
+            let at = read_at(src, u64::from(offset_to_points), 8);
+            if let Some(table) = le_u64(&at, 0) {
+                if table > 0 && table < file_len {
+                    let t = read_at(src, table, 8);
+                    if let Some(chunks) = le_u32(&t, 4) {
+                        if u64::from(chunks) > file_len {
+                            return Err(Fail::bad(format!(
+                                "LAZ chunk table says {chunks} chunks, more than a {file_len}-byte file can hold"
+                            )));
+                        }
+                    }
+                }
+            }
+        }
+        if h.get(25).copied().unwrap_or(0) >= 4 {
+            if let (Some(mut pos), Some(count)) = (le_u64(&h, 235), le_u32(&h, 243)) {
+                for k in 0..count.min(10_000) {
+                    if pos == 0 {
+                        break;
+                    }
+                    let e = read_at(src, pos, 60);
+                    let Some(len) = le_u64(&e, 20) else {
+                        return Err(Fail::bad(format!(
+                            "extended VLR {} starts beyond the end of the file",
+                            k + 1
+                        )));
+                    };
+                    let end = pos.checked_add(60).and_then(|v| v.checked_add(len));
+                    if end.map_or(true, |end| end > file_len) {
+                        return Err(Fail::bad(format!(
+                            "extended VLR {} says {len} bytes, beyond the end of the {file_len}-byte file",
+                            k + 1
+                        )));
+                    }
+                    pos = end.unwrap_or(file_len);
+                }
+            }
+        }
+        Ok(())
+    })();
+    let _ = src.seek(std::io::SeekFrom::Start(0));
+    result
+}
+
 /// Reads LAS or LAZ from a seekable source.
 pub(crate) fn read_las<R: Read + Seek + Send + Sync + 'static>(
-    source: R,
+    mut source: R,
     file_len: u64,
     format: Format,
 ) -> PResult<Cloud> {
+    precheck_las(&mut source, file_len)?;
     let mut reader = las::Reader::with_options(
         source,
         // LAZ chunks are decoded on all cores (the `laz-parallel` feature of `las`).
