@@ -355,6 +355,64 @@ fn reduce_options(p: &ReduceParams) -> Result<ReduceOptions, CliError> {
     Ok(o)
 }
 
+/// `pitsil_core::reduce` from its pieces, with a progress bar that advances after each hull
+/// (V, then every cascade level). Same result as `reduce` (tested in the core: the pieces equal
+/// the whole).
+fn reduce_with_progress(
+    pts: &[DVec3],
+    vp: DVec3,
+    o: &ReduceOptions,
+    show: bool,
+) -> Result<pitsil_core::Reduction, ReduceError> {
+    use pitsil_core::operators::OperatorContext;
+    use pitsil_core::reduce::{cascade_jobs, combine, resolve_gamma, run_job, visible_mask};
+    o.validate()?;
+    let jobs = cascade_jobs(o);
+    let bar = show.then(|| {
+        let b = indicatif::ProgressBar::new(jobs.len() as u64 + 1);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} hulls {elapsed}")
+        {
+            b.set_style(style);
+        }
+        b.set_message("visible set, pits and silhouettes");
+        b
+    });
+    let tick = || {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    };
+    let g = resolve_gamma(pts, vp, o);
+    let visible = visible_mask(&mut OperatorContext::new(), pts, vp, g, o)?;
+    tick();
+    let run = |c: &mut OperatorContext, j| {
+        let r = run_job(c, pts, vp, g, &visible, o, j);
+        tick();
+        r
+    };
+    #[cfg(feature = "parallel")]
+    let sets: Result<Vec<Vec<u32>>, OperatorError> = if o.parallel && rayon::current_num_threads() > 1 {
+        use rayon::prelude::*;
+        jobs.par_iter()
+            .map_init(OperatorContext::new, |c, &j| run(c, j))
+            .collect()
+    } else {
+        let mut c = OperatorContext::new();
+        jobs.iter().map(|&j| run(&mut c, j)).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let sets: Result<Vec<Vec<u32>>, OperatorError> = {
+        let mut c = OperatorContext::new();
+        jobs.iter().map(|&j| run(&mut c, j)).collect()
+    };
+    let sets = sets?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    Ok(combine(o, g, visible, &sets))
+}
+
 /// Bytes per point one cascade needs with one hull at a time (measured ~185 on the 437k dragon,
 /// with margin), and per extra hull running in parallel.
 const BYTES_PER_POINT_SEQUENTIAL: u64 = 240;
@@ -517,6 +575,7 @@ fn run_groups(
     groups: &[Group],
     options: &ReduceOptions,
     input: &Path,
+    show: bool,
 ) -> Result<FileLabels, CliError> {
     let n = loaded.records();
     let mut l = FileLabels {
@@ -543,7 +602,8 @@ fn run_groups(
             seed: options.seed.wrapping_add(g.seed_offset),
             ..options.clone()
         };
-        let r = pitsil_core::reduce(pts, g.viewpoint, &opts).map_err(|e| reduce_error(input, e, pts))?;
+        let r =
+            reduce_with_progress(pts, g.viewpoint, &opts, show).map_err(|e| reduce_error(input, e, pts))?;
         l.gamma_v.push(r.gamma_v);
         for (j, c) in r.pit_counts.iter().enumerate() {
             l.pit_counts[j] += c;
@@ -592,9 +652,7 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
     let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
     let options = memory_plan(&a.input, loaded.points().len(), options)?;
     let t1 = Instant::now();
-    let stage = Stage::start(show_progress(&a.input), "visible set, pits and silhouettes");
-    let labels = run_groups(&loaded, &groups, &options, inp)?;
-    stage.done();
+    let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input))?;
     let t_reduce = t1.elapsed();
     let selected: Vec<u32> = (0..labels.selected.len() as u32)
         .filter(|&i| labels.selected[i as usize] != 0)
@@ -692,7 +750,7 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
     let loaded = load(&a.input)?;
     let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
     let options = memory_plan(&a.input, loaded.points().len(), options)?;
-    let labels = run_groups(&loaded, &groups, &options, inp)?;
+    let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input))?;
     let pos = |i: usize| DVec3::from_array(loaded.cloud.positions[i]);
     let all: Vec<DVec3> = loaded.points().to_vec();
     let vis: Vec<DVec3> = (0..labels.visible.len())
