@@ -355,21 +355,16 @@ fn reduce_options(p: &ReduceParams) -> Result<ReduceOptions, CliError> {
     Ok(o)
 }
 
-/// `pitsil_core::reduce` from its pieces, with a progress bar that advances after each hull
-/// (V, then every cascade level). Same result as `reduce` (tested in the core: the pieces equal
-/// the whole).
+/// `pitsil_core::reduce` with a progress bar that advances after each hull (V, then every
+/// cascade level).
 fn reduce_with_progress(
     pts: &[DVec3],
     vp: DVec3,
     o: &ReduceOptions,
     show: bool,
 ) -> Result<pitsil_core::Reduction, ReduceError> {
-    use pitsil_core::operators::OperatorContext;
-    use pitsil_core::reduce::{cascade_jobs, combine, resolve_gamma, run_job, visible_mask};
-    o.validate()?;
-    let jobs = cascade_jobs(o);
     let bar = show.then(|| {
-        let b = indicatif::ProgressBar::new(jobs.len() as u64 + 1);
+        let b = indicatif::ProgressBar::new(pitsil_core::reduce::cascade_jobs(o).len() as u64 + 1);
         if let Ok(style) =
             indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} hulls {elapsed}")
         {
@@ -383,34 +378,11 @@ fn reduce_with_progress(
             b.inc(1);
         }
     };
-    let g = resolve_gamma(pts, vp, o);
-    let visible = visible_mask(&mut OperatorContext::new(), pts, vp, g, o)?;
-    tick();
-    let run = |c: &mut OperatorContext, j| {
-        let r = run_job(c, pts, vp, g, &visible, o, j);
-        tick();
-        r
-    };
-    #[cfg(feature = "parallel")]
-    let sets: Result<Vec<Vec<u32>>, OperatorError> = if o.parallel && rayon::current_num_threads() > 1 {
-        use rayon::prelude::*;
-        jobs.par_iter()
-            .map_init(OperatorContext::new, |c, &j| run(c, j))
-            .collect()
-    } else {
-        let mut c = OperatorContext::new();
-        jobs.iter().map(|&j| run(&mut c, j)).collect()
-    };
-    #[cfg(not(feature = "parallel"))]
-    let sets: Result<Vec<Vec<u32>>, OperatorError> = {
-        let mut c = OperatorContext::new();
-        jobs.iter().map(|&j| run(&mut c, j)).collect()
-    };
-    let sets = sets?;
+    let r = pitsil_core::reduce::reduce_with_progress(pts, vp, o, &tick);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    Ok(combine(o, g, visible, &sets))
+    r
 }
 
 /// Bytes per point one cascade needs with one hull at a time (measured ~185 on the 437k dragon,
@@ -811,9 +783,4 @@ pub fn info(a: InfoArgs) -> Result<(), CliError> {
         write!(out, "{info}")
     };
     r.map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))
-}
-
-#[allow(dead_code)]
-fn _names(p: &Path) -> String {
-    input::name(p)
 }

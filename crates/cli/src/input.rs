@@ -5,7 +5,6 @@ use crate::app::CliError;
 use crate::args::{InputArgs, ViewArgs};
 use pitsil_core::DVec3;
 use pitsil_io::{Cloud, Format, ReadOptions};
-use std::path::Path;
 
 /// A cloud read from a file, with its finite points ready for the core.
 pub struct Loaded {
@@ -180,9 +179,4 @@ pub fn viewpoint(view: &ViewArgs, points: &[DVec3]) -> Result<(DVec3, ViewSource
         )));
     }
     Ok((vp, src))
-}
-
-/// Display helper for a path.
-pub fn name(p: &Path) -> String {
-    p.display().to_string()
 }

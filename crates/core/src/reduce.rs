@@ -478,14 +478,44 @@ pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: 
 /// assert!(out.selected_indices.len() < out.visible_count());
 /// ```
 pub fn reduce(points: &[DVec3], viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
+    reduce_with_progress(points, viewpoint, options, &|| {})
+}
+
+/// [`reduce`], calling `on_hull` after each hull (V, then every cascade level; from the worker
+/// thread that finished it), e.g. to advance a progress bar. Same result as [`reduce`].
+///
+/// ```
+/// use pitsil_core::{reduce::reduce_with_progress, DVec3, ReduceOptions};
+/// use std::sync::atomic::{AtomicUsize, Ordering};
+/// let pts: Vec<DVec3> = (0..500).map(|i| {
+///     let t = i as f64 * 2.399963;
+///     let z = 1.0 - 2.0 * (i as f64 + 0.5) / 500.0;
+///     let r = (1.0 - z * z).sqrt();
+///     DVec3::new(r * t.cos(), r * t.sin(), z)
+/// }).collect();
+/// let hulls = AtomicUsize::new(0);
+/// let o = ReduceOptions::default();
+/// let r = reduce_with_progress(&pts, DVec3::new(0.0, 0.0, 5.0), &o, &|| { hulls.fetch_add(1, Ordering::Relaxed); }).unwrap();
+/// assert_eq!(hulls.load(Ordering::Relaxed), 7);
+/// assert_eq!(r, pitsil_core::reduce(&pts, DVec3::new(0.0, 0.0, 5.0), &o).unwrap());
+/// ```
+pub fn reduce_with_progress(
+    points: &[DVec3],
+    viewpoint: DVec3,
+    options: &ReduceOptions,
+    on_hull: &(dyn Fn() + Sync),
+) -> Result<Reduction, ReduceError> {
     options.validate()?;
     let gamma_v = resolve_gamma(points, viewpoint, options);
     // V's workspace is dropped before the cascade, so it does not sit beside the level hulls.
     let visible = visible_mask(&mut OperatorContext::new(), points, viewpoint, gamma_v, options)?;
+    on_hull();
     let mut ctx = OperatorContext::new();
     let jobs = cascade_jobs(options);
     let run = |ctx: &mut OperatorContext, job: CascadeJob| {
-        run_job(ctx, points, viewpoint, gamma_v, &visible, options, job)
+        let r = run_job(ctx, points, viewpoint, gamma_v, &visible, options, job);
+        on_hull();
+        r
     };
     let results = run_jobs(&jobs, options.parallel, &mut ctx, &run);
     let sets = results.into_iter().collect::<Result<Vec<_>, _>>()?;

@@ -1,6 +1,6 @@
 //! Writers: PLY (binary little endian or ASCII), XYZ/TXT/CSV and LAS/LAZ.
 
-use crate::cloud::{Cloud, Ty};
+use crate::cloud::{Attrs, Cloud, Ty};
 use crate::{ExtraColumn, Format, IoError, WriteOptions};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -152,20 +152,7 @@ fn write_ply<W: Write>(
     ascii: bool,
 ) -> std::io::Result<()> {
     let pt = position_type(cloud, selection);
-    // An extra column replaces an attribute of the same name.
-    let names: Vec<&str> = extra.iter().map(|x| x.name).collect();
-    let filtered;
-    let a = if cloud
-        .attrs
-        .fields
-        .iter()
-        .any(|f| names.contains(&f.name.as_str()))
-    {
-        filtered = cloud.attrs.without(&names);
-        &filtered
-    } else {
-        &cloud.attrs
-    };
+    let a = &*attrs_without_extra(cloud, extra);
     let mut h = String::new();
     h.push_str("ply\n");
     h.push_str(if ascii {
@@ -254,19 +241,7 @@ fn write_xyz<W: Write>(
     csv: bool,
 ) -> std::io::Result<()> {
     let sep = if csv { b',' } else { b' ' };
-    let names: Vec<&str> = extra.iter().map(|x| x.name).collect();
-    let filtered;
-    let a = if cloud
-        .attrs
-        .fields
-        .iter()
-        .any(|f| names.contains(&f.name.as_str()))
-    {
-        filtered = cloud.attrs.without(&names);
-        &filtered
-    } else {
-        &cloud.attrs
-    };
+    let a = &*attrs_without_extra(cloud, extra);
     if csv {
         let mut names: Vec<&str> = vec!["x", "y", "z"];
         names.extend(a.fields.iter().map(|f| f.name.as_str()));
@@ -298,4 +273,20 @@ fn write_xyz<W: Write>(
         w.write_all(&buf)?;
     }
     w.flush()
+}
+
+/// The cloud's attributes without those an extra column replaces (an extra column replaces an
+/// attribute of the same name); borrowed when none is replaced.
+fn attrs_without_extra<'a>(cloud: &'a Cloud, extra: &[ExtraColumn]) -> std::borrow::Cow<'a, Attrs> {
+    let names: Vec<&str> = extra.iter().map(|x| x.name).collect();
+    if cloud
+        .attrs
+        .fields
+        .iter()
+        .any(|f| names.contains(&f.name.as_str()))
+    {
+        std::borrow::Cow::Owned(cloud.attrs.without(&names))
+    } else {
+        std::borrow::Cow::Borrowed(&cloud.attrs)
+    }
 }
