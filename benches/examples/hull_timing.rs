@@ -28,8 +28,15 @@ fn main() {
         let mut times = Vec::new();
         let mut cpu = Vec::new();
         let mut nv = 0;
-        for _ in 0..5 {
+        let iters: usize = std::env::var("ITERS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(5);
+        for _ in 0..iters {
             let (t, c) = (Instant::now(), cpu_seconds());
+            if std::env::var_os("FRESH").is_some() {
+                b = HullBuilder::new();
+            }
             nv = b.vertices(&pts).unwrap().len();
             times.push(t.elapsed().as_secs_f64());
             cpu.push(cpu_seconds() - c);
@@ -38,7 +45,9 @@ fn main() {
         cpu.sort_by(f64::total_cmp);
         println!(
             "{name}: {nv} vertices, wall median {:.3} s (min {:.3}), cpu median {:.2} s",
-            times[2], times[0], cpu[2]
+            times[times.len() / 2],
+            times[0],
+            cpu[cpu.len() / 2]
         );
     }
 }

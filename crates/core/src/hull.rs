@@ -1,4 +1,4 @@
-//! Exact incremental 3D quickhull.
+//! Exact 3D convex hulls: randomized incremental insertion (the default) and quickhull.
 //!
 //! A point is a hull vertex exactly when it is an extreme point of the convex hull of the
 //! input, decided with exact orientation signs ([`crate::predicates`]) on the given f64
@@ -15,6 +15,8 @@ use crate::predicates::{above, collinear, Plane, TINY};
 use glam::DVec3;
 use std::cmp::Ordering;
 use std::fmt;
+
+mod incremental;
 
 const NONE: u32 = u32::MAX;
 
@@ -81,11 +83,12 @@ impl fmt::Display for HullError {
 
 impl std::error::Error for HullError {}
 
-/// `Face::mark` of a dead face (visit epochs are even and at least 2).
+/// `Face::mark` of a dead face (visit epochs are multiples of 4, at least 4).
 const DEAD: u32 = 1;
 
-/// One triangle of the hull under construction: 72 bytes.
+/// One triangle of the hull under construction: one 64-byte cache line.
 #[derive(Clone, Copy)]
+#[repr(align(64))]
 struct Face {
     /// Corners, counter-clockwise seen from outside.
     v: [u32; 3],
@@ -95,13 +98,20 @@ struct Face {
     n: DVec3,
     /// Filter error scale, see [`Plane`].
     err: f64,
-    /// Conflict segment in the arena.
-    conf_start: u32,
-    conf_len: u32,
-    /// Conflict point farthest from the plane (next apex).
-    furthest: u32,
     /// Visit epoch, or [`DEAD`].
     mark: u32,
+    /// Bit `i`: the faces on both sides of edge `i` are coplanar (exactly). Kept on both sides.
+    flat: u32,
+}
+
+/// A face's conflict list (quickhull only), parallel to the faces.
+#[derive(Clone, Copy)]
+struct Conflicts {
+    /// Segment in the arena.
+    start: u32,
+    len: u32,
+    /// Conflict point farthest from the plane (next apex).
+    furthest: u32,
 }
 
 /// Four planes in structure-of-arrays form, so one point is tested against four at once.
@@ -140,6 +150,7 @@ struct HotPlane {
 pub struct HullBuilder {
     // Faces (array of structs: a visibility test touches one or two cache lines).
     faces: Vec<Face>,
+    conf: Vec<Conflicts>,
     free: Vec<u32>,
     epoch: u32,
     // Conflict arena.
@@ -150,7 +161,8 @@ pub struct HullBuilder {
     work: Vec<u32>,
     bfs: Vec<u32>,
     visible: Vec<u32>,
-    horizon: Vec<[u32; 3]>,
+    /// Horizon edges `[a, b, twin, flat]` (flat: the apex is on the twin's plane).
+    horizon: Vec<[u32; 4]>,
     segments: Vec<(u32, u32)>,
     new_faces: Vec<u32>,
     hot: Vec<HotPlane>,
@@ -166,6 +178,11 @@ pub struct HullBuilder {
     perm: Vec<u32>,
     keys: Vec<(u32, u32)>,
     keys_spare: Vec<(u32, u32)>,
+    // Insertion order of the incremental algorithm.
+    order: Vec<u32>,
+    // Quickhull only: keep a conflict list per face.
+    track_conflicts: bool,
+    algorithm: Algorithm,
 }
 
 /// Inputs at least this large are first put in Morton order, so that conflict lists, faces and
@@ -210,10 +227,38 @@ pub fn hull_vertices(points: &[DVec3]) -> Result<Vec<u32>, HullError> {
     HullBuilder::new().vertices(points)
 }
 
+/// How [`HullBuilder`] constructs the hull. Both give the same vertex sets (the hull is
+/// unique); they differ in speed and, where faces are coplanar, in the triangulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Randomized incremental insertion in a biased randomized order, each point located by a
+    /// walk over the cones from a fixed interior point (no conflict lists). The default: fastest
+    /// where many points are vertices. Falls back to [`Algorithm::Quickhull`] for the rare
+    /// input whose first tetrahedron has no representable interior point.
+    #[default]
+    Incremental,
+    /// Quickhull: each face keeps the points above it, the farthest is inserted next.
+    Quickhull,
+}
+
 impl HullBuilder {
     /// An empty workspace.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Chooses the construction (see [`Algorithm`]).
+    ///
+    /// ```
+    /// use pitsil_core::{hull::{Algorithm, HullBuilder}, DVec3};
+    /// let pts = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z, DVec3::splat(0.1)];
+    /// let a = HullBuilder::new().vertices(&pts).unwrap();
+    /// let b = HullBuilder::new().algorithm(Algorithm::Quickhull).vertices(&pts).unwrap();
+    /// assert_eq!(a, b);
+    /// ```
+    pub fn algorithm(mut self, algorithm: Algorithm) -> Self {
+        self.algorithm = algorithm;
+        self
     }
 
     /// Indices (ascending) of the extreme points of `points`, with exact duplicates.
@@ -240,9 +285,14 @@ impl HullBuilder {
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
-        self.presort(points, scale);
+        let simplex = if self.algorithm == Algorithm::Incremental {
+            Some(self.presort_by_direction(points, scale)?)
+        } else {
+            self.presort(points, scale);
+            None
+        };
         let sorted = std::mem::take(&mut self.sorted);
-        let result = self.build_in_order(&sorted, triangles);
+        let result = self.build_sorted(&sorted, triangles, simplex);
         self.sorted = sorted;
         let mut hull = result?;
         for v in &mut hull.vertices {
@@ -256,10 +306,34 @@ impl HullBuilder {
     }
 
     fn build_in_order(&mut self, points: &[DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
+        self.build_sorted(points, triangles, None)
+    }
+
+    fn build_sorted(
+        &mut self,
+        points: &[DVec3],
+        triangles: bool,
+        simplex: Option<[u32; 4]>,
+    ) -> Result<ConvexHull, HullError> {
         self.reset(points.len());
-        let simplex = initial_simplex(points)?;
-        self.start(points, simplex);
-        self.run(points)?;
+        let simplex = match simplex {
+            Some(s) => s,
+            None => initial_simplex(points)?,
+        };
+        self.track_conflicts = false;
+        if self.algorithm == Algorithm::Incremental {
+            self.make_tetrahedron(points, simplex);
+            if !self.run_incremental(points, simplex)? {
+                self.reset(points.len());
+                self.track_conflicts = true;
+                self.start(points, simplex);
+                self.run(points)?;
+            }
+        } else {
+            self.track_conflicts = true;
+            self.start(points, simplex);
+            self.run(points)?;
+        }
         Ok(self.finish(points, triangles))
     }
 
@@ -329,6 +403,14 @@ impl HullBuilder {
 
     fn reset(&mut self, n: usize) {
         self.faces.clear();
+        // A hull of n points has at most 2n − 4 faces, and the faces of one insertion are freed
+        // before its new ones are taken: with room for 2n, the face array never moves. Natively
+        // this reserves address space only; wasm memory is committed when grown, so there it
+        // grows on demand.
+        if !cfg!(target_arch = "wasm32") {
+            self.faces.reserve(2 * n + 8);
+        }
+        self.conf.clear();
         self.free.clear();
         self.epoch = 0;
         self.arena.clear();
@@ -361,16 +443,25 @@ impl HullBuilder {
             twin: [NONE; 3],
             n: p.n,
             err: p.err,
-            conf_start: 0,
-            conf_len: 0,
-            furthest: NONE,
             mark: 0,
+            flat: 0,
+        };
+        let conf = Conflicts {
+            start: 0,
+            len: 0,
+            furthest: NONE,
         };
         if let Some(f) = self.free.pop() {
             self.faces[f as usize] = face;
+            if self.track_conflicts {
+                self.conf[f as usize] = conf;
+            }
             f
         } else {
             self.faces.push(face);
+            if self.track_conflicts {
+                self.conf.push(conf);
+            }
             (self.faces.len() - 1) as u32
         }
     }
@@ -397,6 +488,23 @@ impl HullBuilder {
     }
 
     fn start(&mut self, points: &[DVec3], s: [u32; 4]) {
+        self.make_tetrahedron(points, s);
+        self.new_faces.clear();
+        self.new_faces.extend(0..4);
+        self.prepare_hot(points);
+        let n = points.len() as u32;
+        self.pending.clear();
+        for p in 0..n {
+            if s.contains(&p) {
+                continue;
+            }
+            self.classify(points, p);
+        }
+        self.distribute();
+    }
+
+    /// The four faces (0 to 3) of the tetrahedron `s`, outward and linked.
+    fn make_tetrahedron(&mut self, points: &[DVec3], s: [u32; 4]) {
         let [a, b, c, d] = s;
         // Orient so that d is below (a, b, c).
         let (b, c) = match above(
@@ -423,18 +531,6 @@ impl HullBuilder {
                 }
             }
         }
-        self.new_faces.clear();
-        self.new_faces.extend_from_slice(&faces);
-        self.prepare_hot(points);
-        let n = points.len() as u32;
-        self.pending.clear();
-        for p in 0..n {
-            if s.contains(&p) {
-                continue;
-            }
-            self.classify(points, p);
-        }
-        self.distribute();
     }
 
     fn prepare_hot(&mut self, points: &[DVec3]) {
@@ -481,7 +577,7 @@ impl HullBuilder {
         if value > self.best[k] || value.is_nan() {
             self.best[k] = value;
             let f = self.new_faces[k] as usize;
-            self.faces[f].furthest = p;
+            self.conf[f].furthest = p;
         }
     }
 
@@ -567,10 +663,10 @@ impl HullBuilder {
             self.counts[i + 1] += self.counts[i];
         }
         for (i, &f) in self.new_faces.iter().enumerate() {
-            let face = &mut self.faces[f as usize];
-            face.conf_start = base + self.counts[i];
-            face.conf_len = self.counts[i + 1] - self.counts[i];
-            if face.conf_len > 0 {
+            let c = &mut self.conf[f as usize];
+            c.start = base + self.counts[i];
+            c.len = self.counts[i + 1] - self.counts[i];
+            if c.len > 0 {
                 self.work.push(f);
             }
         }
@@ -586,14 +682,14 @@ impl HullBuilder {
 
     fn run(&mut self, points: &[DVec3]) -> Result<(), HullError> {
         while let Some(f) = self.work.pop() {
-            let face = &self.faces[f as usize];
-            if face.mark == DEAD || face.conf_len == 0 {
+            let c = self.conf[f as usize];
+            if self.faces[f as usize].mark == DEAD || c.len == 0 {
                 continue;
             }
-            let apex = if face.furthest == NONE {
-                self.arena[face.conf_start as usize]
+            let apex = if c.furthest == NONE {
+                self.arena[c.start as usize]
             } else {
-                face.furthest
+                c.furthest
             };
             self.add_point(points, f, apex)?;
             let garbage = self.arena.len() - self.live_conflicts;
@@ -605,11 +701,44 @@ impl HullBuilder {
     }
 
     fn add_point(&mut self, points: &[DVec3], f0: u32, apex: u32) -> Result<(), HullError> {
-        let q = points[apex as usize];
+        self.find_visible(points, f0, points[apex as usize]);
+        // Remember the conflict segments, then free the visible faces.
+        self.segments.clear();
+        for idx in 0..self.visible.len() {
+            let f = self.visible[idx];
+            let c = &mut self.conf[f as usize];
+            if c.len > 0 {
+                self.segments.push((c.start, c.len));
+                self.live_conflicts -= c.len as usize;
+                c.len = 0;
+            }
+        }
+        self.free_visible();
+        self.build_cone(points, apex)?;
+        // Reassign the orphaned conflict points.
+        self.prepare_hot(points);
+        self.pending.clear();
+        for s in 0..self.segments.len() {
+            let (start, len) = self.segments[s];
+            for k in start..start + len {
+                let p = self.arena[k as usize];
+                if p != apex {
+                    self.classify(points, p);
+                }
+            }
+        }
+        self.distribute();
+        Ok(())
+    }
+
+    /// Depth-first search of the faces that `q` is strictly above, from `f0` (which it must be
+    /// above): fills `self.visible` and `self.horizon` (the directed edges `a -> b` of visible
+    /// faces whose twin `t` is not visible, in no particular order).
+    fn find_visible(&mut self, points: &[DVec3], f0: u32, q: DVec3) {
         self.next_epoch();
         let vis = self.epoch;
-        let not_vis = self.epoch + 1;
-        // Depth-first search of the faces the apex sees.
+        let below = self.epoch + 1;
+        let on = self.epoch + 2;
         self.visible.clear();
         self.horizon.clear();
         self.bfs.clear();
@@ -622,41 +751,49 @@ impl HullBuilder {
                 let t = face.twin[i];
                 let (a, b) = (face.v[i], face.v[(i + 1) % 3]);
                 let g = t / 3;
-                let m = self.faces[g as usize].mark;
+                let mut m = self.faces[g as usize].mark;
                 if m == vis {
                     continue;
                 }
-                if m != not_vis {
-                    if self.side(points, g, q) == Ordering::Greater {
-                        self.faces[g as usize].mark = vis;
-                        self.bfs.push(g);
-                        continue;
-                    }
-                    self.faces[g as usize].mark = not_vis;
+                if m != below && m != on {
+                    m = match self.side(points, g, q) {
+                        Ordering::Greater => {
+                            self.faces[g as usize].mark = vis;
+                            self.bfs.push(g);
+                            continue;
+                        }
+                        Ordering::Equal => on,
+                        Ordering::Less => below,
+                    };
+                    self.faces[g as usize].mark = m;
                 }
-                self.horizon.push([a, b, t]);
+                self.horizon.push([a, b, t, u32::from(m == on)]);
             }
         }
-        // Remember the conflict segments, then free the visible faces.
-        self.segments.clear();
+    }
+
+    /// Marks the faces of `self.visible` dead and puts them on the free list.
+    fn free_visible(&mut self) {
         for idx in 0..self.visible.len() {
             let f = self.visible[idx];
-            let face = &mut self.faces[f as usize];
-            if face.conf_len > 0 {
-                self.segments.push((face.conf_start, face.conf_len));
-                self.live_conflicts -= face.conf_len as usize;
-            }
-            face.mark = DEAD;
-            face.conf_len = 0;
+            self.faces[f as usize].mark = DEAD;
             self.free.push(f);
         }
-        // The cone of new faces from the apex to the horizon.
+    }
+
+    /// The cone of new faces from `apex` to the horizon, linked to each other and to the rest;
+    /// the new faces are `self.new_faces`.
+    fn build_cone(&mut self, points: &[DVec3], apex: u32) -> Result<(), HullError> {
         self.new_faces.clear();
         for idx in 0..self.horizon.len() {
-            let [a, b, t] = self.horizon[idx];
+            let [a, b, t, flat] = self.horizon[idx];
             let nf = self.alloc_face(points, [a, b, apex]);
             self.set_twin(3 * nf, t);
             self.set_twin(t, 3 * nf);
+            if flat != 0 {
+                self.faces[nf as usize].flat |= 1;
+                self.faces[(t / 3) as usize].flat |= 1 << (t % 3);
+            }
             self.start_face[a as usize] = nf;
             self.new_faces.push(nf);
         }
@@ -679,32 +816,26 @@ impl HullBuilder {
             }
             self.set_twin(3 * nf + 1, 3 * next + 2);
             self.set_twin(3 * next + 2, 3 * nf + 1);
-        }
-        // Reassign the orphaned conflict points.
-        self.prepare_hot(points);
-        self.pending.clear();
-        for s in 0..self.segments.len() {
-            let (start, len) = self.segments[s];
-            for k in start..start + len {
-                let p = self.arena[k as usize];
-                if p != apex {
-                    self.classify(points, p);
-                }
+            // Edge b -> apex: flat when next's far corner is on nf's plane.
+            let c = points[self.vert(next, 1) as usize];
+            if self.side(points, nf, c) == Ordering::Equal {
+                self.faces[nf as usize].flat |= 2;
+                self.faces[next as usize].flat |= 4;
             }
         }
-        self.distribute();
         Ok(())
     }
 
+    /// A fresh visit epoch `e`: marks `e`, `e + 1` and `e + 2` are unused by any face.
     fn next_epoch(&mut self) {
-        self.epoch = self.epoch.wrapping_add(2);
-        if self.epoch < 2 {
+        self.epoch = self.epoch.wrapping_add(4);
+        if self.epoch < 4 {
             for f in &mut self.faces {
                 if f.mark != DEAD {
                     f.mark = 0;
                 }
             }
-            self.epoch = 2;
+            self.epoch = 4;
         }
     }
 
@@ -716,13 +847,14 @@ impl HullBuilder {
         let stamp = self.epoch;
         for &f in &self.work {
             let face = &mut self.faces[f as usize];
-            if face.mark == DEAD || face.conf_len == 0 || face.mark == stamp {
+            let c = &mut self.conf[f as usize];
+            if face.mark == DEAD || c.len == 0 || face.mark == stamp {
                 continue;
             }
             face.mark = stamp;
-            let s = face.conf_start as usize;
-            let l = face.conf_len as usize;
-            face.conf_start = out.len() as u32;
+            let s = c.start as usize;
+            let l = c.len as usize;
+            c.start = out.len() as u32;
             out.extend_from_slice(&self.arena[s..s + l]);
         }
         self.arena_spare = std::mem::replace(&mut self.arena, out);
@@ -734,12 +866,12 @@ impl HullBuilder {
 
     fn finish(&mut self, points: &[DVec3], want_triangles: bool) -> ConvexHull {
         let n = points.len();
-        // Creases: edges whose two triangles are not coplanar. A point is extreme exactly when
-        // at least three creases meet at it (one: impossible; two: inside an edge; none: inside a face).
+        // Creases: edges whose two triangles are not coplanar (recorded as each edge was made).
+        // A point is extreme exactly when at least three creases meet at it (one: impossible;
+        // two: inside an edge; none: inside a face).
         let mut creases = vec![0u8; n];
         let mut triangles = Vec::new();
-        for f in 0..self.faces.len() {
-            let face = self.faces[f];
+        for (f, face) in self.faces.iter().enumerate() {
             if face.mark == DEAD {
                 continue;
             }
@@ -747,19 +879,13 @@ impl HullBuilder {
                 triangles.push(face.v);
             }
             for i in 0..3 {
-                let h = 3 * f + i;
-                let t = face.twin[i] as usize;
-                if h > t {
+                if (3 * f + i) as u32 > face.twin[i] || face.flat & (1 << i) != 0 {
                     continue;
                 }
-                let g = &self.faces[t / 3];
-                let d = g.v[(t % 3 + 2) % 3];
-                if self.side(points, f as u32, points[d as usize]) != Ordering::Equal {
-                    let a = face.v[i] as usize;
-                    let b = face.v[(i + 1) % 3] as usize;
-                    creases[a] = creases[a].saturating_add(1);
-                    creases[b] = creases[b].saturating_add(1);
-                }
+                let a = face.v[i] as usize;
+                let b = face.v[(i + 1) % 3] as usize;
+                creases[a] = creases[a].saturating_add(1);
+                creases[b] = creases[b].saturating_add(1);
             }
         }
         let mut is_vertex: Vec<bool> = creases.iter().map(|&c| c >= 3).collect();

@@ -1,9 +1,11 @@
-//! Differential tests: the quickhull against the brute-force Carathéodory oracle, validated.
+//! Differential tests: both hull algorithms against the brute-force Carathéodory oracle and
+//! against each other, validated.
 //! Seed and case count: `PITSIL_TEST_SEED`, `PITSIL_TEST_CASES` (default 3000).
 
 mod common;
 
 use common::{env_u64, small_case, Rng};
+use pitsil_core::hull::{Algorithm, HullBuilder};
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};
 use pitsil_core::{ConvexHull, DVec3, HullError};
 
@@ -14,8 +16,17 @@ fn brute(points: &[DVec3]) -> Vec<u32> {
         .collect()
 }
 
+/// The default (incremental) hull, checked against brute force, and quickhull's answer,
+/// which must be the same.
 fn check_case(points: &[DVec3], what: &str) -> Option<Vec<u32>> {
-    match ConvexHull::new(points) {
+    let inc = check_with(points, what, Algorithm::Incremental);
+    let qh = check_with(points, &format!("{what} (quickhull)"), Algorithm::Quickhull);
+    assert_eq!(inc, qh, "{what}: the algorithms disagree");
+    inc
+}
+
+fn check_with(points: &[DVec3], what: &str, algorithm: Algorithm) -> Option<Vec<u32>> {
+    match HullBuilder::new().algorithm(algorithm).build(points, true) {
         Ok(h) => {
             if let Err(e) = check_hull(points, &h) {
                 panic!("{what}: validator: {e}\npoints: {points:?}");
@@ -139,6 +150,80 @@ fn larger_structured_sets_validate() {
     shell.push(DVec3::ZERO);
     let h = ConvexHull::new(&shell).unwrap();
     check_hull(&shell, &h).unwrap();
+}
+
+/// Sets large enough for the spatial presort (4096 points and more), with the degeneracies of
+/// the small cases: both algorithms validate and agree.
+#[test]
+fn presorted_structured_sets_agree_between_algorithms() {
+    let mut rng = Rng(11);
+    let lattice: Vec<DVec3> = (0..20 * 20 * 20)
+        .map(|i| DVec3::new((i % 20) as f64, ((i / 20) % 20) as f64, (i / 400) as f64))
+        .collect();
+    let cube_surface: Vec<DVec3> = (0..6000)
+        .map(|_| {
+            let mut p = DVec3::new(rng.below(9) as f64, rng.below(9) as f64, rng.below(9) as f64);
+            let axis = rng.below(3) as usize;
+            p[axis] = if rng.below(2) == 0 { 0.0 } else { 8.0 };
+            p
+        })
+        .collect();
+    let sph = common::cospherical_lattice();
+    let mut cospherical: Vec<DVec3> = (0..5000).map(|i| sph[i % sph.len()]).collect();
+    cospherical.extend((0..500).map(|_| DVec3::new(rng.f64(), rng.f64(), rng.f64())));
+    let mut shell: Vec<DVec3> = (0..20_000)
+        .map(|_| rng.unit() * (1.0 - 1e-5 * rng.f64()))
+        .collect();
+    shell.push(DVec3::ZERO);
+    let mut dup_shell = shell.clone();
+    dup_shell.extend_from_slice(&shell[..3000]);
+    let mut half_plane: Vec<DVec3> = (0..5000)
+        .map(|_| DVec3::new(rng.below(30) as f64, rng.below(30) as f64, 0.0))
+        .collect();
+    half_plane.extend((0..5000).map(|_| DVec3::new(rng.f64() * 29.0, rng.f64() * 29.0, rng.f64() * 5.0)));
+    for (name, pts) in [
+        ("lattice", &lattice),
+        ("cube surface", &cube_surface),
+        ("cospherical", &cospherical),
+        ("shell", &shell),
+        ("shell with duplicates", &dup_shell),
+        ("lattice plane under random points", &half_plane),
+    ] {
+        let a = HullBuilder::new().build(pts, true).unwrap();
+        check_hull(pts, &a).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let b = HullBuilder::new()
+            .algorithm(Algorithm::Quickhull)
+            .build(pts, true)
+            .unwrap();
+        check_hull(pts, &b).unwrap_or_else(|e| panic!("{name} (quickhull): {e}"));
+        assert_eq!(a.vertices, b.vertices, "{name}");
+    }
+    assert_eq!(
+        HullBuilder::new().vertices(&lattice).unwrap().len(),
+        8,
+        "a lattice cube has 8 extreme points"
+    );
+}
+
+/// A first tetrahedron so flat that no f64 point lies strictly inside it: the incremental
+/// construction has no centre to walk from and must hand over to quickhull, with the same answer.
+#[test]
+fn flat_first_tetrahedron_falls_back() {
+    // Around 2^52 the coordinates are integers; d is one unit off the plane x = y of a, b, c,
+    // so every point strictly inside has 0 < x − y < 1: none is representable.
+    let k = 2f64.powi(52);
+    let mut pts = vec![
+        DVec3::new(k, k, 0.0),
+        DVec3::new(k + 4.0, k + 4.0, 0.0),
+        DVec3::new(k, k, 4.0),
+        DVec3::new(k + 1.0, k, 1.0),
+    ];
+    pts.push(DVec3::new(k + 2.0, k + 2.0, 0.0));
+    pts.push(DVec3::new(k + 1.0, k + 1.0, 1.0));
+    let h = ConvexHull::new(&pts).unwrap();
+    check_hull(&pts, &h).unwrap();
+    assert_eq!(h.vertices, vec![0, 1, 2, 3]);
+    assert_eq!(h.vertices, brute(&pts));
 }
 
 #[test]

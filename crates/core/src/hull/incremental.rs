@@ -1,0 +1,370 @@
+//! Randomized incremental insertion with point location by walking (no conflict lists).
+//!
+//! The points are inserted in a biased randomized insertion order (BRIO: rounds of doubling
+//! size, each in the spatial order of the presort). A fixed point `c` strictly inside the first
+//! tetrahedron stays strictly inside every later hull, so the hull is star-shaped around it:
+//! the cones from `c` over the faces tile space. A new point `q` is located by walking from
+//! the last face touched to the face whose cone holds `q` (exact signs of `q` against the planes
+//! through `c` and each edge), then compared with that face's plane: strictly above, it is
+//! inserted (the faces it sees are replaced by a cone to it); on or below, it lies in the
+//! tetrahedron of `c` and that face, inside the hull, and is dropped for good.
+
+use super::{initial_simplex, HullBuilder, HullError, NONE};
+use crate::predicates::{above, Plane};
+use glam::DVec3;
+use std::cmp::Ordering;
+
+/// The first round holds about this many points.
+const FIRST_ROUND: usize = 128;
+
+impl HullBuilder {
+    /// Puts the points, multiplied by `scale_by`, into `self.sorted` in the order of a 2D Hilbert
+    /// curve over their directions from the centre of the first tetrahedron (octahedral map,
+    /// 16 bits per axis), with `self.perm[i]` the input index of sorted point `i`; the walks
+    /// happen on exactly these directions. Returns the first tetrahedron in sorted indices.
+    pub(super) fn presort_by_direction(
+        &mut self,
+        points: &[DVec3],
+        scale_by: (f64, f64),
+    ) -> Result<[u32; 4], HullError> {
+        let n = points.len();
+        // Scaled coordinates only when the predicates need them; the keys are only an order.
+        let scaled;
+        let src: &[DVec3] = if scale_by == (1.0, 1.0) {
+            points
+        } else {
+            scaled = points
+                .iter()
+                .map(|&p| p * scale_by.0 * scale_by.1)
+                .collect::<Vec<_>>();
+            &scaled
+        };
+        let simplex = initial_simplex(src)?;
+        let [a, b, c, d] = simplex.map(|i| src[i as usize]);
+        let centre = ((a + b) + (c + d)) * 0.25;
+        self.keys.clear();
+        self.keys.extend(
+            src.iter()
+                .enumerate()
+                .map(|(i, &p)| (direction_key(p - centre) >> 2, i as u32)),
+        );
+        radix_sort_30(&mut self.keys, &mut self.keys_spare);
+        self.perm.clear();
+        self.perm.extend(self.keys.iter().map(|&(_, i)| i));
+        self.sorted.clear();
+        self.sorted.reserve(n);
+        self.sorted.extend(self.perm.iter().map(|&i| src[i as usize]));
+        // Release the sort buffers: they are as large as the input.
+        self.keys = Vec::new();
+        self.keys_spare = Vec::new();
+        let mut out = [NONE; 4];
+        for (j, &i) in self.perm.iter().enumerate() {
+            for k in 0..4 {
+                if simplex[k] == i {
+                    out[k] = j as u32;
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// Inserts every point but the tetrahedron `s` (faces 0 to 3, already built) in BRIO order.
+    /// Returns `Ok(false)` when no interior point could be fixed (the caller then uses quickhull).
+    pub(super) fn run_incremental(&mut self, points: &[DVec3], s: [u32; 4]) -> Result<bool, HullError> {
+        let [a, b, c, d] = s.map(|i| points[i as usize]);
+        let centre = ((a + b) + (c + d)) * 0.25;
+        if (0..4).any(|f| self.side(points, f, centre) != Ordering::Less) {
+            return Ok(false);
+        }
+        let rounds = self.brio_order(points.len(), s);
+        let order = std::mem::take(&mut self.order);
+        let mut last = 0u32;
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        for w in rounds.windows(2) {
+            for &p in &order[w[0]..w[1]] {
+                let q = points[p as usize];
+                let f = self.locate(points, centre, q, last, &mut rng)?;
+                match self.side(points, f, q) {
+                    Ordering::Greater => {
+                        self.find_visible(points, f, q);
+                        self.free_visible();
+                        self.build_cone(points, p)?;
+                        last = self.new_faces[0];
+                    }
+                    Ordering::Equal => {
+                        self.candidates.push(p);
+                        last = f;
+                    }
+                    Ordering::Less => last = f,
+                }
+            }
+        }
+        self.order = order;
+        Ok(true)
+    }
+
+    /// `self.order`: every index but `s`, in rounds that grow fourfold (the last round holds
+    /// three quarters of the points, the one before three quarters of the rest, and so on; a
+    /// point's round comes from a hash of its index), each round in index order (the presort's
+    /// spatial order). Returns the rounds' boundaries in `self.order`.
+    fn brio_order(&mut self, n: usize, s: [u32; 4]) -> Vec<usize> {
+        let mut rounds = 1usize;
+        while FIRST_ROUND << (2 * rounds) <= n {
+            rounds += 1;
+        }
+        // Rounds counted from the last: k with probability (3/4)·(1/4)^k, from pairs of ones
+        // at the bottom of the hash.
+        let round_of = |i: u32| -> usize {
+            let k = (crate::rng::mix64(u64::from(i)).trailing_ones() / 2) as usize;
+            rounds - 1 - k.min(rounds - 1)
+        };
+        let mut starts = vec![0usize; rounds + 1];
+        for i in 0..n as u32 {
+            starts[round_of(i) + 1] += 1;
+        }
+        for r in 0..rounds {
+            starts[r + 1] += starts[r];
+        }
+        self.order.clear();
+        self.order.resize(n, NONE);
+        for i in 0..n as u32 {
+            let slot = &mut starts[round_of(i)];
+            self.order[*slot] = i;
+            *slot += 1;
+        }
+        // Now starts[r] is the end of round r.
+        let ends = starts;
+        // Round boundaries, then drop the tetrahedron's corners (shifting the boundaries).
+        let mut bounds = vec![0usize];
+        let mut r = 0;
+        let mut removed = 0;
+        let mut out = 0;
+        for k in 0..n {
+            while r < rounds && k == ends[r] {
+                bounds.push(out);
+                r += 1;
+            }
+            let i = self.order[k];
+            if s.contains(&i) {
+                removed += 1;
+                continue;
+            }
+            self.order[out] = i;
+            out += 1;
+        }
+        while bounds.len() < rounds + 1 {
+            bounds.push(out);
+        }
+        self.order.truncate(n - removed);
+        bounds
+    }
+
+    /// A face whose closed cone from `centre` holds `q`, found by a stochastic visibility walk
+    /// from face `start` (alive); an exhaustive search if the walk is unexpectedly long.
+    fn locate(
+        &self,
+        points: &[DVec3],
+        centre: DVec3,
+        q: DVec3,
+        start: u32,
+        rng: &mut u64,
+    ) -> Result<u32, HullError> {
+        const NEXT: [usize; 5] = [0, 1, 2, 0, 1];
+        let limit = 64 + self.faces.len();
+        let mut f = start;
+        let mut entry = 3usize;
+        let mut steps = 0usize;
+        'walk: loop {
+            let face = &self.faces[f as usize];
+            *rng ^= *rng << 13;
+            *rng ^= *rng >> 7;
+            *rng ^= *rng << 17;
+            let r = (((*rng >> 32) * 3) >> 32) as usize;
+            for k in 0..3 {
+                let i = NEXT[r + k];
+                if i == entry {
+                    continue;
+                }
+                let a = points[face.v[i] as usize];
+                let b = points[face.v[NEXT[i + 1]] as usize];
+                if outside_edge(centre, a, b, q) {
+                    let t = face.twin[i];
+                    f = t / 3;
+                    entry = (t % 3) as usize;
+                    steps += 1;
+                    if steps > limit {
+                        return self.locate_exhaustively(points, centre, q);
+                    }
+                    continue 'walk;
+                }
+            }
+            return Ok(f);
+        }
+    }
+
+    /// The first live face whose closed cone from `centre` holds `q` (the cones tile space).
+    fn locate_exhaustively(&self, points: &[DVec3], centre: DVec3, q: DVec3) -> Result<u32, HullError> {
+        for (f, face) in self.faces.iter().enumerate() {
+            if face.mark == super::DEAD {
+                continue;
+            }
+            let inside = (0..3).all(|i| {
+                let a = points[face.v[i] as usize];
+                let b = points[face.v[(i + 1) % 3] as usize];
+                !outside_edge(centre, a, b, q)
+            });
+            if inside {
+                return Ok(f as u32);
+            }
+        }
+        // The cones from an interior point cover space: this would be a bug.
+        Err(HullError::Internal("no face's cone holds a point".into()))
+    }
+}
+
+/// Is `q` strictly on the far side (from the face) of the plane through `centre`, `a`, `b`?
+/// For a face `(a, b, d)` counter-clockwise from outside and `centre` inside, `d` is above
+/// `(centre, a, b)`.
+#[inline(always)]
+fn outside_edge(centre: DVec3, a: DVec3, b: DVec3, q: DVec3) -> bool {
+    match Plane::new(centre, a, b).test(q).certain {
+        Some(s) => s == Ordering::Less,
+        None => above(centre, a, b, q) == Ordering::Less,
+    }
+}
+
+/// Position of the direction `d` on a 2D Hilbert curve over the octahedral map of the sphere
+/// (16 bits per axis); 0 for the zero vector.
+fn direction_key(d: DVec3) -> u32 {
+    let l1 = d.x.abs() + d.y.abs() + d.z.abs();
+    if l1.is_nan() || l1 <= 0.0 || l1.is_infinite() {
+        return 0;
+    }
+    let r = 1.0 / l1;
+    let (mut u, mut v) = (d.x * r, d.y * r);
+    if d.z < 0.0 {
+        let (au, av) = (u.abs(), v.abs());
+        u = (1.0 - av).copysign(u);
+        v = (1.0 - au).copysign(v);
+    }
+    let quant = |t: f64| ((t + 1.0) * 32767.5).clamp(0.0, 65535.0) as u32;
+    hilbert_2d(quant(u), quant(v))
+}
+
+/// Two levels of the Hilbert curve at a time: entry `state << 4 | x2 << 2 | y2` (two bits
+/// of each coordinate, high bit first) holds the four-bit curve digit and the next state. A
+/// state is the transform of the sub-square: bit 0 swaps x and y, bit 1 complements both.
+const HILBERT: [u8; 64] = hilbert_table();
+
+const fn hilbert_table() -> [u8; 64] {
+    let mut t = [0u8; 64];
+    let mut idx = 0;
+    while idx < 64 {
+        let (mut swap, mut comp) = ((idx >> 4) as u32 & 1, (idx >> 5) as u32 & 1);
+        let (x2, y2) = ((idx >> 2) as u32 & 3, idx as u32 & 3);
+        let mut digit = 0u32;
+        let mut level = 0;
+        while level < 2 {
+            let shift = 1 - level;
+            let mut xb = ((x2 >> shift) & 1) ^ comp;
+            let mut yb = ((y2 >> shift) & 1) ^ comp;
+            let s = (xb ^ yb) & swap;
+            xb ^= s;
+            yb ^= s;
+            digit = (digit << 2) | ((3 * xb) ^ yb);
+            let turn = yb ^ 1;
+            swap ^= turn;
+            comp ^= turn & xb;
+            level += 1;
+        }
+        t[idx] = ((digit << 2) | (comp << 1) | swap) as u8;
+        idx += 1;
+    }
+    t
+}
+
+/// Index of cell `(x, y)` along the Hilbert curve of the 2^16 × 2^16 grid.
+fn hilbert_2d(x: u32, y: u32) -> u32 {
+    let mut state = 0u32;
+    let mut d = 0u32;
+    let mut shift = 16;
+    while shift > 0 {
+        shift -= 2;
+        let e = HILBERT[((state << 4) | (((x >> shift) & 3) << 2) | ((y >> shift) & 3)) as usize];
+        d = (d << 4) | u32::from(e >> 2);
+        state = u32::from(e & 3);
+    }
+    d
+}
+
+/// Stable LSD radix sort of `(key, index)` pairs by 30-bit keys, in two 15-bit passes.
+fn radix_sort_30(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>) {
+    let mut counts = vec![0usize; 1 << 15];
+    for pass in 0..2 {
+        let shift = 15 * pass;
+        counts.iter_mut().for_each(|c| *c = 0);
+        for &(k, _) in keys.iter() {
+            counts[((k >> shift) & 0x7fff) as usize] += 1;
+        }
+        let mut sum = 0;
+        for c in counts.iter_mut() {
+            let t = *c;
+            *c = sum;
+            sum += t;
+        }
+        spare.clear();
+        spare.resize(keys.len(), (0, 0));
+        for &(k, i) in keys.iter() {
+            let slot = &mut counts[((k >> shift) & 0x7fff) as usize];
+            spare[*slot] = (k, i);
+            *slot += 1;
+        }
+        std::mem::swap(keys, spare);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The textbook one-level-at-a-time Hilbert index, as the reference for the table.
+    fn hilbert_reference(mut x: u32, mut y: u32, n: u32) -> u32 {
+        let mut d = 0;
+        let mut s = n / 2;
+        while s > 0 {
+            let rx = u32::from(x & s != 0);
+            let ry = u32::from(y & s != 0);
+            d += s * s * ((3 * rx) ^ ry);
+            if ry == 0 {
+                if rx == 1 {
+                    x = n - 1 - x;
+                    y = n - 1 - y;
+                }
+                std::mem::swap(&mut x, &mut y);
+            }
+            s /= 2;
+        }
+        d
+    }
+
+    #[test]
+    fn hilbert_table_matches_the_reference_and_is_a_curve() {
+        let mut g = 12345u64;
+        for _ in 0..20_000 {
+            g = crate::rng::mix64(g);
+            let (x, y) = ((g & 0xffff) as u32, ((g >> 16) & 0xffff) as u32);
+            assert_eq!(hilbert_2d(x, y), hilbert_reference(x, y, 1 << 16), "{x} {y}");
+        }
+        // Consecutive cells of a 256 × 256 corner are neighbours.
+        let mut cells: Vec<(u32, u32, u32)> = Vec::new();
+        for x in 0..256 {
+            for y in 0..256 {
+                cells.push((hilbert_reference(x, y, 256), x, y));
+            }
+        }
+        cells.sort_unstable();
+        for w in cells.windows(2) {
+            assert_eq!(w[0].1.abs_diff(w[1].1) + w[0].2.abs_diff(w[1].2), 1);
+        }
+    }
+}
