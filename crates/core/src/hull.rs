@@ -278,15 +278,13 @@ impl HullBuilder {
         if points.len() >= NONE as usize {
             return Err(HullError::TooManyPoints { count: points.len() });
         }
-        if let Some(index) = points.iter().position(|p| !p.is_finite()) {
-            return Err(HullError::NonFinite { index });
-        }
-        let scale = power_of_two_scale(points)?;
+        let scan = Scan::of(points)?;
+        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
         let simplex = if self.algorithm == Algorithm::Incremental {
-            Some(self.presort_by_direction(points, scale)?)
+            Some(self.presort_by_direction(points, scale, &scan.extremes)?)
         } else {
             self.presort(points, scale);
             None
@@ -926,6 +924,52 @@ impl HullBuilder {
     }
 }
 
+/// One pass over the input: the first non-finite point (an error), the range of the absolute
+/// values of the coordinates, and the points of smallest and largest x, y and z (first ones).
+struct Scan {
+    max: f64,
+    min_nonzero: f64,
+    extremes: [usize; 6],
+}
+
+impl Scan {
+    fn of(points: &[DVec3]) -> Result<Scan, HullError> {
+        let mut max = 0.0f64;
+        let mut min_nonzero = f64::INFINITY;
+        let mut ext = [0usize; 6];
+        let (mut lo, mut hi) = match points.first() {
+            Some(&p) => (p, p),
+            None => (DVec3::ZERO, DVec3::ZERO),
+        };
+        for (i, &p) in points.iter().enumerate() {
+            if !p.is_finite() {
+                return Err(HullError::NonFinite { index: i });
+            }
+            for axis in 0..3 {
+                let c = p[axis];
+                let a = c.abs();
+                max = max.max(a);
+                if a > 0.0 {
+                    min_nonzero = min_nonzero.min(a);
+                }
+                if c < lo[axis] {
+                    lo[axis] = c;
+                    ext[2 * axis] = i;
+                }
+                if c > hi[axis] {
+                    hi[axis] = c;
+                    ext[2 * axis + 1] = i;
+                }
+            }
+        }
+        Ok(Scan {
+            max,
+            min_nonzero,
+            extremes: ext,
+        })
+    }
+}
+
 /// A power of two that brings the largest coordinate to about 2^300 when coordinates are so
 /// large or so small that the predicates' products would overflow or underflow (beyond 2^300,
 /// below 2^-200, or subnormal), or 1; as
@@ -934,18 +978,7 @@ impl HullBuilder {
 /// Multiplying by a power of two is exact and keeps every orientation sign, so the hull of the
 /// scaled points is the hull of the input. When scaling would make some coordinate subnormal
 /// (and so round it), no scaling is done, or the input is refused as out of range.
-fn power_of_two_scale(points: &[DVec3]) -> Result<(f64, f64), HullError> {
-    let mut max = 0.0f64;
-    let mut min_nonzero = f64::INFINITY;
-    for p in points {
-        for c in p.to_array() {
-            let a = c.abs();
-            max = max.max(a);
-            if a > 0.0 {
-                min_nonzero = min_nonzero.min(a);
-            }
-        }
-    }
+fn scale_from_range(max: f64, min_nonzero: f64) -> Result<(f64, f64), HullError> {
     if max == 0.0 {
         return Ok((1.0, 1.0));
     }
@@ -1058,6 +1091,43 @@ fn initial_simplex(points: &[DVec3]) -> Result<[u32; 4], HullError> {
         };
     }
     Ok([a as u32, b as u32, c as u32, d as u32])
+}
+
+/// Four of the six axis extremes `ext` that span a tetrahedron exactly (coordinates multiplied
+/// by `scale`), chosen like [`initial_simplex`] does among all points, or `None` (the caller then
+/// searches all points).
+fn simplex_among_extremes(points: &[DVec3], ext: &[usize; 6], scale: (f64, f64)) -> Option<[u32; 4]> {
+    let p = ext.map(|i| points[i] * scale.0 * scale.1);
+    let (mut a, mut b, mut best) = (0, 0, -1.0);
+    for i in 0..6 {
+        for j in 0..6 {
+            let d = p[i].distance_squared(p[j]);
+            if d > best {
+                best = d;
+                a = i;
+                b = j;
+            }
+        }
+    }
+    let ab = p[b] - p[a];
+    let c = (0..6).max_by(|&i, &j| {
+        let di = ab.cross(p[i] - p[a]).length_squared();
+        let dj = ab.cross(p[j] - p[a]).length_squared();
+        di.total_cmp(&dj)
+    })?;
+    if collinear(p[a], p[b], p[c]) {
+        return None;
+    }
+    let plane = Plane::new(p[a], p[b], p[c]);
+    let d = (0..6).max_by(|&i, &j| {
+        let vi = plane.test(p[i]).value.abs();
+        let vj = plane.test(p[j]).value.abs();
+        vi.total_cmp(&vj)
+    })?;
+    if above(p[a], p[b], p[c], p[d]) == Ordering::Equal {
+        return None;
+    }
+    Some([ext[a] as u32, ext[b] as u32, ext[c] as u32, ext[d] as u32])
 }
 
 /// Number of distinct points, counting at most `cap`.

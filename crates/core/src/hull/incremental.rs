@@ -9,7 +9,7 @@
 //! inserted (the faces it sees are replaced by a cone to it); on or below, it lies in the
 //! tetrahedron of `c` and that face, inside the hull, and is dropped for good.
 
-use super::{initial_simplex, HullBuilder, HullError, NONE};
+use super::{initial_simplex, simplex_among_extremes, HullBuilder, HullError, NONE};
 use crate::predicates::{above, Plane};
 use glam::DVec3;
 use std::cmp::Ordering;
@@ -20,40 +20,48 @@ const FIRST_ROUND: usize = 128;
 impl HullBuilder {
     /// Puts the points, multiplied by `scale_by`, into `self.sorted` in the order of a 2D Hilbert
     /// curve over their directions from the centre of the first tetrahedron (octahedral map,
-    /// 16 bits per axis), with `self.perm[i]` the input index of sorted point `i`; the walks
+    /// 12 bits per axis), with `self.perm[i]` the input index of sorted point `i`; the walks
     /// happen on exactly these directions. Returns the first tetrahedron in sorted indices.
     pub(super) fn presort_by_direction(
         &mut self,
         points: &[DVec3],
         scale_by: (f64, f64),
+        extremes: &[usize; 6],
     ) -> Result<[u32; 4], HullError> {
         let n = points.len();
-        // Scaled coordinates only when the predicates need them; the keys are only an order.
-        let scaled;
-        let src: &[DVec3] = if scale_by == (1.0, 1.0) {
-            points
-        } else {
-            scaled = points
-                .iter()
-                .map(|&p| p * scale_by.0 * scale_by.1)
-                .collect::<Vec<_>>();
-            &scaled
+        // The first tetrahedron among the axis extremes, else among all (scaled) points.
+        let simplex = match simplex_among_extremes(points, extremes, scale_by) {
+            Some(s) => s,
+            None => {
+                let scaled: Vec<DVec3> = points.iter().map(|&p| p * scale_by.0 * scale_by.1).collect();
+                initial_simplex(&scaled)?
+            }
         };
-        let simplex = initial_simplex(src)?;
-        let [a, b, c, d] = simplex.map(|i| src[i as usize]);
+        // The order depends only on directions, so the keys are computed on the unscaled points
+        // about the unscaled centre (a power of two keeps directions).
+        let [a, b, c, d] = simplex.map(|i| points[i as usize]);
         let centre = ((a + b) + (c + d)) * 0.25;
+        let src = points;
         self.keys.clear();
         self.keys.extend(
             src.iter()
                 .enumerate()
-                .map(|(i, &p)| (direction_key(p - centre) >> 2, i as u32)),
+                .map(|(i, &p)| (direction_key(p - centre), i as u32)),
         );
-        radix_sort_30(&mut self.keys, &mut self.keys_spare);
+        radix_sort_24(&mut self.keys, &mut self.keys_spare);
         self.perm.clear();
         self.perm.extend(self.keys.iter().map(|&(_, i)| i));
         self.sorted.clear();
         self.sorted.reserve(n);
-        self.sorted.extend(self.perm.iter().map(|&i| src[i as usize]));
+        if scale_by == (1.0, 1.0) {
+            self.sorted.extend(self.perm.iter().map(|&i| src[i as usize]));
+        } else {
+            self.sorted.extend(
+                self.perm
+                    .iter()
+                    .map(|&i| src[i as usize] * scale_by.0 * scale_by.1),
+            );
+        }
         // Release the sort buffers: they are as large as the input.
         self.keys = Vec::new();
         self.keys_spare = Vec::new();
@@ -234,7 +242,7 @@ fn outside_edge(centre: DVec3, a: DVec3, b: DVec3, q: DVec3) -> bool {
 }
 
 /// Position of the direction `d` on a 2D Hilbert curve over the octahedral map of the sphere
-/// (16 bits per axis); 0 for the zero vector.
+/// (12 bits per axis); 0 for the zero vector.
 fn direction_key(d: DVec3) -> u32 {
     let l1 = d.x.abs() + d.y.abs() + d.z.abs();
     if l1.is_nan() || l1 <= 0.0 || l1.is_infinite() {
@@ -247,7 +255,7 @@ fn direction_key(d: DVec3) -> u32 {
         u = (1.0 - av).copysign(u);
         v = (1.0 - au).copysign(v);
     }
-    let quant = |t: f64| ((t + 1.0) * 32767.5).clamp(0.0, 65535.0) as u32;
+    let quant = |t: f64| ((t + 1.0) * 2047.5).clamp(0.0, 4095.0) as u32;
     hilbert_2d(quant(u), quant(v))
 }
 
@@ -283,11 +291,11 @@ const fn hilbert_table() -> [u8; 64] {
     t
 }
 
-/// Index of cell `(x, y)` along the Hilbert curve of the 2^16 × 2^16 grid.
+/// Index of cell `(x, y)` along the Hilbert curve of the 2^12 × 2^12 grid.
 fn hilbert_2d(x: u32, y: u32) -> u32 {
     let mut state = 0u32;
     let mut d = 0u32;
-    let mut shift = 16;
+    let mut shift = 12;
     while shift > 0 {
         shift -= 2;
         let e = HILBERT[((state << 4) | (((x >> shift) & 3) << 2) | ((y >> shift) & 3)) as usize];
@@ -297,14 +305,14 @@ fn hilbert_2d(x: u32, y: u32) -> u32 {
     d
 }
 
-/// Stable LSD radix sort of `(key, index)` pairs by 30-bit keys, in two 15-bit passes.
-fn radix_sort_30(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>) {
-    let mut counts = vec![0usize; 1 << 15];
+/// Stable LSD radix sort of `(key, index)` pairs by 24-bit keys, in two 12-bit passes.
+fn radix_sort_24(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>) {
+    let mut counts = vec![0usize; 1 << 12];
     for pass in 0..2 {
-        let shift = 15 * pass;
+        let shift = 12 * pass;
         counts.iter_mut().for_each(|c| *c = 0);
         for &(k, _) in keys.iter() {
-            counts[((k >> shift) & 0x7fff) as usize] += 1;
+            counts[((k >> shift) & 0xfff) as usize] += 1;
         }
         let mut sum = 0;
         for c in counts.iter_mut() {
@@ -315,7 +323,7 @@ fn radix_sort_30(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>) {
         spare.clear();
         spare.resize(keys.len(), (0, 0));
         for &(k, i) in keys.iter() {
-            let slot = &mut counts[((k >> shift) & 0x7fff) as usize];
+            let slot = &mut counts[((k >> shift) & 0xfff) as usize];
             spare[*slot] = (k, i);
             *slot += 1;
         }
@@ -353,7 +361,8 @@ mod tests {
         for _ in 0..20_000 {
             g = crate::rng::mix64(g);
             let (x, y) = ((g & 0xffff) as u32, ((g >> 16) & 0xffff) as u32);
-            assert_eq!(hilbert_2d(x, y), hilbert_reference(x, y, 1 << 16), "{x} {y}");
+            let (x, y) = (x & 0xfff, y & 0xfff);
+            assert_eq!(hilbert_2d(x, y), hilbert_reference(x, y, 1 << 12), "{x} {y}");
         }
         // Consecutive cells of a 256 × 256 corner are neighbours.
         let mut cells: Vec<(u32, u32, u32)> = Vec::new();
