@@ -18,6 +18,8 @@ use std::fmt;
 
 mod incremental;
 
+pub use incremental::direction_order;
+
 const NONE: u32 = u32::MAX;
 
 /// Why a hull could not be built.
@@ -183,6 +185,8 @@ pub struct HullBuilder {
     // Quickhull only: keep a conflict list per face.
     track_conflicts: bool,
     algorithm: Algorithm,
+    // `build_presorted`'s prefix of likely vertices (0: none).
+    likely: usize,
 }
 
 /// Inputs at least this large are first put in Morton order, so that conflict lists, faces and
@@ -301,6 +305,57 @@ impl HullBuilder {
             *t = t.map(|v| self.perm[v as usize]);
         }
         Ok(hull)
+    }
+
+    /// Builds the hull of `points` taken in the given order, without the spatial presort of
+    /// [`HullBuilder::build`]: for callers that already hold the points in a coherent order
+    /// (such as [`direction_order`] about a point inside the hull, or about the viewpoint of
+    /// an HPR image). The first `likely` points are inserted first (in randomized rounds), then
+    /// the rest: put the points most likely to be vertices there, and most of the others are
+    /// dropped without ever entering the hull. The answer does not depend on the order or on
+    /// `likely`, only the time does.
+    ///
+    /// ```
+    /// use pitsil_core::{hull::{direction_order, HullBuilder}, DVec3};
+    /// let pts: Vec<DVec3> = (0..1000)
+    ///     .map(|i| {
+    ///         let t = i as f64 * 0.618;
+    ///         DVec3::new(t.cos(), t.sin(), (i as f64 / 500.0) - 1.0)
+    ///     })
+    ///     .collect();
+    /// let order = direction_order(&pts, DVec3::ZERO);
+    /// let sorted: Vec<DVec3> = order.iter().map(|&i| pts[i as usize]).collect();
+    /// let h = HullBuilder::new().build_presorted(&sorted, 0, false).unwrap();
+    /// let mut back: Vec<u32> = h.vertices.iter().map(|&k| order[k as usize]).collect();
+    /// back.sort_unstable();
+    /// assert_eq!(back, HullBuilder::new().vertices(&pts).unwrap());
+    /// ```
+    pub fn build_presorted(
+        &mut self,
+        points: &[DVec3],
+        likely: usize,
+        triangles: bool,
+    ) -> Result<ConvexHull, HullError> {
+        if points.len() >= NONE as usize {
+            return Err(HullError::TooManyPoints { count: points.len() });
+        }
+        let scan = Scan::of(points)?;
+        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
+        self.likely = likely;
+        let result = if scale == (1.0, 1.0) {
+            let simplex = simplex_among_extremes(points, &scan.extremes, scale);
+            self.build_sorted(points, triangles, simplex)
+        } else {
+            let mut scaled = std::mem::take(&mut self.sorted);
+            scaled.clear();
+            scaled.extend(points.iter().map(|&p| p * scale.0 * scale.1));
+            let simplex = simplex_among_extremes(points, &scan.extremes, scale);
+            let r = self.build_sorted(&scaled, triangles, simplex);
+            self.sorted = scaled;
+            r
+        };
+        self.likely = 0;
+        result
     }
 
     fn build_in_order(&mut self, points: &[DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
@@ -465,7 +520,7 @@ impl HullBuilder {
     }
 
     /// Exact sign of `point` against face `f`'s plane, through the filter.
-    #[inline]
+    #[inline(always)]
     fn side(&self, points: &[DVec3], f: u32, p: DVec3) -> Ordering {
         let face = &self.faces[f as usize];
         let a = points[face.v[0] as usize];
@@ -476,7 +531,7 @@ impl HullBuilder {
         };
         match plane.test(p).certain {
             Some(s) => s,
-            None => above(a, points[face.v[1] as usize], points[face.v[2] as usize], p),
+            None => exact_side(points, face.v, p),
         }
     }
 
@@ -922,6 +977,18 @@ impl HullBuilder {
             }
         }
     }
+}
+
+/// The exact predicate behind [`HullBuilder::side`]'s filter (rarely needed: kept out of line).
+#[cold]
+#[inline(never)]
+fn exact_side(points: &[DVec3], v: [u32; 3], p: DVec3) -> Ordering {
+    above(
+        points[v[0] as usize],
+        points[v[1] as usize],
+        points[v[2] as usize],
+        p,
+    )
 }
 
 /// One pass over the input: the first non-finite point (an error), the range of the absolute

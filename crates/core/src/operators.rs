@@ -120,6 +120,64 @@ impl OperatorContext {
             .filter(|&i| i < n && points[i as usize] != center)
             .collect())
     }
+
+    /// [`OperatorContext::hull_of_images`] of the points `order` selects, taken in that order
+    /// (coherent in space: [`crate::hull::direction_order`] about `center` suits every inversion
+    /// about `center`, since inversions keep directions), the first `likely` of them inserted
+    /// first (see [`HullBuilder::build_presorted`]). Indices into `points`, ascending; the same
+    /// set whatever the order.
+    ///
+    /// ```
+    /// use pitsil_core::{hull::direction_order, operators::OperatorContext, DVec3, Inversion};
+    /// let pts: Vec<DVec3> = (0..200)
+    ///     .map(|i| { let t = i as f64 * 0.7; DVec3::new(t.cos(), t.sin(), (i % 7) as f64 * 0.1) })
+    ///     .collect();
+    /// let c = DVec3::new(0.0, 0.0, 3.0);
+    /// let inv = Inversion::Exponential { gamma: -0.01 };
+    /// let mut ctx = OperatorContext::new();
+    /// let order = direction_order(&pts, c);
+    /// let a = ctx.hull_of_images_ordered(&pts, c, inv, &order, 0).unwrap();
+    /// assert_eq!(a, ctx.hull_of_images(&pts, c, inv).unwrap());
+    /// ```
+    pub fn hull_of_images_ordered(
+        &mut self,
+        points: &[DVec3],
+        center: DVec3,
+        inversion: Inversion,
+        order: &[u32],
+        likely: usize,
+    ) -> Result<Vec<u32>, OperatorError> {
+        if !center.is_finite() {
+            return Err(OperatorError::NonFiniteViewpoint);
+        }
+        if let Some(&i) = order.iter().find(|&&i| !points[i as usize].is_finite()) {
+            return Err(OperatorError::Hull(HullError::NonFinite { index: i as usize }));
+        }
+        self.images.clear();
+        self.images.reserve(order.len() + 1);
+        // The viewpoint itself, at the origin after translation, goes first (with the likely ones).
+        self.images.push(DVec3::ZERO);
+        self.images.extend(
+            order
+                .iter()
+                .map(|&i| invert_point(points[i as usize], center, inversion)),
+        );
+        let likely = if likely > 0 {
+            likely.min(order.len()) + 1
+        } else {
+            0
+        };
+        let hull = self.builder.build_presorted(&self.images, likely, false)?;
+        let mut out: Vec<u32> = hull
+            .vertices
+            .into_iter()
+            .filter(|&k| k > 0)
+            .map(|k| order[k as usize - 1])
+            .filter(|&i| points[i as usize] != center)
+            .collect();
+        out.sort_unstable();
+        Ok(out)
+    }
 }
 
 /// Hidden point removal: the indices of the points visible from `viewpoint`.

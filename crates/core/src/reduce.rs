@@ -12,6 +12,7 @@
 //! `t_i ≤ sil_tone_j`. Levels need not be nested: every level is tested.
 
 use crate::gamma::auto_gamma;
+use crate::hull::direction_order;
 use crate::inversion::Inversion;
 use crate::operators::{OperatorContext, OperatorError};
 use crate::rng::uniform;
@@ -338,7 +339,24 @@ pub fn visible_mask(
     if options.range {
         return Ok(vec![true; points.len()]);
     }
-    let v = ctx.hull_of_images(points, viewpoint, Inversion::Exponential { gamma: gamma_v })?;
+    let order = direction_order(points, viewpoint);
+    visible_mask_in_order(ctx, points, viewpoint, gamma_v, &order)
+}
+
+fn visible_mask_in_order(
+    ctx: &mut OperatorContext,
+    points: &[DVec3],
+    viewpoint: DVec3,
+    gamma_v: f64,
+    order: &[u32],
+) -> Result<Vec<bool>, OperatorError> {
+    let v = ctx.hull_of_images_ordered(
+        points,
+        viewpoint,
+        Inversion::Exponential { gamma: gamma_v },
+        order,
+        0,
+    )?;
     let mut mask = vec![false; points.len()];
     for i in v {
         mask[i as usize] = true;
@@ -366,9 +384,54 @@ pub fn run_job(
     options: &ReduceOptions,
     job: CascadeJob,
 ) -> Result<Vec<u32>, OperatorError> {
+    let orders = JobOrders::new(&direction_order(points, viewpoint), visible);
+    run_job_in_order(ctx, points, viewpoint, gamma_v, &orders, options, job)
+}
+
+/// The insertion orders of the cascade's hulls, shared by all of them: every image of the
+/// points about the viewpoint has the points' directions, so one [`direction_order`] serves
+/// all. The pit hulls take `V` first (most of their vertices are in `V`; the hidden points
+/// then mostly fall inside at once), the silhouette hulls take `V` only.
+struct JobOrders {
+    /// `V` in direction order, then the other points in direction order.
+    v_first: Vec<u32>,
+    /// How many of `v_first` are in `V`.
+    v_count: usize,
+}
+
+impl JobOrders {
+    fn new(order: &[u32], visible: &[bool]) -> Self {
+        let mut v_first: Vec<u32> = order
+            .iter()
+            .copied()
+            .filter(|&i| visible.get(i as usize) == Some(&true))
+            .collect();
+        let v_count = v_first.len();
+        v_first.extend(
+            order
+                .iter()
+                .copied()
+                .filter(|&i| visible.get(i as usize) != Some(&true)),
+        );
+        JobOrders { v_first, v_count }
+    }
+}
+
+fn run_job_in_order(
+    ctx: &mut OperatorContext,
+    points: &[DVec3],
+    viewpoint: DVec3,
+    gamma_v: f64,
+    orders: &JobOrders,
+    options: &ReduceOptions,
+    job: CascadeJob,
+) -> Result<Vec<u32>, OperatorError> {
     let g = job_gamma(gamma_v, options, job);
+    let inversion = Inversion::Exponential { gamma: g };
     match job {
-        CascadeJob::Pit(_) => ctx.hull_of_images(points, viewpoint, Inversion::Exponential { gamma: g }),
+        CascadeJob::Pit(_) => {
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, &orders.v_first, orders.v_count)
+        }
         CascadeJob::Sil(j) => {
             if !(g > 0.0 && g < 1.0) {
                 return Err(OperatorError::BadParameter(format!(
@@ -376,15 +439,9 @@ pub fn run_job(
                     j + 1
                 )));
             }
-            if options.range {
-                return ctx.hull_of_images(points, viewpoint, Inversion::Exponential { gamma: g });
-            }
-            let v_index: Vec<u32> = (0..points.len() as u32)
-                .filter(|&i| visible[i as usize])
-                .collect();
-            let v_points: Vec<DVec3> = v_index.iter().map(|&i| points[i as usize]).collect();
-            let local = ctx.hull_of_images(&v_points, viewpoint, Inversion::Exponential { gamma: g })?;
-            Ok(local.into_iter().map(|k| v_index[k as usize]).collect())
+            // Range mode: V is every point, so this is TPO of P.
+            let v = &orders.v_first[..orders.v_count];
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, v, 0)
         }
     }
 }
@@ -507,13 +564,20 @@ pub fn reduce_with_progress(
 ) -> Result<Reduction, ReduceError> {
     options.validate()?;
     let gamma_v = resolve_gamma(points, viewpoint, options);
+    let order = direction_order(points, viewpoint);
     // V's workspace is dropped before the cascade, so it does not sit beside the level hulls.
-    let visible = visible_mask(&mut OperatorContext::new(), points, viewpoint, gamma_v, options)?;
+    let visible = if options.range {
+        vec![true; points.len()]
+    } else {
+        visible_mask_in_order(&mut OperatorContext::new(), points, viewpoint, gamma_v, &order)?
+    };
     on_hull();
+    let orders = JobOrders::new(&order, &visible);
+    drop(order);
     let mut ctx = OperatorContext::new();
     let jobs = cascade_jobs(options);
     let run = |ctx: &mut OperatorContext, job: CascadeJob| {
-        let r = run_job(ctx, points, viewpoint, gamma_v, &visible, options, job);
+        let r = run_job_in_order(ctx, points, viewpoint, gamma_v, &orders, options, job);
         on_hull();
         r
     };

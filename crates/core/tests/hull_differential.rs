@@ -250,3 +250,37 @@ fn huge_and_tiny_coordinates_keep_the_answer() {
         }
     }
 }
+
+/// `build_presorted` gives the same vertex set whatever the order and the likely prefix.
+#[test]
+fn presorted_orders_and_likely_prefixes_give_the_same_hull() {
+    use pitsil_core::hull::direction_order;
+    let mut rng = Rng(5);
+    for case in 0..40u64 {
+        let n = 50 + 400 * (case as usize % 5);
+        let mut pts: Vec<DVec3> = (0..n).map(|_| rng.unit() * (1.0 - 1e-5 * rng.f64())).collect();
+        if case % 2 == 0 {
+            pts.extend(small_case(&mut rng, case % 6));
+        }
+        let expect = HullBuilder::new().vertices(&pts).unwrap();
+        let centre = if case % 3 == 0 {
+            DVec3::ZERO
+        } else {
+            DVec3::new(0.3, -0.2, 0.1)
+        };
+        let order = direction_order(&pts, centre);
+        let sorted: Vec<DVec3> = order.iter().map(|&i| pts[i as usize]).collect();
+        for likely in [0, 1, n / 3, pts.len()] {
+            for algorithm in [Algorithm::Incremental, Algorithm::Quickhull] {
+                let h = HullBuilder::new()
+                    .algorithm(algorithm)
+                    .build_presorted(&sorted, likely, true)
+                    .unwrap();
+                check_hull(&sorted, &h).unwrap();
+                let mut back: Vec<u32> = h.vertices.iter().map(|&k| order[k as usize]).collect();
+                back.sort_unstable();
+                assert_eq!(back, expect, "case {case} likely {likely} {algorithm:?}");
+            }
+        }
+    }
+}

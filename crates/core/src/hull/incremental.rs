@@ -116,15 +116,23 @@ impl HullBuilder {
     /// point's round comes from a hash of its index), each round in index order (the presort's
     /// spatial order). Returns the rounds' boundaries in `self.order`.
     fn brio_order(&mut self, n: usize, s: [u32; 4]) -> Vec<usize> {
-        let mut rounds = 1usize;
-        while FIRST_ROUND << (2 * rounds) <= n {
-            rounds += 1;
+        // With a prefix of likely vertices, the rounds cover the prefix and the rest of the
+        // points follow as one more round.
+        let likely = self.likely.min(n);
+        let m = if likely > 0 { likely } else { n };
+        let mut brio_rounds = 1usize;
+        while FIRST_ROUND << (2 * brio_rounds) <= m {
+            brio_rounds += 1;
         }
+        let rounds = brio_rounds + usize::from(likely > 0);
         // Rounds counted from the last: k with probability (3/4)·(1/4)^k, from pairs of ones
         // at the bottom of the hash.
         let round_of = |i: u32| -> usize {
+            if likely > 0 && i as usize >= likely {
+                return brio_rounds;
+            }
             let k = (crate::rng::mix64(u64::from(i)).trailing_ones() / 2) as usize;
-            rounds - 1 - k.min(rounds - 1)
+            brio_rounds - 1 - k.min(brio_rounds - 1)
         };
         let mut starts = vec![0usize; rounds + 1];
         for i in 0..n as u32 {
@@ -239,6 +247,30 @@ fn outside_edge(centre: DVec3, a: DVec3, b: DVec3, q: DVec3) -> bool {
         Some(s) => s == Ordering::Less,
         None => above(centre, a, b, q) == Ordering::Less,
     }
+}
+
+/// Indices of `points` sorted along a Hilbert curve over their directions from `centre` (the
+/// order [`HullBuilder::build_presorted`] wants; stable, so equal directions keep input order).
+/// Points equal to `centre` or not finite come first.
+///
+/// ```
+/// use pitsil_core::{hull::direction_order, DVec3};
+/// let pts = [DVec3::X, DVec3::Y, -DVec3::X, DVec3::new(1.0, 0.01, 0.0)];
+/// let order = direction_order(&pts, DVec3::ZERO);
+/// assert_eq!(order.len(), 4);
+/// // The two nearly parallel directions are neighbours in the order.
+/// let pos = |i: u32| order.iter().position(|&k| k == i).unwrap();
+/// assert_eq!(pos(0).abs_diff(pos(3)), 1);
+/// ```
+pub fn direction_order(points: &[DVec3], centre: DVec3) -> Vec<u32> {
+    let mut keys: Vec<(u32, u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, &p)| (direction_key(p - centre), i as u32))
+        .collect();
+    let mut spare = Vec::new();
+    radix_sort_24(&mut keys, &mut spare);
+    keys.into_iter().map(|(_, i)| i).collect()
 }
 
 /// Position of the direction `d` on a 2D Hilbert curve over the octahedral map of the sphere
