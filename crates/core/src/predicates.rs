@@ -18,7 +18,7 @@ const EPS: f64 = f64::EPSILON * 0.5;
 
 /// Relative error factor of the plane filter. The worst case is `8ε + O(ε²)`
 /// (see `ARCHITECTURE.md`); 10ε leaves room for the `O(ε²)` terms and the rounding of the bound.
-const PLANE_ERR: f64 = 10.0 * EPS;
+pub(crate) const PLANE_ERR: f64 = 10.0 * EPS;
 
 /// Smallest bound the filter trusts: below it, products may have underflowed and the exact
 /// predicate decides.

@@ -10,7 +10,7 @@
 //! tetrahedron of `c` and that face, inside the hull, and is dropped for good.
 
 use super::{initial_simplex, simplex_among_extremes, HullBuilder, HullError, NONE};
-use crate::predicates::{above, Plane};
+use crate::predicates::{above, Plane, PLANE_ERR, TINY};
 use glam::DVec3;
 use std::cmp::Ordering;
 
@@ -84,6 +84,7 @@ impl HullBuilder {
         if (0..4).any(|f| self.side(points, f, centre) != Ordering::Less) {
             return Ok(false);
         }
+        let walk = Walk::new(points, centre);
         let rounds = self.brio_order(points.len(), s);
         let order = std::mem::take(&mut self.order);
         let mut last = 0u32;
@@ -91,7 +92,7 @@ impl HullBuilder {
         for w in rounds.windows(2) {
             for &p in &order[w[0]..w[1]] {
                 let q = points[p as usize];
-                let f = self.locate(points, centre, q, last, &mut rng)?;
+                let f = self.locate(points, &walk, q, last, &mut rng)?;
                 match self.side(points, f, q) {
                     Ordering::Greater => {
                         self.find_visible(points, f, q);
@@ -180,11 +181,13 @@ impl HullBuilder {
     fn locate(
         &self,
         points: &[DVec3],
-        centre: DVec3,
+        walk: &Walk,
         q: DVec3,
         start: u32,
         rng: &mut u64,
     ) -> Result<u32, HullError> {
+        let centre = walk.centre;
+        let (w, bound) = walk.prepare(q);
         const NEXT: [usize; 5] = [0, 1, 2, 0, 1];
         let limit = 64 + self.faces.len();
         let mut f = start;
@@ -203,7 +206,7 @@ impl HullBuilder {
                 }
                 let a = points[face.v[i] as usize];
                 let b = points[face.v[NEXT[i + 1]] as usize];
-                if outside_edge(centre, a, b, q) {
+                if walk.outside_edge(a, b, q, w, bound) {
                     let t = face.twin[i];
                     f = t / 3;
                     entry = (t % 3) as usize;
@@ -235,6 +238,58 @@ impl HullBuilder {
         }
         // The cones from an interior point cover space: this would be a bug.
         Err(HullError::Internal("no face's cone holds a point".into()))
+    }
+}
+
+/// What the walks share: the centre, and one error scale of the plane filter valid for every
+/// plane through the centre and two of the points.
+///
+/// [`Plane`] bounds the error of `((a−c)×(b−c))·(q−c)` by `err·|q−c|₁` with
+/// `err = PLANE_ERR·max_i(|u_j||v_k| + |u_k||v_j|)`, `u = a−c`, `v = b−c` (rounded). With
+/// `M` the largest `|p−c|∞` over all points (the same rounded differences), `err ≤ PLANE_ERR·2M²`,
+/// so one scale serves every edge, and most edge tests need no per-edge bound. When `M` is below
+/// 2^-500 (never after the prescaling of tiny inputs) the scale is 0 and every test takes the
+/// per-edge filter: products could underflow below what the relative bound covers.
+struct Walk {
+    centre: DVec3,
+    err: f64,
+}
+
+impl Walk {
+    fn new(points: &[DVec3], centre: DVec3) -> Self {
+        let m = points
+            .iter()
+            .map(|&p| (p - centre).abs().max_element())
+            .fold(0.0f64, f64::max);
+        let err = if m >= 2f64.powi(-500) {
+            PLANE_ERR * 2.0 * m * m * (1.0 + 8.0 * f64::EPSILON)
+        } else {
+            0.0
+        };
+        Walk { centre, err }
+    }
+
+    /// `q − centre` and the filter bound for `q` against any edge plane (0: none holds).
+    #[inline(always)]
+    fn prepare(&self, q: DVec3) -> (DVec3, f64) {
+        let w = q - self.centre;
+        let bound = self.err * (w.x.abs() + w.y.abs() + w.z.abs()) * (1.0 + 8.0 * f64::EPSILON);
+        (w, bound)
+    }
+
+    /// [`outside_edge`] through the shared bound first; `(w, bound)` from [`Walk::prepare`].
+    #[inline(always)]
+    fn outside_edge(&self, a: DVec3, b: DVec3, q: DVec3, w: DVec3, bound: f64) -> bool {
+        // n and its product with w are computed exactly as the plane filter computes them.
+        let n = (a - self.centre).cross(b - self.centre);
+        let value = n.dot(w);
+        if value > bound && bound > TINY {
+            false
+        } else if value < -bound && bound > TINY {
+            true
+        } else {
+            outside_edge(self.centre, a, b, q)
+        }
     }
 }
 
@@ -385,6 +440,51 @@ mod tests {
             s /= 2;
         }
         d
+    }
+
+    /// The shared-bound edge test agrees with the exact predicate on near-degenerate inputs:
+    /// thin shells, points nudged by a few ulps off edge planes, and wide coordinate ranges.
+    #[test]
+    fn shared_bound_edge_test_matches_exact() {
+        let mut g = 99u64;
+        let mut f = || {
+            g = crate::rng::mix64(g);
+            (g >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut decided_fast = 0usize;
+        for case in 0..200_000u32 {
+            let scale = 2f64.powi((case % 13) as i32 * 40 - 240);
+            let mut pt = || {
+                let v = DVec3::new(f() - 0.5, f() - 0.5, f() - 0.5).normalize_or_zero();
+                v * (1.0 - 1e-5 * f()) * scale
+            };
+            let pts: Vec<DVec3> = (0..8).map(|_| pt()).collect();
+            let centre = DVec3::new(f() - 0.5, f() - 0.5, f() - 0.5) * 0.1 * scale;
+            let walk = Walk::new(&pts, centre);
+            let (a, b) = (pts[0], pts[1]);
+            let mut q = pts[2];
+            if case % 3 == 0 {
+                // Onto the edge plane, then a few ulps off it.
+                let t = f();
+                q = centre + ((a - centre) * t + (b - centre) * (1.0 - t)) * 1.3;
+                q.x += q.x * f64::EPSILON * (f() - 0.5) * 8.0;
+            }
+            let (w, bound) = walk.prepare(q);
+            let fast = walk.outside_edge(a, b, q, w, bound);
+            assert_eq!(
+                fast,
+                above(centre, a, b, q) == Ordering::Less,
+                "{centre:?} {a:?} {b:?} {q:?}"
+            );
+            let n = (a - centre).cross(b - centre);
+            if n.dot(w).abs() > bound && bound > TINY {
+                decided_fast += 1;
+            }
+        }
+        assert!(
+            decided_fast > 100_000,
+            "the shared bound decided only {decided_fast}"
+        );
     }
 
     #[test]
