@@ -565,56 +565,96 @@ pub fn reduce_with_progress(
     options.validate()?;
     let gamma_v = resolve_gamma(points, viewpoint, options);
     let order = direction_order(points, viewpoint);
-    // V's workspace is dropped before the cascade, so it does not sit beside the level hulls.
-    let visible = if options.range {
-        vec![true; points.len()]
-    } else {
-        visible_mask_in_order(&mut OperatorContext::new(), points, viewpoint, gamma_v, &order)?
-    };
-    on_hull();
-    let orders = JobOrders::new(&order, &visible);
-    drop(order);
-    let mut ctx = OperatorContext::new();
     let jobs = cascade_jobs(options);
-    let run = |ctx: &mut OperatorContext, job: CascadeJob| {
-        let r = run_job_in_order(ctx, points, viewpoint, gamma_v, &orders, options, job);
+    let run = |ctx: &mut OperatorContext, orders: &JobOrders, job: CascadeJob| {
+        let r = run_job_in_order(ctx, points, viewpoint, gamma_v, orders, options, job);
         on_hull();
         r
     };
-    let results = run_jobs(&jobs, options.parallel, &mut ctx, &run);
+    let (visible, results) = if options.range {
+        on_hull();
+        let visible = vec![true; points.len()];
+        let orders = JobOrders::new(&order, &visible);
+        let results = run_jobs(&jobs, options.parallel, &orders, &run);
+        (visible, results)
+    } else {
+        cascade_after_v(points, viewpoint, gamma_v, options, &order, &jobs, on_hull, &run)?
+    };
     let sets = results.into_iter().collect::<Result<Vec<_>, _>>()?;
     Ok(combine(options, gamma_v, visible, &sets))
 }
 
-#[cfg(feature = "parallel")]
-fn run_jobs<F>(
+type JobResults = Vec<Result<Vec<u32>, OperatorError>>;
+
+/// `V`, then the level hulls (in [`cascade_jobs`] order). The pit hulls do not need `V`, so in
+/// parallel they start at once, beside `V`'s hull; the silhouette hulls follow `V`.
+#[allow(clippy::too_many_arguments)]
+fn cascade_after_v<F>(
+    points: &[DVec3],
+    viewpoint: DVec3,
+    gamma_v: f64,
+    options: &ReduceOptions,
+    order: &[u32],
     jobs: &[CascadeJob],
-    parallel: bool,
-    ctx: &mut OperatorContext,
+    on_hull: &(dyn Fn() + Sync),
     run: &F,
-) -> Vec<Result<Vec<u32>, OperatorError>>
+) -> Result<(Vec<bool>, JobResults), OperatorError>
 where
-    F: Fn(&mut OperatorContext, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
+    F: Fn(&mut OperatorContext, &JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
+{
+    let v_hull = || -> Result<Vec<bool>, OperatorError> {
+        // V's workspace is dropped before the silhouette hulls.
+        let v = visible_mask_in_order(&mut OperatorContext::new(), points, viewpoint, gamma_v, order)?;
+        on_hull();
+        Ok(v)
+    };
+    #[cfg(feature = "parallel")]
+    if options.parallel && rayon::current_num_threads() > 1 {
+        let (pits, sils): (Vec<CascadeJob>, Vec<CascadeJob>) =
+            jobs.iter().partition(|j| matches!(j, CascadeJob::Pit(_)));
+        // Without V yet, the pit hulls take the points in plain direction order.
+        let all = JobOrders::new(order, &vec![true; points.len()]);
+        let (pit_results, rest) = rayon::join(
+            || run_jobs(&pits, true, &all, run),
+            || -> Result<(Vec<bool>, JobResults), OperatorError> {
+                let visible = v_hull()?;
+                let orders = JobOrders::new(order, &visible);
+                let sil_results = run_jobs(&sils, true, &orders, run);
+                Ok((visible, sil_results))
+            },
+        );
+        let (visible, sil_results) = rest?;
+        let mut results = pit_results;
+        results.extend(sil_results);
+        return Ok((visible, results));
+    }
+    let visible = v_hull()?;
+    let orders = JobOrders::new(order, &visible);
+    let results = run_jobs(jobs, options.parallel, &orders, run);
+    Ok((visible, results))
+}
+
+#[cfg(feature = "parallel")]
+fn run_jobs<F>(jobs: &[CascadeJob], parallel: bool, orders: &JobOrders, run: &F) -> JobResults
+where
+    F: Fn(&mut OperatorContext, &JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
 {
     use rayon::prelude::*;
     if parallel && rayon::current_num_threads() > 1 {
         jobs.par_iter()
-            .map_init(OperatorContext::new, |c, &job| run(c, job))
+            .map_init(OperatorContext::new, |c, &job| run(c, orders, job))
             .collect()
     } else {
-        jobs.iter().map(|&job| run(ctx, job)).collect()
+        let mut ctx = OperatorContext::new();
+        jobs.iter().map(|&job| run(&mut ctx, orders, job)).collect()
     }
 }
 
 #[cfg(not(feature = "parallel"))]
-fn run_jobs<F>(
-    jobs: &[CascadeJob],
-    _parallel: bool,
-    ctx: &mut OperatorContext,
-    run: &F,
-) -> Vec<Result<Vec<u32>, OperatorError>>
+fn run_jobs<F>(jobs: &[CascadeJob], _parallel: bool, orders: &JobOrders, run: &F) -> JobResults
 where
-    F: Fn(&mut OperatorContext, CascadeJob) -> Result<Vec<u32>, OperatorError>,
+    F: Fn(&mut OperatorContext, &JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError>,
 {
-    jobs.iter().map(|&job| run(ctx, job)).collect()
+    let mut ctx = OperatorContext::new();
+    jobs.iter().map(|&job| run(&mut ctx, orders, job)).collect()
 }
