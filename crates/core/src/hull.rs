@@ -2,14 +2,17 @@
 //!
 //! A point is a hull vertex exactly when it is an extreme point of the convex hull of the
 //! input, decided with exact orientation signs ([`crate::predicates`]) on the given f64
-//! coordinates: no epsilons, no facet merging, no rescaling. Points inside a face or an edge
-//! are not vertices; every exact duplicate of an extreme point is reported too.
+//! coordinates: no epsilons, no facet merging (inputs whose products would overflow or
+//! underflow are multiplied by a power of two first, which keeps every sign). Points inside a
+//! face or an edge are not vertices; every exact duplicate of an extreme point is reported too.
 //!
 //! Layout (see `ARCHITECTURE.md`): triangles in flat index arrays (three vertex indices and three
 //! twin half-edges per face, half-edge `3f + i` runs from vertex `i` to vertex `i + 1` of face
-//! `f`), a free list of dead faces, conflict lists as segments of one contiguous arena that is
-//! compacted when garbage dominates, and visit epochs instead of cleared marks. Nothing is
-//! allocated per point: all scratch buffers live in a reusable [`HullBuilder`].
+//! `f`), a free list of dead faces and visit epochs instead of cleared marks. The incremental
+//! construction ([`Algorithm::Incremental`], in `incremental.rs`) locates each point by walking
+//! over the cones from a fixed interior point; quickhull ([`Algorithm::Quickhull`]) keeps conflict
+//! lists as segments of one contiguous arena. Nothing is allocated per point: all scratch
+//! buffers live in a reusable [`HullBuilder`].
 
 use crate::predicates::{above, collinear, Plane, TINY};
 use glam::DVec3;

@@ -3,7 +3,7 @@
 //!
 //! The crate is pure computation: no file I/O and no printing.
 //!
-//! * [`hull`]: an incremental quickhull with exact orientation signs ([`predicates`]),
+//! * [`hull`]: exact convex hulls (randomized incremental, or quickhull) with exact orientation signs ([`predicates`]),
 //!   checked by one shared validator ([`validate`]).
 //! * [`inversion`]: the exponential inversion `F_γ(p) = p‖p‖^(γ−1)` and Katz 2007 spherical
 //!   flipping.
