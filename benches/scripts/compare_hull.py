@@ -9,7 +9,7 @@ threads), times scipy's ConvexHull on the same array in-process (median), checks
 the same vertex set, prints the ratio, and reports pitsil's peak memory (max RSS) per point.
 Needs numpy and scipy (pip install numpy scipy).
 """
-import argparse, os, resource, statistics, subprocess, sys, tempfile, time
+import argparse, os, resource, shutil, statistics, subprocess, sys, tempfile, time
 import numpy as np
 from scipy.spatial import ConvexHull
 
@@ -82,6 +82,7 @@ def main():
         ok &= same and ratio >= target
         print(f"| {desc} | {len(pts):,} | {len(mine):,} | {mo:.3f} s | {mq:.3f} s | {ratio:.1f}x (target {target:g}x) | {same} | {rss / len(pts):.0f} B/point |")
         sys.stdout.flush()
+    shutil.rmtree(tmp, ignore_errors=True)
     print("all targets met" if ok else "some target missed")
 
 

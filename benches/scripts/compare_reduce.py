@@ -7,11 +7,11 @@ Usage: python3 benches/scripts/compare_reduce.py [--pitsil target/release/pitsil
 The model is converted once to a binary little-endian PLY (float64 x,y,z) so that parsers are not
 what is timed. Both sides use the paper's parameters: gamma_v = -1e-5, pit e = (0.01, 0.002, 0.001),
 silhouette s = pitsil's defaults, tones (1, 0.5, 0.25). pitsil is timed as a whole process
-(`pitsil reduce ... --indices`), with the default thread pool and with RAYON_NUM_THREADS=1; the
+(`pitsil reduce ... --indices`; one untimed run writes `--labels` for the agreement check), with the default thread pool and with RAYON_NUM_THREADS=1; the
 reference is timed in-process (the hulls and set logic). It prints medians, the ratio, and how
 well the two label sets agree (qhull is not exact, so a few near-degenerate points may differ).
 """
-import argparse, gzip, os, statistics, subprocess, sys, tempfile, time
+import argparse, gzip, os, shutil, statistics, subprocess, sys, tempfile, time
 import numpy as np
 from scipy.spatial import ConvexHull
 
@@ -94,8 +94,14 @@ def main():
     cmd = [a.pitsil, "reduce", ply, "--viewpoint", vp, "--gamma-v", str(GAMMA_V),
            "--pit-e", ",".join(map(str, PIT_E)), "--tones", ",".join(map(str, TONES)),
            "--sil-e", ",".join(map(str, SIL_E)), "--sil-tones", ",".join(map(str, TONES)),
-           "--seed", "1", "--indices", os.path.join(tmp, "sel.txt"), "--labels", os.path.join(tmp, "labels.csv"), "-q"]
+           "--seed", "1", "--indices", os.path.join(tmp, "sel.txt"), "-q"]
+    # The timed runs write the selected indices; one more run writes the labels for the check.
+    p = subprocess.run(cmd + ["--labels", os.path.join(tmp, "labels.csv")], capture_output=True, text=True)
+    if p.returncode:
+        sys.exit(p.stderr)
     times = {"2 threads": [], "1 thread": []}
+    ref = []
+    # Interleaved, so that both sides see the same load.
     for _ in range(a.repeat):
         for key, env in (("2 threads", {}), ("1 thread", {"RAYON_NUM_THREADS": "1"})):
             t = time.perf_counter()
@@ -103,8 +109,6 @@ def main():
             times[key].append(time.perf_counter() - t)
             if p.returncode:
                 sys.exit(p.stderr)
-    ref = []
-    for _ in range(a.repeat):
         t = time.perf_counter()
         vis, pit, sil = reference(pts, c)
         ref.append(time.perf_counter() - t)
@@ -121,6 +125,7 @@ def main():
     print(f"| pitsil reduce, whole process, RAYON_NUM_THREADS=1 | {m1:.3f} s | {mr / m1:.1f}x |")
     print(f"parallel speed-up of the levels (1 thread / 2 threads): {m1 / m2:.2f}x")
     print(f"label agreement with the qhull reference: visible {agree_v:.5f}, pit_level {agree_p:.5f}, sil_level {agree_s:.5f}")
+    shutil.rmtree(tmp, ignore_errors=True)
 
 
 if __name__ == "__main__":

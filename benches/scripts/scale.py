@@ -9,7 +9,7 @@ written once per size as binary little-endian float32 PLY into a temporary folde
 then reduced with `/usr/bin/time -v`, viewpoint `--view 0,0`. Prints wall time, peak RSS, bytes
 per point and the growth against n log n.
 """
-import argparse, gzip, math, os, re, subprocess, sys, tempfile
+import argparse, gzip, math, os, re, shutil, subprocess, sys, tempfile
 import numpy as np
 
 
@@ -75,6 +75,7 @@ def main():
         print(f"| {n:,} | {secs:.1f} s | {rss / 2**30:.2f} GiB | {rss / n:.0f} | {secs / nlogn / base:.2f} |")
         sys.stdout.flush()
         os.remove(path)
+    shutil.rmtree(tmp, ignore_errors=True)
 
 
 if __name__ == "__main__":
