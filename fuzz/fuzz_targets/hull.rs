@@ -4,8 +4,7 @@ use libfuzzer_sys::fuzz_target;
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};
 use pitsil_core::{hull::HullBuilder, ConvexHull, DVec3, HullError};
 use pitsil_fuzz::{
-    all_collinear, all_coplanar, decode_points, distinct, in_exact_range, known_bugs_enabled,
-    scaled_into_exact_range, Bytes,
+    all_collinear, all_coplanar, decode_points, distinct, in_exact_range, scaled_into_exact_range, Bytes,
 };
 
 fuzz_target!(|data: &[u8]| {
@@ -54,17 +53,10 @@ const BRUTE_MAX: usize = 16;
 
 fn check(pts: &[DVec3]) {
     let first_bad = pts.iter().position(|p| !p.is_finite());
-    // Known bugs (fuzz_regressions.rs, hull_wide_dynamic_range_*): finite sets whose
-    // coordinates span more than the exact range, so that the hull cannot prescale them, can
-    // end in a panic (index out of bounds, hull.rs add_point) or an Internal error. Skipped
-    // unless PITSIL_FUZZ_KNOWN_BUGS is set.
-    if first_bad.is_none()
-        && !known_bugs_enabled()
-        && !in_exact_range(pts)
-        && scaled_into_exact_range(pts).is_none()
-    {
-        return;
-    }
+    // Finding 4 (fixed; fuzz_regressions.rs, hull_wide_dynamic_range_index_out_of_bounds):
+    // finite sets whose coordinates span more than the exact range, so that the hull cannot
+    // prescale them, could panic (index out of bounds in hull.rs add_point). They are checked
+    // like any other set: no panic, no Internal error.
     let result = ConvexHull::new(pts);
     if let Some(i) = first_bad {
         assert_eq!(result, Err(HullError::NonFinite { index: i }), "points {pts:?}");
@@ -73,12 +65,10 @@ fn check(pts: &[DVec3]) {
     if !in_exact_range(pts) {
         // Outside the range where f64 orientation predicates are exact (overflow/underflow):
         // no oracle, but no panic and no internal failure either.
-        // Known bug (fuzz_regressions.rs, hull_subnormal_coordinates_internal_error): underflow
-        // in the predicates can break the horizon ("horizon is not a simple cycle").
+        // Finding 3 (fixed; fuzz_regressions.rs, hull_subnormal_coordinates_internal_error):
+        // underflow in the predicates broke the horizon ("horizon is not a simple cycle").
         if let Err(HullError::Internal(m)) = &result {
-            if known_bugs_enabled() || !m.contains("horizon") {
-                panic!("internal hull failure: {m}\npoints {pts:?}");
-            }
+            panic!("internal hull failure: {m}\npoints {pts:?}");
         }
         // The hull prescales huge or tiny sets by a power of two (exact): the outcome must be
         // that of the set scaled into the exact range, when its dynamic range allows
@@ -86,15 +76,13 @@ fn check(pts: &[DVec3]) {
         if let Some(scaled) = scaled_into_exact_range(pts) {
             let expect = ConvexHull::new(&scaled).map(|h| h.vertices);
             let got = result.map(|h| h.vertices);
-            // Known bug (fuzz_regressions.rs, hull_prescaling_underflows_small_differences):
-            // the hull prescales to a largest coordinate near 1, where small differences
-            // underflow. Checked only with PITSIL_FUZZ_KNOWN_BUGS set.
-            if known_bugs_enabled() && !matches!(expect, Err(HullError::Internal(_))) {
-                assert_eq!(
-                    got, expect,
-                    "power-of-two scaling changes the hull\npoints {pts:?}"
-                );
-            }
+            // Finding 9 (fixed; fuzz_regressions.rs, hull_prescaling_underflows_small_differences):
+            // the hull prescaled to a largest coordinate near 1, where small differences
+            // underflowed. An Internal error on the rescaled set fails here too.
+            assert_eq!(
+                got, expect,
+                "power-of-two scaling changes the hull\npoints {pts:?}"
+            );
         }
         return;
     }

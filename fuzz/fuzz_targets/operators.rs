@@ -60,18 +60,9 @@ fuzz_target!(|data: &[u8]| {
                     None => return,
                 }
             }
-            // Known bug (fuzz_regressions.rs, hpr_images_of_mixed_magnitude_miss_a_vertex):
-            // images spanning more than 2^250 in magnitude can lose a vertex. Checked only with
-            // PITSIL_FUZZ_KNOWN_BUGS set.
-            let mags = imgs
-                .iter()
-                .flat_map(|p| p.to_array())
-                .map(f64::abs)
-                .filter(|&a| a > 0.0);
-            let (lo, hi) = mags.fold((f64::INFINITY, 0.0f64), |(lo, hi), a| (lo.min(a), hi.max(a)));
-            if !pitsil_fuzz::known_bugs_enabled() && hi > lo * pitsil_fuzz::pow2(250) {
-                return;
-            }
+            // Finding 10 (fixed; fuzz_regressions.rs, hpr_images_of_mixed_magnitude_miss_a_vertex):
+            // images spanning more than 2^250 in magnitude could lose a vertex; they are
+            // compared with the brute force like any other.
             let brute: Vec<u32> = (0..pts.len())
                 .filter(|&i| pts[i] != centre && is_extreme_brute_force(&imgs, i))
                 .map(|i| i as u32)
@@ -85,15 +76,9 @@ fuzz_target!(|data: &[u8]| {
         Err(OperatorError::BadParameter(m)) => panic!("valid parameter {inv:?} rejected: {m}"),
         Err(OperatorError::Hull(HullError::NonFinite { index })) => {
             assert!(centre.is_finite());
-            // Known bug (fuzz_regressions.rs, robust_norm_of_subnormal_vector_is_finite):
-            // `robust_norm` of a vector whose largest component is subnormal is NaN, so the
-            // image is NaN. Skipped unless PITSIL_FUZZ_KNOWN_BUGS is set.
-            if index < pts.len() && !pitsil_fuzz::known_bugs_enabled() {
-                let d = pts[index] - centre;
-                if d.abs().max_element() < f64::MIN_POSITIVE {
-                    return;
-                }
-            }
+            // Finding 8 (fixed; fuzz_regressions.rs, robust_norm_of_subnormal_vector_is_finite):
+            // `robust_norm` of a vector whose largest component is subnormal was NaN, so the
+            // image was NaN and finite input gave NonFinite.
             assert!(
                 index < pts.len() && !pts[index].is_finite(),
                 "NonFinite at {index} for finite input {pts:?}, {inv:?} centre {centre:?}"

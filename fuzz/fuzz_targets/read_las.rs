@@ -5,14 +5,10 @@ use pitsil_io::{Format, ReadOptions};
 
 fuzz_target!(|data: &[u8]| {
     pitsil_fuzz::tolerate_caught_panics();
-    // Known bug (fuzz_regressions.rs, laz_absurd_chunk_count_*): the laz crate allocates
-    // 16 bytes per claimed chunk up front. Skipped unless PITSIL_FUZZ_KNOWN_BUGS is set.
-    // Same for an EVLR length (laz_absurd_evlr_length_is_an_error).
-    if !pitsil_fuzz::known_bugs_enabled()
-        && (pitsil_fuzz::laz_chunk_count_absurd(data) || pitsil_fuzz::las_evlr_length_absurd(data))
-    {
-        return;
-    }
+    // Findings 6 and 7 (fixed; fuzz_regressions.rs, laz_absurd_chunk_count_is_an_error and
+    // las_absurd_evlr_length_is_an_error): a LAZ chunk count or a LAS 1.4 EVLR length larger
+    // than the file made the laz/las crates allocate absurd amounts up front; pitsil-io's
+    // `precheck_las` now rejects both, so such inputs are checked like any other.
     // `Format::Las` and `Format::Laz` take the same path: the `las` crate sees compression in
     // the header; the format only labels the cloud.
     pitsil_fuzz::read_and_check(data, Format::Las, &ReadOptions::default());

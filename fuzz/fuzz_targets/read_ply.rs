@@ -4,12 +4,9 @@ use libfuzzer_sys::fuzz_target;
 use pitsil_io::{Format, ReadOptions};
 
 fuzz_target!(|data: &[u8]| {
-    // Known bug (fuzz_regressions.rs, ply_header_number_overflow_*): ply-rs 0.1.3 panics on a
-    // header number beyond u64 and our front end does not catch it. Skipped unless
-    // PITSIL_FUZZ_KNOWN_BUGS is set, so the fuzzer keeps looking for other bugs.
-    if !pitsil_fuzz::known_bugs_enabled() && pitsil_fuzz::ply_header_number_overflows(data) {
-        return;
-    }
+    // Finding 5 (fixed; fuzz_regressions.rs, ply_header_number_overflow_in_memory and
+    // ply_header_number_overflow_from_file): a header number beyond u64 made ply-rs 0.1.3 panic;
+    // pitsil-io now rejects it before ply-rs sees it, so such inputs are checked like any other.
     let mem = pitsil_fuzz::read_and_check(data, Format::Ply, &ReadOptions::default());
     // The streaming reader (binary PLY from disk) must agree with the in-memory one.
     if data.is_empty() || data.starts_with(&[0x1f, 0x8b]) {

@@ -331,6 +331,64 @@ fn ply_header_number_overflow_from_file() {
     let _ = std::fs::remove_dir(&dir);
 }
 
+/// Found by `fuzz/read_ply` in session 2 (artifact `crash-27625ab58111177ec6f86b2056e67c686dbc56e3`,
+/// `format ascii 0.000000500000000000000000000000000000000rojert+ as`), once the fuzz target no
+/// longer skipped the inputs of finding 5: the check added for finding 5 looked only at tokens
+/// (or `.`-parts) made of digits alone, but ply-rs's grammar parses the longest digit run where
+/// a number starts and unwraps the `u64` parse before it looks at what follows, so a digit run
+/// beyond `u64` followed by anything else still panicked (`ply_grammar.rs:23`). Each input must
+/// be rejected by pitsil-io's own header check ("out of range"), not reach ply-rs (whose
+/// panics pitsil-io now also catches, which would give a different error).
+#[test]
+fn ply_header_number_overflow_before_other_characters() {
+    let inputs: [&[u8]; 3] = [
+        // The artifact's first two lines (its minor version: 39 digits, then letters).
+        b"ply \nformat ascii 0.000000500000000000000000000000000000000rojert+ as \n",
+        b"ply\nformat binary_little_endian 1.0\nelement vertex 99999999999999999999x\n\
+          property float x\nproperty float y\nproperty float z\nend_header\n",
+        b"ply\nformat ascii 99999999999999999999a.0\nelement vertex 1\nend_header\n",
+    ];
+    let dir = std::env::temp_dir().join(format!("pitsil-fuzz-regr-digits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (k, bytes) in inputs.into_iter().enumerate() {
+        let shown = String::from_utf8_lossy(bytes);
+        let mem = pitsil_io::read_bytes(Path::new("x.ply"), bytes, Format::Ply, &ReadOptions::default());
+        let e = mem.map(|c| c.positions.len()).expect_err(&shown).to_string();
+        assert!(e.contains("out of range"), "in memory, {shown:?}: {e}");
+        let path = dir.join(format!("digits{k}.ply"));
+        std::fs::write(&path, bytes).unwrap();
+        let disk = pitsil_io::read(&path, &ReadOptions::default());
+        let _ = std::fs::remove_file(&path);
+        let e = disk.map(|c| c.positions.len()).expect_err(&shown).to_string();
+        assert!(e.contains("out of range"), "from a file, {shown:?}: {e}");
+    }
+    let _ = std::fs::remove_dir(&dir);
+}
+
+/// A header longer than the first MiB of a stream, which `read_ply_stream` checks, with an
+/// element count beyond `u64` after it: the ply-rs panic is caught (`guarded`) and is an error.
+#[test]
+fn ply_header_number_overflow_after_a_long_header() {
+    let mut bytes = b"ply\nformat binary_little_endian 1.0\n".to_vec();
+    while bytes.len() < (1 << 20) + 100 {
+        bytes.extend_from_slice(b"comment padding padding padding padding padding padding\n");
+    }
+    bytes.extend_from_slice(
+        b"element vertex 99999999999999999999\nproperty float x\nproperty float y\n\
+        property float z\nend_header\n",
+    );
+    let mem = pitsil_io::read_bytes(Path::new("x.ply"), &bytes, Format::Ply, &ReadOptions::default());
+    assert!(mem.is_err(), "in memory: {:?}", mem.map(|c| c.positions.len()));
+    let path = std::env::temp_dir().join(format!("pitsil-fuzz-regr-long-{}.ply", std::process::id()));
+    std::fs::write(&path, &bytes).unwrap();
+    let disk = std::panic::catch_unwind(|| {
+        pitsil_io::read(&path, &ReadOptions::default()).map(|c| c.positions.len())
+    });
+    let _ = std::fs::remove_file(&path);
+    let disk = disk.unwrap_or_else(|_| panic!("read panicked"));
+    assert!(disk.is_err(), "from a file: {disk:?}");
+}
+
 /// Found by `fuzz/read_las` (artifact `crash-b0ee86fc15b9dda8ba67dcd3f307aabb4e3b6dd9`, 606
 /// bytes): a LAZ file (point format byte 130 = compressed pf 2) whose chunk table pointer (8
 /// bytes at `offset_to_point_data` = 475) points to byte 512, where the chunk count reads
@@ -435,6 +493,64 @@ fn las_absurd_evlr_length_is_an_error() {
         big < 1 << 30,
         "a 606-byte file made a reader request {big} bytes at once"
     );
+}
+
+/// The LAZ seed of `fuzz/read_las` (7 points, point format 2, one chunk, fixed chunk size 50000).
+fn laz_seed() -> Vec<u8> {
+    std::fs::read(pitsil_tests::repo_root().join("fuzz/seeds/read_las/seed.laz")).unwrap()
+}
+
+/// Reads `bytes` in memory and from a file: both must give the points of the LAZ seed, and no
+/// allocation request may reach 1 GiB.
+fn assert_reads_like_the_seed(bytes: &[u8], what: &str) {
+    let opts = ReadOptions::default();
+    let seed = pitsil_io::read_bytes(Path::new("seed.laz"), &laz_seed(), Format::Laz, &opts).unwrap();
+    let path = std::env::temp_dir().join(format!("pitsil-fuzz-regr-{what}-{}.laz", std::process::id()));
+    std::fs::write(&path, bytes).unwrap();
+    let disk = pitsil_io::read(&path, &opts);
+    let _ = std::fs::remove_file(&path);
+    let mem = pitsil_io::read_bytes(Path::new("x.laz"), bytes, Format::Laz, &opts);
+    for (how, r) in [("from a file", disk), ("in memory", mem)] {
+        let c = r.unwrap_or_else(|e| panic!("{what}, {how}: {e}"));
+        assert_eq!(c.positions, seed.positions, "{what}, {how}");
+    }
+    let big = largest_allocation();
+    assert!(
+        big < 1 << 30,
+        "{what}: a {}-byte file made a reader request {big} bytes at once",
+        bytes.len()
+    );
+}
+
+/// Found by `fuzz/read_las` in session 2 (artifact `oom-dfe7ad1c208efdcbb0eb0327c0c462a6b9f6ca7f`,
+/// minimized: the LAZ seed with the LASzip VLR's chunk size, bytes 441..445, changed from 50000
+/// to 0xffffc350 = 4,294,951,760). The parallel LAZ decoder of laz 0.13 (used through
+/// `las::LazParallelism::Yes` since cf4da70) trusts the chunk size: `ParLasZipDecompressor::
+/// selective` (`parallel/decompression.rs:70`) reserves it in bytes (4.3 GB, where libFuzzer's
+/// malloc limit stopped it), then `decompress_many` (line 196) resizes its rest buffer to
+/// chunk size x point size: `pitsil info` of this 606-byte file aborted with "memory allocation
+/// of 111668745578 bytes failed". The sequential decoder reads the 7 points.
+#[test]
+fn laz_absurd_chunk_size_is_not_reserved() {
+    let mut bytes = laz_seed();
+    assert_eq!(&bytes[441..445], &50000u32.to_le_bytes());
+    bytes[441..445].copy_from_slice(&0xffff_c350u32.to_le_bytes());
+    assert_reads_like_the_seed(&bytes, "chunk-size");
+}
+
+/// Same decoder, found while triaging the previous finding (input written with laz 0.13's own
+/// `ChunkTable::write_to`, not by the fuzzer): the LAZ seed whose chunk table (at byte 593) says
+/// 2,000,000,000 bytes for its only chunk. `ParLasZipDecompressor::decompress_many`
+/// (`parallel/decompression.rs:149`) zero-fills a buffer of the chunks' byte counts before
+/// reading them: `pitsil info` of this 609-byte file used 1.96 GB of memory for 9 s before "failed
+/// to fill whole buffer" (a byte count of 2^31 or more wraps to ~2^64: "capacity overflow"
+/// panic). The sequential decoder does not use the byte counts to read.
+#[test]
+fn laz_chunk_byte_count_beyond_the_file_is_not_allocated() {
+    let mut bytes = laz_seed();
+    bytes.truncate(593);
+    bytes.extend_from_slice(&hex(&["0000000001000000f7b5e85175000000"]));
+    assert_reads_like_the_seed(&bytes, "byte-count");
 }
 
 /// Found by `fuzz/operators` (artifact `crash-ec0c7b775a97616cfc62ee4a22b30d7530383106`): TPO

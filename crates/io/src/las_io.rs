@@ -143,8 +143,18 @@ pub(crate) fn read_las<R: Read + Seek + Send + Sync + 'static>(
     precheck_las(&mut source, file_len)?;
     let mut reader = las::Reader::with_options(
         source,
-        // LAZ chunks are decoded on all cores (the `laz-parallel` feature of `las`).
-        las::ReaderOptions::default().with_laz_parallelism(las::LazParallelism::Yes),
+        // LAZ chunks are decoded one after the other. The parallel decoder of laz 0.13
+        // (`LazParallelism::Yes`, the `laz-parallel` feature of `las`) trusts the chunk table:
+        // it allocates from the (fixed) chunk size and zero-fills a buffer of the chunks' byte
+        // counts before reading them, so a 606-byte file with a chunk size near u32::MAX made
+        // `pitsil info` abort on a 111.7 GB allocation, and one whose chunk table says 2e9
+        // bytes for its only chunk filled 2 GB of memory before failing (fuzz finding 12,
+        // regression tests `laz_absurd_chunk_size_is_not_reserved`,
+        // `laz_chunk_byte_count_beyond_the_file_is_not_allocated`). The sequential decoder reads
+        // the chunk data as a stream and does neither. Parallel decoding needs the chunk table
+        // checked against the file first (decoding it needs the `laz` crate itself:
+        // `laz::laszip::ChunkTable::read_from`).
+        las::ReaderOptions::default().with_laz_parallelism(las::LazParallelism::No),
     )
     .map_err(|e| Fail::bad(format!("not a valid LAS/LAZ file: {e}")))?;
     let header = reader.header().clone();

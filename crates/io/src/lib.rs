@@ -281,8 +281,8 @@ pub fn read_bytes(
     parse(path, bytes, format, opts)
 }
 
-/// Runs a third-party decoder, turning a panic inside it into an error.
-#[cfg(any(feature = "las", feature = "e57"))]
+/// Runs a third-party decoder (the ply-rs header parser, `las`, `e57`), turning a panic inside
+/// it into an error.
 pub(crate) fn guarded<T>(what: &str, f: impl FnOnce() -> Result<T, Fail>) -> Result<T, Fail> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).unwrap_or_else(|_| {
         Err(Fail::bad(format!(

@@ -203,9 +203,14 @@ fn finish(lay: Layout, positions: Vec<[f64; 3]>, data: Vec<u8>) -> Cloud {
     cloud
 }
 
-/// Rejects header numbers that ply-rs 0.1.3 would panic on (it unwraps integer parses): every
-/// all-digit token of the `format` and `element` lines must fit in a u64. `header` is the file's
-/// beginning (the header and possibly more); scanning stops at `end_header`.
+/// Rejects header numbers that ply-rs 0.1.3 would panic on (it unwraps integer parses). Its
+/// grammar parses an integer as the longest run of digits where one may start (the version
+/// numbers of the `format` line, the count of an `element` line) and unwraps `u64` parsing
+/// before it checks what follows, so `format ascii 1.000000000000000000001x` panics as well:
+/// the leading digit run of every `.`-separated part of every token of the `format` and
+/// `element` lines must fit in a u64. `header` is the file's beginning (the header and possibly
+/// more); scanning stops at `end_header`. Stricter than ply-rs (it may reject a line ply-rs
+/// would have rejected anyway for another reason), never more lenient.
 fn precheck_header(header: &[u8]) -> PResult<()> {
     for (i, line) in header.split(|&b| b == b'\n').enumerate() {
         let line = String::from_utf8_lossy(line);
@@ -218,10 +223,8 @@ fn precheck_header(header: &[u8]) -> PResult<()> {
         }
         for tok in line.split_whitespace().skip(1) {
             for part in tok.split('.') {
-                if !part.is_empty()
-                    && part.bytes().all(|b| b.is_ascii_digit())
-                    && part.parse::<u64>().is_err()
-                {
+                let digits = part.bytes().take_while(u8::is_ascii_digit).count();
+                if digits > 0 && part[..digits].parse::<u64>().is_err() {
                     return Err(Fail::at_line(
                         i + 1,
                         format!("PLY header number {tok} is out of range"),
@@ -233,12 +236,19 @@ fn precheck_header(header: &[u8]) -> PResult<()> {
     Ok(())
 }
 
+/// `ply-rs`'s `read_header`, behind [`precheck_header`] and, for what the check may not foresee
+/// (or a header longer than the part of a stream it sees), a `catch_unwind`.
+fn read_header<R: BufRead>(r: &mut R) -> PResult<ply_rs::ply::Header> {
+    let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
+    crate::guarded("PLY header", || parser.read_header(r).map_err(header_fail))
+}
+
 /// Reads a PLY file held in memory (ASCII, binary little or big endian).
 pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
-    precheck_header(&bytes[..bytes.len().min(1 << 20)])?;
+    // The whole file is in memory: the check runs up to `end_header`, however far that is.
+    precheck_header(bytes)?;
     let mut cursor: &[u8] = bytes;
-    let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
-    let header = parser.read_header(&mut cursor).map_err(header_fail)?;
+    let header = read_header(&mut cursor)?;
     let body_start = bytes.len() - cursor.len();
     let header_lines = bytes[..body_start].iter().filter(|&&b| b == b'\n').count();
     let lay = layout(&header)?;
@@ -260,6 +270,7 @@ pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PR
         let start = r
             .stream_position()
             .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
+        // The first MiB only (a longer header is left to `read_header`'s catch_unwind).
         let mut head = Vec::new();
         (&mut *r)
             .take(1 << 20)
@@ -269,8 +280,7 @@ pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PR
         r.seek(std::io::SeekFrom::Start(start))
             .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
     }
-    let parser = ply_rs::parser::Parser::<ply_rs::ply::DefaultElement>::new();
-    let header = parser.read_header(r).map_err(header_fail)?;
+    let header = read_header(r)?;
     let lay = layout(&header)?;
     if lay.ascii {
         return Ok(None);
