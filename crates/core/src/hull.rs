@@ -300,10 +300,14 @@ impl HullBuilder {
         let result = self.build_sorted(&sorted, triangles, simplex);
         self.sorted = sorted;
         let mut hull = result?;
-        for v in &mut hull.vertices {
-            *v = self.perm[*v as usize];
+        // Back to input indices, ascending: a mask in input order is cheaper than a sort.
+        let mut is_vertex = vec![false; points.len()];
+        for &v in &hull.vertices {
+            is_vertex[self.perm[v as usize] as usize] = true;
         }
-        hull.vertices.sort_unstable();
+        hull.vertices.clear();
+        hull.vertices
+            .extend((0..points.len() as u32).filter(|&i| is_vertex[i as usize]));
         for t in &mut hull.triangles {
             *t = t.map(|v| self.perm[v as usize]);
         }
