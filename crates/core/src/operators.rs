@@ -121,11 +121,12 @@ impl OperatorContext {
             .collect())
     }
 
-    /// [`OperatorContext::hull_of_images`] of the points `order` selects, taken in that order
-    /// (coherent in space: [`crate::hull::direction_order`] about `center` suits every inversion
-    /// about `center`, since inversions keep directions), the first `likely` of them inserted
-    /// first (see [`HullBuilder::build_presorted`]). Indices into `points`, ascending; the same
-    /// set whatever the order.
+    /// [`OperatorContext::hull_of_images`] of the points `order` selects (all points when
+    /// `None`), taken in that order, which should be coherent in space: points sorted by
+    /// [`crate::hull::direction_order`] about `center` suit every inversion about `center`, since
+    /// inversions keep directions. The first `likely` of them are inserted first (see
+    /// [`HullBuilder::build_presorted`]). Indices into `points`, ascending; the same set whatever
+    /// the order.
     ///
     /// ```
     /// use pitsil_core::{hull::direction_order, operators::OperatorContext, DVec3, Inversion};
@@ -136,7 +137,7 @@ impl OperatorContext {
     /// let inv = Inversion::Exponential { gamma: -0.01 };
     /// let mut ctx = OperatorContext::new();
     /// let order = direction_order(&pts, c);
-    /// let a = ctx.hull_of_images_ordered(&pts, c, inv, &order, 0).unwrap();
+    /// let a = ctx.hull_of_images_ordered(&pts, c, inv, Some(&order), 0).unwrap();
     /// assert_eq!(a, ctx.hull_of_images(&pts, c, inv).unwrap());
     /// ```
     pub fn hull_of_images_ordered(
@@ -144,38 +145,45 @@ impl OperatorContext {
         points: &[DVec3],
         center: DVec3,
         inversion: Inversion,
-        order: &[u32],
+        order: Option<&[u32]>,
         likely: usize,
     ) -> Result<Vec<u32>, OperatorError> {
         if !center.is_finite() {
             return Err(OperatorError::NonFiniteViewpoint);
         }
-        if let Some(&i) = order.iter().find(|&&i| !points[i as usize].is_finite()) {
-            return Err(OperatorError::Hull(HullError::NonFinite { index: i as usize }));
+        let index = |k: usize| order.map_or(k as u32, |o| o[k]);
+        let len = order.map_or(points.len(), <[u32]>::len);
+        if let Some(k) = (0..len).find(|&k| !points[index(k) as usize].is_finite()) {
+            return Err(OperatorError::Hull(HullError::NonFinite {
+                index: index(k) as usize,
+            }));
         }
         self.images.clear();
-        self.images.reserve(order.len() + 1);
+        self.images.reserve(len + 1);
         // The viewpoint itself, at the origin after translation, goes first (with the likely ones).
         self.images.push(DVec3::ZERO);
-        self.images.extend(
-            order
-                .iter()
-                .map(|&i| invert_point(points[i as usize], center, inversion)),
-        );
-        let likely = if likely > 0 {
-            likely.min(order.len()) + 1
-        } else {
-            0
-        };
+        match order {
+            Some(o) => self.images.extend(
+                o.iter()
+                    .map(|&i| invert_point(points[i as usize], center, inversion)),
+            ),
+            None => self
+                .images
+                .extend(points.iter().map(|&p| invert_point(p, center, inversion))),
+        }
+        let likely = if likely > 0 { likely.min(len) + 1 } else { 0 };
         let hull = self.builder.build_presorted(&self.images, likely, false)?;
+        // Vertices come ascending in image order; through an order they need sorting again.
         let mut out: Vec<u32> = hull
             .vertices
             .into_iter()
             .filter(|&k| k > 0)
-            .map(|k| order[k as usize - 1])
+            .map(|k| index(k as usize - 1))
             .filter(|&i| points[i as usize] != center)
             .collect();
-        out.sort_unstable();
+        if order.is_some() {
+            out.sort_unstable();
+        }
         Ok(out)
     }
 }

@@ -340,7 +340,7 @@ pub fn visible_mask(
         return Ok(vec![true; points.len()]);
     }
     let order = direction_order(points, viewpoint);
-    visible_mask_in_order(ctx, points, viewpoint, gamma_v, &order)
+    visible_mask_in_order(ctx, points, viewpoint, gamma_v, Some(&order))
 }
 
 fn visible_mask_in_order(
@@ -348,7 +348,7 @@ fn visible_mask_in_order(
     points: &[DVec3],
     viewpoint: DVec3,
     gamma_v: f64,
-    order: &[u32],
+    order: Option<&[u32]>,
 ) -> Result<Vec<bool>, OperatorError> {
     let v = ctx.hull_of_images_ordered(
         points,
@@ -384,36 +384,38 @@ pub fn run_job(
     options: &ReduceOptions,
     job: CascadeJob,
 ) -> Result<Vec<u32>, OperatorError> {
-    let orders = JobOrders::new(&direction_order(points, viewpoint), visible);
+    let order = direction_order(points, viewpoint);
+    let v = order
+        .iter()
+        .copied()
+        .filter(|&i| visible.get(i as usize) == Some(&true))
+        .collect();
+    let orders = JobOrders {
+        pits: Some(order),
+        v: Some(v),
+    };
     run_job_in_order(ctx, points, viewpoint, gamma_v, &orders, options, job)
 }
 
-/// The insertion orders of the cascade's hulls, shared by all of them: every image of the
-/// points about the viewpoint has the points' directions, so one [`direction_order`] serves
-/// all. The pit hulls take `V` first (most of their vertices are in `V`; the hidden points
-/// then mostly fall inside at once), the silhouette hulls take `V` only.
+/// Which points the level hulls read, in which order: all of `P` for the pit hulls, `V` for
+/// the silhouette hulls (all of `P` in range mode). `None` stands for every point in the order
+/// given. The order should be coherent in space; [`direction_order`] about the viewpoint serves
+/// every hull of the cascade, since all images about the viewpoint keep the points' directions.
 struct JobOrders {
-    /// `V` in direction order, then the other points in direction order.
-    v_first: Vec<u32>,
-    /// How many of `v_first` are in `V`.
-    v_count: usize,
+    pits: Option<Vec<u32>>,
+    v: Option<Vec<u32>>,
 }
 
 impl JobOrders {
-    fn new(order: &[u32], visible: &[bool]) -> Self {
-        let mut v_first: Vec<u32> = order
-            .iter()
-            .copied()
-            .filter(|&i| visible.get(i as usize) == Some(&true))
+    /// Points already in direction order: the pit hulls read all, the silhouette hulls `V`.
+    fn v_of(visible: &[bool]) -> Self {
+        let v = (0..visible.len() as u32)
+            .filter(|&k| visible[k as usize])
             .collect();
-        let v_count = v_first.len();
-        v_first.extend(
-            order
-                .iter()
-                .copied()
-                .filter(|&i| visible.get(i as usize) != Some(&true)),
-        );
-        JobOrders { v_first, v_count }
+        JobOrders {
+            pits: None,
+            v: Some(v),
+        }
     }
 }
 
@@ -430,7 +432,7 @@ fn run_job_in_order(
     let inversion = Inversion::Exponential { gamma: g };
     match job {
         CascadeJob::Pit(_) => {
-            ctx.hull_of_images_ordered(points, viewpoint, inversion, &orders.v_first, orders.v_count)
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.pits.as_deref(), 0)
         }
         CascadeJob::Sil(j) => {
             if !(g > 0.0 && g < 1.0) {
@@ -439,9 +441,8 @@ fn run_job_in_order(
                     j + 1
                 )));
             }
-            // Range mode: V is every point, so this is TPO of P.
-            let v = &orders.v_first[..orders.v_count];
-            ctx.hull_of_images_ordered(points, viewpoint, inversion, v, 0)
+            // In range mode V is every point, so this is TPO of P.
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.v.as_deref(), 0)
         }
     }
 }
@@ -564,61 +565,95 @@ pub fn reduce_with_progress(
 ) -> Result<Reduction, ReduceError> {
     options.validate()?;
     let gamma_v = resolve_gamma(points, viewpoint, options);
+    // The points once in direction order about the viewpoint: every hull then reads its input
+    // in sequence (a random gather of a large cloud per hull costs more than the copy).
     let order = direction_order(points, viewpoint);
+    let sorted: Vec<DVec3> = order.iter().map(|&i| points[i as usize]).collect();
     let jobs = cascade_jobs(options);
-    let run = |ctx: &mut OperatorContext, orders: &JobOrders, job: CascadeJob| {
-        let r = run_job_in_order(ctx, points, viewpoint, gamma_v, orders, options, job);
+    // Each hull has its own workspace, dropped when it is done (keeping them for the next job
+    // was measured: about 3% faster at 15M points, for a quarter more peak memory).
+    let run = |orders: &JobOrders, job: CascadeJob| {
+        let mut ctx = OperatorContext::new();
+        let r = run_job_in_order(&mut ctx, &sorted, viewpoint, gamma_v, orders, options, job);
         on_hull();
         r
     };
-    let (visible, results) = if options.range {
+    let (visible_sorted, results) = if options.range {
         on_hull();
-        let visible = vec![true; points.len()];
-        let orders = JobOrders::new(&order, &visible);
+        let orders = JobOrders { pits: None, v: None };
         let results = run_jobs(&jobs, options.parallel, &orders, &run);
-        (visible, results)
+        (vec![true; sorted.len()], results)
     } else {
-        cascade_after_v(points, viewpoint, gamma_v, options, &order, &jobs, on_hull, &run)?
+        let v_hull = || -> Result<Vec<bool>, OperatorError> {
+            let mut ctx = OperatorContext::new();
+            let v = visible_mask_in_order(&mut ctx, &sorted, viewpoint, gamma_v, None)?;
+            on_hull();
+            Ok(v)
+        };
+        cascade_after_v(options, &jobs, &v_hull, &run)
+            .map_err(|e| ReduceError::from(unsort_error(e, &order)))?
     };
-    let sets = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    drop(sorted);
+    // Back to input indices.
+    let mut visible = vec![false; points.len()];
+    for (k, &v) in visible_sorted.iter().enumerate() {
+        visible[order[k] as usize] = v;
+    }
+    let mut mask = vec![false; points.len()];
+    let mut sets = Vec::with_capacity(results.len());
+    for r in results {
+        let set = r.map_err(|e| unsort_error(e, &order))?;
+        for &k in &set {
+            mask[order[k as usize] as usize] = true;
+        }
+        let mut out = Vec::with_capacity(set.len());
+        for (i, m) in mask.iter_mut().enumerate() {
+            if *m {
+                out.push(i as u32);
+                *m = false;
+            }
+        }
+        sets.push(out);
+    }
     Ok(combine(options, gamma_v, visible, &sets))
+}
+
+/// An error about sorted point `k` names input point `order[k]`.
+fn unsort_error(e: OperatorError, order: &[u32]) -> OperatorError {
+    match e {
+        OperatorError::Hull(crate::HullError::NonFinite { index }) if index < order.len() => {
+            OperatorError::Hull(crate::HullError::NonFinite {
+                index: order[index] as usize,
+            })
+        }
+        e => e,
+    }
 }
 
 type JobResults = Vec<Result<Vec<u32>, OperatorError>>;
 
-/// `V`, then the level hulls (in [`cascade_jobs`] order). The pit hulls do not need `V`, so in
-/// parallel they start at once, beside `V`'s hull; the silhouette hulls follow `V`.
-#[allow(clippy::too_many_arguments)]
-fn cascade_after_v<F>(
-    points: &[DVec3],
-    viewpoint: DVec3,
-    gamma_v: f64,
+/// `V` (from `v_hull`), then the level hulls (in [`cascade_jobs`] order). The pit hulls do not
+/// need `V`, so in parallel they start at once, beside `V`'s hull; the silhouette hulls follow.
+fn cascade_after_v<V, F>(
     options: &ReduceOptions,
-    order: &[u32],
     jobs: &[CascadeJob],
-    on_hull: &(dyn Fn() + Sync),
+    v_hull: &V,
     run: &F,
 ) -> Result<(Vec<bool>, JobResults), OperatorError>
 where
-    F: Fn(&mut OperatorContext, &JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
+    V: Fn() -> Result<Vec<bool>, OperatorError> + Sync,
+    F: Fn(&JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
 {
-    let v_hull = || -> Result<Vec<bool>, OperatorError> {
-        // V's workspace is dropped before the silhouette hulls.
-        let v = visible_mask_in_order(&mut OperatorContext::new(), points, viewpoint, gamma_v, order)?;
-        on_hull();
-        Ok(v)
-    };
     #[cfg(feature = "parallel")]
     if options.parallel && rayon::current_num_threads() > 1 {
         let (pits, sils): (Vec<CascadeJob>, Vec<CascadeJob>) =
             jobs.iter().partition(|j| matches!(j, CascadeJob::Pit(_)));
-        // Without V yet, the pit hulls take the points in plain direction order.
-        let all = JobOrders::new(order, &vec![true; points.len()]);
+        let all = JobOrders { pits: None, v: None };
         let (pit_results, rest) = rayon::join(
             || run_jobs(&pits, true, &all, run),
             || -> Result<(Vec<bool>, JobResults), OperatorError> {
                 let visible = v_hull()?;
-                let orders = JobOrders::new(order, &visible);
+                let orders = JobOrders::v_of(&visible);
                 let sil_results = run_jobs(&sils, true, &orders, run);
                 Ok((visible, sil_results))
             },
@@ -629,7 +664,7 @@ where
         return Ok((visible, results));
     }
     let visible = v_hull()?;
-    let orders = JobOrders::new(order, &visible);
+    let orders = JobOrders::v_of(&visible);
     let results = run_jobs(jobs, options.parallel, &orders, run);
     Ok((visible, results))
 }
@@ -637,24 +672,20 @@ where
 #[cfg(feature = "parallel")]
 fn run_jobs<F>(jobs: &[CascadeJob], parallel: bool, orders: &JobOrders, run: &F) -> JobResults
 where
-    F: Fn(&mut OperatorContext, &JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
+    F: Fn(&JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
 {
     use rayon::prelude::*;
     if parallel && rayon::current_num_threads() > 1 {
-        jobs.par_iter()
-            .map_init(OperatorContext::new, |c, &job| run(c, orders, job))
-            .collect()
+        jobs.par_iter().map(|&job| run(orders, job)).collect()
     } else {
-        let mut ctx = OperatorContext::new();
-        jobs.iter().map(|&job| run(&mut ctx, orders, job)).collect()
+        jobs.iter().map(|&job| run(orders, job)).collect()
     }
 }
 
 #[cfg(not(feature = "parallel"))]
 fn run_jobs<F>(jobs: &[CascadeJob], _parallel: bool, orders: &JobOrders, run: &F) -> JobResults
 where
-    F: Fn(&mut OperatorContext, &JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError>,
+    F: Fn(&JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError>,
 {
-    let mut ctx = OperatorContext::new();
-    jobs.iter().map(|&job| run(&mut ctx, orders, job)).collect()
+    jobs.iter().map(|&job| run(orders, job)).collect()
 }
