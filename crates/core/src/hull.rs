@@ -426,37 +426,27 @@ impl HullBuilder {
             let code = spread(q.x as u32) | (spread(q.y as u32) << 1) | (spread(q.z as u32) << 2);
             (code, i as u32)
         }));
-        let mut counts = vec![0usize; 1 << 15];
-        for pass in 0..2 {
-            let shift = 15 * pass;
-            counts.iter_mut().for_each(|c| *c = 0);
-            for &(k, _) in &self.keys {
-                counts[((k >> shift) & 0x7fff) as usize] += 1;
-            }
-            let mut sum = 0;
-            for c in counts.iter_mut() {
-                let t = *c;
-                *c = sum;
-                sum += t;
-            }
-            self.keys_spare.clear();
-            self.keys_spare.resize(self.keys.len(), (0, 0));
-            for &(k, i) in &self.keys {
-                let slot = &mut counts[((k >> shift) & 0x7fff) as usize];
-                self.keys_spare[*slot] = (k, i);
-                *slot += 1;
-            }
-            std::mem::swap(&mut self.keys, &mut self.keys_spare);
-        }
+        radix_sort(&mut self.keys, &mut self.keys_spare, 15);
+        self.gather_sorted(points, scale_by);
+    }
+
+    /// From sorted `self.keys`: `self.perm` (input index of each sorted point) and
+    /// `self.sorted` (the points, multiplied by `scale_by`, in that order); then releases the
+    /// sort buffers, which are as large as the input.
+    fn gather_sorted(&mut self, points: &[DVec3], scale_by: (f64, f64)) {
         self.perm.clear();
         self.perm.extend(self.keys.iter().map(|&(_, i)| i));
         self.sorted.clear();
-        self.sorted.extend(
-            self.perm
-                .iter()
-                .map(|&i| points[i as usize] * scale_by.0 * scale_by.1),
-        );
-        // Release the sort buffers: they are as large as the input.
+        self.sorted.reserve(points.len());
+        if scale_by == (1.0, 1.0) {
+            self.sorted.extend(self.perm.iter().map(|&i| points[i as usize]));
+        } else {
+            self.sorted.extend(
+                self.perm
+                    .iter()
+                    .map(|&i| points[i as usize] * scale_by.0 * scale_by.1),
+            );
+        }
         self.keys = Vec::new();
         self.keys_spare = Vec::new();
     }
@@ -983,6 +973,33 @@ impl HullBuilder {
                 }
             }
         }
+    }
+}
+
+/// Stable LSD radix sort of `(key, index)` pairs by `2 * bits`-bit keys, in two passes.
+fn radix_sort(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>, bits: u32) {
+    let mask = (1u32 << bits) - 1;
+    let mut counts = vec![0usize; 1 << bits];
+    for pass in 0..2 {
+        let shift = bits * pass;
+        counts.iter_mut().for_each(|c| *c = 0);
+        for &(k, _) in keys.iter() {
+            counts[((k >> shift) & mask) as usize] += 1;
+        }
+        let mut sum = 0;
+        for c in counts.iter_mut() {
+            let t = *c;
+            *c = sum;
+            sum += t;
+        }
+        spare.clear();
+        spare.resize(keys.len(), (0, 0));
+        for &(k, i) in keys.iter() {
+            let slot = &mut counts[((k >> shift) & mask) as usize];
+            spare[*slot] = (k, i);
+            *slot += 1;
+        }
+        std::mem::swap(keys, spare);
     }
 }
 

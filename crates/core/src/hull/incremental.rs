@@ -9,7 +9,7 @@
 //! inserted (the faces it sees are replaced by a cone to it); on or below, it lies in the
 //! tetrahedron of `c` and that face, inside the hull, and is dropped for good.
 
-use super::{initial_simplex, simplex_among_extremes, HullBuilder, HullError, NONE};
+use super::{initial_simplex, radix_sort, simplex_among_extremes, HullBuilder, HullError, NONE};
 use crate::predicates::{above, Plane, PLANE_ERR, TINY};
 use glam::DVec3;
 use std::cmp::Ordering;
@@ -28,7 +28,6 @@ impl HullBuilder {
         scale_by: (f64, f64),
         extremes: &[usize; 6],
     ) -> Result<[u32; 4], HullError> {
-        let n = points.len();
         // The first tetrahedron among the axis extremes, else among all (scaled) points.
         let simplex = match simplex_among_extremes(points, extremes, scale_by) {
             Some(s) => s,
@@ -41,30 +40,15 @@ impl HullBuilder {
         // about the unscaled centre (a power of two keeps directions).
         let [a, b, c, d] = simplex.map(|i| points[i as usize]);
         let centre = ((a + b) + (c + d)) * 0.25;
-        let src = points;
         self.keys.clear();
         self.keys.extend(
-            src.iter()
+            points
+                .iter()
                 .enumerate()
                 .map(|(i, &p)| (direction_key(p - centre), i as u32)),
         );
-        radix_sort_24(&mut self.keys, &mut self.keys_spare);
-        self.perm.clear();
-        self.perm.extend(self.keys.iter().map(|&(_, i)| i));
-        self.sorted.clear();
-        self.sorted.reserve(n);
-        if scale_by == (1.0, 1.0) {
-            self.sorted.extend(self.perm.iter().map(|&i| src[i as usize]));
-        } else {
-            self.sorted.extend(
-                self.perm
-                    .iter()
-                    .map(|&i| src[i as usize] * scale_by.0 * scale_by.1),
-            );
-        }
-        // Release the sort buffers: they are as large as the input.
-        self.keys = Vec::new();
-        self.keys_spare = Vec::new();
+        radix_sort(&mut self.keys, &mut self.keys_spare, 12);
+        self.gather_sorted(points, scale_by);
         let mut out = [NONE; 4];
         for (j, &i) in self.perm.iter().enumerate() {
             for k in 0..4 {
@@ -324,7 +308,7 @@ pub fn direction_order(points: &[DVec3], centre: DVec3) -> Vec<u32> {
         .map(|(i, &p)| (direction_key(p - centre), i as u32))
         .collect();
     let mut spare = Vec::new();
-    radix_sort_24(&mut keys, &mut spare);
+    radix_sort(&mut keys, &mut spare, 12);
     keys.into_iter().map(|(_, i)| i).collect()
 }
 
@@ -390,32 +374,6 @@ fn hilbert_2d(x: u32, y: u32) -> u32 {
         state = u32::from(e & 3);
     }
     d
-}
-
-/// Stable LSD radix sort of `(key, index)` pairs by 24-bit keys, in two 12-bit passes.
-fn radix_sort_24(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>) {
-    let mut counts = vec![0usize; 1 << 12];
-    for pass in 0..2 {
-        let shift = 12 * pass;
-        counts.iter_mut().for_each(|c| *c = 0);
-        for &(k, _) in keys.iter() {
-            counts[((k >> shift) & 0xfff) as usize] += 1;
-        }
-        let mut sum = 0;
-        for c in counts.iter_mut() {
-            let t = *c;
-            *c = sum;
-            sum += t;
-        }
-        spare.clear();
-        spare.resize(keys.len(), (0, 0));
-        for &(k, i) in keys.iter() {
-            let slot = &mut counts[((k >> shift) & 0xfff) as usize];
-            spare[*slot] = (k, i);
-            *slot += 1;
-        }
-        std::mem::swap(keys, spare);
-    }
 }
 
 #[cfg(test)]
