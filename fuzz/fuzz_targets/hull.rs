@@ -1,8 +1,9 @@
 //! The exact hull against the validator and the brute-force oracle on small decoded sets.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
+use pitsil_core::hull::{direction_order, Algorithm, HullBuilder};
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};
-use pitsil_core::{hull::HullBuilder, ConvexHull, DVec3, HullError};
+use pitsil_core::{ConvexHull, DVec3, HullError};
 use pitsil_fuzz::{
     all_collinear, all_coplanar, decode_points, distinct, in_exact_range, scaled_into_exact_range, Bytes,
 };
@@ -27,6 +28,30 @@ fuzz_target!(|data: &[u8]| {
             let mut mapped: Vec<u32> = b.vertices.iter().map(|&v| n - 1 - v).collect();
             mapped.sort_unstable();
             assert_eq!(a.vertices, mapped, "vertex set depends on the input order");
+        }
+    }
+    // Always: quickhull gives the same outcome as the incremental construction, and so does
+    // the incremental construction taking the points in direction order about one of them, with
+    // a prefix of "likely" vertices (bit 2 picks the prefix length).
+    {
+        let inc = ConvexHull::new(&pts).map(|h| h.vertices);
+        let qh = HullBuilder::new().algorithm(Algorithm::Quickhull).vertices(&pts);
+        assert_eq!(inc, qh, "quickhull and the incremental construction disagree");
+        let order = direction_order(&pts, pts[(flags >> 3) as usize % pts.len()]);
+        let sorted: Vec<DVec3> = order.iter().map(|&i| pts[i as usize]).collect();
+        let likely = if flags & 4 != 0 { pts.len() / 2 } else { 0 };
+        let pre = HullBuilder::new()
+            .build_presorted(&sorted, likely, true)
+            .map(|h| {
+                check_hull(&sorted, &h).unwrap_or_else(|e| panic!("presorted hull invalid: {e}"));
+                let mut v: Vec<u32> = h.vertices.iter().map(|&k| order[k as usize]).collect();
+                v.sort_unstable();
+                v
+            });
+        match (&inc, &pre) {
+            (Ok(a), Ok(b)) => assert_eq!(a, b, "the given order changes the vertex set"),
+            (Err(_), Err(_)) => {}
+            (a, b) => panic!("the given order changes the outcome: {a:?} vs {b:?}"),
         }
     }
     // Bit 1: repeat the set past the presort threshold (4096 points): every copy of an

@@ -84,6 +84,15 @@ fuzz_target!(|data: &[u8]| {
                 "NonFinite at {index} for finite input {pts:?}, {inv:?} centre {centre:?}"
             );
         }
+        Err(OperatorError::ImageOutOfRange { index }) => {
+            // Finding 14 (fixed; fuzz_regressions.rs, hpr_image_overflow_is_named): an image that
+            // overflows is named as such (it was reported as a non-finite input point).
+            assert!(index < pts.len() && pts[index].is_finite());
+            assert!(
+                !invert_point(pts[index], centre, inv).is_finite(),
+                "{inv:?} {pts:?}"
+            );
+        }
         Err(OperatorError::Hull(HullError::Internal(m))) => panic!("internal hull failure: {m}"),
         Err(OperatorError::Hull(_)) => assert!(centre.is_finite()),
     }

@@ -618,3 +618,63 @@ fn fuzz_seeds_never_panic() {
     }
     assert!(n > 0 || !seeds.is_dir(), "no seeds found in {}", seeds.display());
 }
+
+/// Found by `fuzz/hull` in session 2 on the incremental construction (finding 13): subnormal
+/// coordinates (5e-324, 1.65e-309) beside coordinates near 2^31. The prescaling kept them normal,
+/// but products of three small differences (and the tails of their exact expansions) still
+/// underflowed, the predicates lost exactness and the walk's topology broke: `Internal("horizon
+/// is not a simple cycle at point 0")`. Magnitudes more than 2^500 apart now give the typed
+/// `HullError::OutOfRange` before any predicate runs (both constructions).
+#[test]
+fn hull_subnormal_beside_large_coordinates_is_out_of_range() {
+    use pitsil_core::hull::{Algorithm, HullBuilder};
+    let pts = [
+        DVec3::new(-5e-324, 0.0, 0.0),
+        DVec3::new(-16777216.0, -16777216.0, 0.0),
+        DVec3::new(0.0, -0.0, 0.0),
+        DVec3::new(-50331648.0, -117440512.0, 1929379840.0),
+        DVec3::new(1.650069791769675e-309, 67108864.0, 1795162112.0),
+        DVec3::new(0.0, 1.1546204786843024e-189, 0.0),
+        DVec3::new(4.95075974e-315, 0.0, 0.0),
+        DVec3::new(352321536.0, -645922816.0, 16777216.0),
+        DVec3::new(0.0, -5e-324, 0.0),
+        DVec3::new(16777216.0, -830472192.0, 889192448.0),
+        DVec3::new(0.0, -1728053248.0, -16777216.0),
+        DVec3::new(704643072.0, -1291845632.0, 33554432.0),
+    ];
+    for algorithm in [Algorithm::Incremental, Algorithm::Quickhull] {
+        match HullBuilder::new().algorithm(algorithm).build(&pts, true) {
+            Err(pitsil_core::HullError::OutOfRange { min, max }) => {
+                assert_eq!(min, 5e-324);
+                assert_eq!(max, 1929379840.0);
+            }
+            other => panic!("{algorithm:?}: {other:?}"),
+        }
+    }
+    // Without the tiny coordinates the set is in range and exact.
+    let ok: Vec<DVec3> = pts
+        .iter()
+        .copied()
+        .filter(|p| p.to_array().iter().all(|c| *c == 0.0 || c.abs() >= 1.0))
+        .collect();
+    let h = ConvexHull::new(&ok).unwrap();
+    pitsil_core::validate::check_hull(&ok, &h).unwrap();
+}
+
+/// Found by `fuzz/operators` in session 2 (finding 14): HPR with γ = −2 of a finite point
+/// 6.7e-250 from the viewpoint maps it to r^γ ≈ 2e498, which overflows, and the error said
+/// `Hull(NonFinite { index: 3 })`, blaming a finite input point. It is now
+/// `OperatorError::ImageOutOfRange { index: 3 }`, which names the cause.
+#[test]
+fn hpr_image_overflow_is_named() {
+    use pitsil_core::{hpr, Inversion, OperatorError};
+    let pts = [
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(7.642757493177862e-41, 1.0, -1.0),
+        DVec3::new(1.0, 1.0, 0.0),
+        DVec3::new(3.1399228876330755e-294, 6.71666879393262e-250, 0.0),
+    ];
+    let r = hpr(&pts, DVec3::ZERO, Inversion::Exponential { gamma: -2.0 });
+    assert_eq!(r, Err(OperatorError::ImageOutOfRange { index: 3 }));
+    assert!(r.unwrap_err().to_string().contains("point 3"));
+}

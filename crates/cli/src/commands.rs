@@ -80,6 +80,11 @@ fn operator_error(input: &Path, e: OperatorError, points: &[DVec3]) -> CliError 
     match e {
         OperatorError::Hull(h) => hull_error(input, h, points),
         OperatorError::BadParameter(m) => CliError::Bad(m),
+        OperatorError::ImageOutOfRange { index } => CliError::Bad(format!(
+            "{}: {}",
+            input.display(),
+            OperatorError::ImageOutOfRange { index }
+        )),
         OperatorError::NonFiniteViewpoint => {
             CliError::Bad(format!("{}: the viewpoint is not finite", input.display()))
         }

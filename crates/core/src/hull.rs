@@ -43,9 +43,9 @@ pub enum HullError {
     /// All points lie in one plane.
     Coplanar,
     /// The coordinates span too wide a range of magnitudes for exact f64 orientation signs:
-    /// products of coordinate differences would overflow or lose bits to underflow (subnormal
-    /// coordinates beside large ones, or magnitudes beyond 2^340 beside tiny ones), and no
-    /// power-of-two scaling brings them into range.
+    /// the largest and the smallest nonzero absolute coordinate are more than 2^500 apart, so
+    /// products of coordinate differences would overflow or lose bits to underflow whatever
+    /// power-of-two scaling is applied.
     OutOfRange {
         /// Smallest nonzero coordinate magnitude.
         min: f64,
@@ -1061,6 +1061,10 @@ impl Scan {
     }
 }
 
+/// Largest ratio, as a power of two, between the largest and the smallest nonzero absolute
+/// coordinate for which the hull is exact.
+const MAX_RANGE_LOG2: f64 = 500.0;
+
 /// A power of two that brings the largest coordinate to about 2^300 when coordinates are so
 /// large or so small that the predicates' products would overflow or underflow (beyond 2^300,
 /// below 2^-200, or subnormal), or 1; as
@@ -1072,6 +1076,17 @@ impl Scan {
 fn scale_from_range(max: f64, min_nonzero: f64) -> Result<(f64, f64), HullError> {
     if max == 0.0 {
         return Ok((1.0, 1.0));
+    }
+    // The predicates are exact while products of three coordinate differences, and the tails
+    // of their exact expansions (down to 2^-159 of a product), stay between 2^-1022 and 2^1023.
+    // With the largest coordinate at about 2^300 that holds when the smallest nonzero one is at
+    // least 2^-200 (its differences are then at least 2^-252, or zero): magnitudes within 2^500
+    // of each other. A wider set has no exact answer here.
+    if max.log2() - min_nonzero.log2() > MAX_RANGE_LOG2 {
+        return Err(HullError::OutOfRange {
+            min: min_nonzero,
+            max,
+        });
     }
     let e = max.log2().floor() as i32;
     let subnormal = min_nonzero < f64::MIN_POSITIVE;

@@ -21,12 +21,23 @@ pub enum OperatorError {
     NonFiniteViewpoint,
     /// The hull of the mapped points could not be built (degenerate or non-finite input).
     Hull(HullError),
+    /// The image of this (finite) point is not finite: with this γ (or radius) its mapped
+    /// distance from the viewpoint overflows f64.
+    ImageOutOfRange {
+        /// Index of the point in the operator's input.
+        index: usize,
+    },
 }
 
 impl fmt::Display for OperatorError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             OperatorError::BadParameter(m) => write!(f, "{m}"),
+            OperatorError::ImageOutOfRange { index } => write!(
+                f,
+                "the image of point {index} overflows (it is so close to the viewpoint that \
+                 r^γ exceeds f64; use a γ closer to 0)"
+            ),
             OperatorError::NonFiniteViewpoint => write!(f, "the viewpoint has a non-finite coordinate"),
             OperatorError::Hull(e) => write!(f, "{e}"),
         }
@@ -113,6 +124,9 @@ impl OperatorContext {
             .extend(points.iter().map(|&p| invert_point(p, center, inversion)));
         // The viewpoint itself, at the origin after translation, is the last hull input.
         self.images.push(DVec3::ZERO);
+        if let Some(i) = self.images.iter().position(|p| !p.is_finite()) {
+            return Err(OperatorError::ImageOutOfRange { index: i });
+        }
         let n = points.len() as u32;
         let verts = self.builder.vertices(&self.images)?;
         Ok(verts
@@ -170,6 +184,11 @@ impl OperatorContext {
             None => self
                 .images
                 .extend(points.iter().map(|&p| invert_point(p, center, inversion))),
+        }
+        if let Some(k) = self.images.iter().position(|p| !p.is_finite()) {
+            return Err(OperatorError::ImageOutOfRange {
+                index: index(k - 1) as usize,
+            });
         }
         let likely = if likely > 0 { likely.min(len) + 1 } else { 0 };
         let hull = self.builder.build_presorted(&self.images, likely, false)?;

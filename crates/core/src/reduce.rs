@@ -621,6 +621,9 @@ pub fn reduce_with_progress(
 /// An error about sorted point `k` names input point `order[k]`.
 fn unsort_error(e: OperatorError, order: &[u32]) -> OperatorError {
     match e {
+        OperatorError::ImageOutOfRange { index } if index < order.len() => OperatorError::ImageOutOfRange {
+            index: order[index] as usize,
+        },
         OperatorError::Hull(crate::HullError::NonFinite { index }) if index < order.len() => {
             OperatorError::Hull(crate::HullError::NonFinite {
                 index: order[index] as usize,
