@@ -96,8 +96,8 @@ impl HullBuilder {
         Ok(true)
     }
 
-    /// `self.order`: every index but `s`, in rounds that grow fourfold (the last round holds
-    /// three quarters of the points, the one before three quarters of the rest, and so on; a
+    /// `self.order`: every index but `s`, in rounds that grow eightfold (the last round holds
+    /// seven eighths of the points, the one before seven eighths of the rest, and so on; a
     /// point's round comes from a hash of its index), each round in index order (the presort's
     /// spatial order). Returns the rounds' boundaries in `self.order`.
     fn brio_order(&mut self, n: usize, s: [u32; 4]) -> Vec<usize> {
@@ -106,17 +106,17 @@ impl HullBuilder {
         let likely = self.likely.min(n);
         let m = if likely > 0 { likely } else { n };
         let mut brio_rounds = 1usize;
-        while FIRST_ROUND << (2 * brio_rounds) <= m {
+        while FIRST_ROUND << (3 * brio_rounds) <= m {
             brio_rounds += 1;
         }
         let rounds = brio_rounds + usize::from(likely > 0);
-        // Rounds counted from the last: k with probability (3/4)·(1/4)^k, from pairs of ones
+        // Rounds counted from the last: k with probability (7/8)·(1/8)^k, from triples of ones
         // at the bottom of the hash.
         let round_of = |i: u32| -> usize {
             if likely > 0 && i as usize >= likely {
                 return brio_rounds;
             }
-            let k = (crate::rng::mix64(u64::from(i)).trailing_ones() / 2) as usize;
+            let k = (crate::rng::mix64(u64::from(i)).trailing_ones() / 3) as usize;
             brio_rounds - 1 - k.min(brio_rounds - 1)
         };
         let mut starts = vec![0usize; rounds + 1];
