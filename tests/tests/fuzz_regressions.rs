@@ -678,3 +678,90 @@ fn hpr_image_overflow_is_named() {
     assert_eq!(r, Err(OperatorError::ImageOutOfRange { index: 3 }));
     assert!(r.unwrap_err().to_string().contains("point 3"));
 }
+
+/// Found by `fuzz/operators` in session 2 (finding 15): HPR (γ = −0.5, viewpoint (0, 18, 0)) of
+/// points from 4e12 to 6e206 away: the images run from 2^101 down to 2^-222. The hull did not
+/// prescale them (the largest was in range), but with coordinates below 2^-200 beside large ones
+/// the predicates were no longer exact: both constructions returned a hull with a reflex edge
+/// and two extra vertices. Sets whose smallest nonzero coordinate is below 2^-200 are now
+/// prescaled too; the answer is that of the images scaled by 2^200 (validated, brute force).
+#[test]
+fn hpr_images_with_tiny_beside_large_coordinates_are_prescaled() {
+    use pitsil_core::hull::{Algorithm, HullBuilder};
+    use pitsil_core::inversion::{invert_point, Inversion};
+    use pitsil_core::validate::{check_hull, is_extreme_brute_force};
+    let pts = [
+        DVec3::new(373833953443840.0, -4398046511104.0, 0.0),
+        DVec3::new(373833953443840.0, -4398046511104.0, 0.0),
+        DVec3::new(
+            5.5181021611244305e205,
+            -5.016456510113119e204,
+            1.0032913020226237e205,
+        ),
+        DVec3::new(
+            -6.0699123772368736e206,
+            -6.0699123772368736e206,
+            -6.0699123772368736e206,
+        ),
+        DVec3::new(
+            -6.0699123772368736e206,
+            -6.0699123772368736e206,
+            -6.0699123772368736e206,
+        ),
+        DVec3::new(
+            2.95970934096674e206,
+            -5.969583247034611e206,
+            5.969583247034611e206,
+        ),
+        DVec3::new(
+            5.5181021611244305e206,
+            4.765633684607463e206,
+            -5.166950205416512e206,
+        ),
+        DVec3::new(
+            -5.016456510113119e204,
+            -5.016456510113119e204,
+            -5.016456510113119e204,
+        ),
+        DVec3::new(
+            -5.016456510113119e204,
+            -1.655430648337329e206,
+            -5.016456510113119e204,
+        ),
+        DVec3::new(
+            -5.016456510113119e204,
+            -5.016456510113119e204,
+            -5.01645651011312e204,
+        ),
+        DVec3::new(
+            4.013165208090495e205,
+            -2.6085573852588217e206,
+            -4.815798249708596e206,
+        ),
+        DVec3::new(
+            2.658721950359953e206,
+            -3.762342382584839e206,
+            6.270570637641398e206,
+        ),
+    ];
+    let c = DVec3::new(0.0, 18.0, 0.0);
+    let inv = Inversion::Exponential { gamma: -0.5 };
+    let mut imgs: Vec<DVec3> = pts.iter().map(|&p| invert_point(p, c, inv)).collect();
+    imgs.push(DVec3::ZERO);
+    let scaled: Vec<DVec3> = imgs.iter().map(|&p| p * 2f64.powi(200)).collect();
+    let expect: Vec<u32> = (0..scaled.len())
+        .filter(|&i| is_extreme_brute_force(&scaled, i))
+        .map(|i| i as u32)
+        .collect();
+    assert_eq!(expect, vec![0, 1, 2, 6, 7, 8, 9, 11, 12]);
+    for algorithm in [Algorithm::Incremental, Algorithm::Quickhull] {
+        let h = HullBuilder::new()
+            .algorithm(algorithm)
+            .build(&imgs, true)
+            .unwrap();
+        check_hull(&scaled, &h).unwrap_or_else(|e| panic!("{algorithm:?}: {e}"));
+        assert_eq!(h.vertices, expect, "{algorithm:?}");
+    }
+    let v = pitsil_core::hpr(&pts, c, inv).unwrap();
+    assert_eq!(v, vec![0, 1, 2, 6, 7, 8, 9, 11]);
+}

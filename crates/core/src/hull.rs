@@ -1065,6 +1065,9 @@ impl Scan {
 /// coordinate for which the hull is exact.
 const MAX_RANGE_LOG2: f64 = 500.0;
 
+/// Smallest nonzero absolute coordinate used without prescaling (2^-200).
+const MIN_UNSCALED: f64 = 6.223015277861142e-61;
+
 /// A power of two that brings the largest coordinate to about 2^300 when coordinates are so
 /// large or so small that the predicates' products would overflow or underflow (beyond 2^300,
 /// below 2^-200, or subnormal), or 1; as
@@ -1090,7 +1093,9 @@ fn scale_from_range(max: f64, min_nonzero: f64) -> Result<(f64, f64), HullError>
     }
     let e = max.log2().floor() as i32;
     let subnormal = min_nonzero < f64::MIN_POSITIVE;
-    if (-200..=300).contains(&e) && !subnormal {
+    // Small coordinates (below 2^-200) beside large ones also lose exactness unscaled (finding
+    // 15: images from 2^-222 to 2^101 gave a reflex edge; scaled by 2^199 they are exact).
+    if (-200..=300).contains(&e) && !subnormal && min_nonzero >= MIN_UNSCALED {
         return Ok((1.0, 1.0));
     }
     // Bring the largest coordinate to about 2^300: products of three differences stay below
