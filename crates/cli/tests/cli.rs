@@ -1108,10 +1108,27 @@ fn odd_but_valid_inputs_never_panic() {
 // 4. Interruption
 // ---------------------------------------------------------------------------------------------
 
+/// Whether the `kill` command is there (the SIGINT tests need it); says so when it is not.
+fn have_kill() -> bool {
+    let ok = Command::new("kill").arg("-l").output().is_ok();
+    if !ok {
+        println!("skipped: no `kill` command");
+    }
+    ok
+}
+
+/// Sends SIGINT to `child`.
+fn sigint(child: &std::process::Child) {
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+}
+
 #[test]
 fn sigint_leaves_no_partial_output() {
-    if Command::new("kill").arg("-l").output().is_err() {
-        println!("skipped: no `kill` command");
+    if !have_kill() {
         return;
     }
     let d = tmp();
@@ -1145,11 +1162,7 @@ fn sigint_leaves_no_partial_output() {
             .spawn()
             .unwrap();
         std::thread::sleep(Duration::from_millis(delay_ms));
-        let killed = Command::new("kill")
-            .args(["-INT", &child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(killed.success());
+        sigint(&child);
         let t = Instant::now();
         let out = child.wait_with_output().unwrap();
         assert!(
@@ -1169,8 +1182,7 @@ fn sigint_leaves_no_partial_output() {
 
 #[test]
 fn sigint_while_pitsil_io_writes_removes_its_temporary() {
-    if Command::new("kill").arg("-l").output().is_err() {
-        println!("skipped: no `kill` command");
+    if !have_kill() {
         return;
     }
     let d = tmp();
@@ -1215,11 +1227,7 @@ fn sigint_while_pitsil_io_writes_removes_its_temporary() {
         seen.iter().any(|n| n.contains(".tmp-")),
         "never saw pitsil-io's temporary file (saw {seen:?}); the test needs a slower write"
     );
-    let killed = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(killed.success());
+    sigint(&child);
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(!stderr.contains("panicked"), "{stderr}");

@@ -7,7 +7,7 @@
 //!
 //! A point equal to `C` is never selected. Results are indices in input order, ascending.
 
-use crate::hull::{HullBuilder, HullError};
+use crate::hull::{direction_order, HullBuilder, HullError};
 use crate::inversion::{invert_point, Inversion};
 use glam::DVec3;
 use std::fmt;
@@ -115,32 +115,15 @@ impl OperatorContext {
         if !center.is_finite() {
             return Err(OperatorError::NonFiniteViewpoint);
         }
-        if let Some(i) = points.iter().position(|p| !p.is_finite()) {
-            return Err(OperatorError::Hull(HullError::NonFinite { index: i }));
-        }
-        self.images.clear();
-        self.images.reserve(points.len() + 1);
-        self.images
-            .extend(points.iter().map(|&p| invert_point(p, center, inversion)));
-        // The viewpoint itself, at the origin after translation, is the last hull input.
-        self.images.push(DVec3::ZERO);
-        if let Some(i) = self.images.iter().position(|p| !p.is_finite()) {
-            return Err(OperatorError::ImageOutOfRange { index: i });
-        }
-        let n = points.len() as u32;
-        let verts = self.builder.vertices(&self.images)?;
-        Ok(verts
-            .into_iter()
-            .filter(|&i| i < n && points[i as usize] != center)
-            .collect())
+        let order = direction_order(points, center);
+        self.hull_of_images_ordered(points, center, inversion, Some(&order))
     }
 
     /// [`OperatorContext::hull_of_images`] of the points `order` selects (all points when
     /// `None`), taken in that order, which should be coherent in space: points sorted by
     /// [`crate::hull::direction_order`] about `center` suit every inversion about `center`, since
-    /// inversions keep directions. The first `likely` of them are inserted first (see
-    /// [`HullBuilder::build_presorted`]). Indices into `points`, ascending; the same set whatever
-    /// the order.
+    /// inversions keep directions. Indices into `points`, ascending; the same set whatever the
+    /// order. An error names the lowest offending point.
     ///
     /// ```
     /// use pitsil_core::{hull::direction_order, operators::OperatorContext, DVec3, Inversion};
@@ -151,7 +134,7 @@ impl OperatorContext {
     /// let inv = Inversion::Exponential { gamma: -0.01 };
     /// let mut ctx = OperatorContext::new();
     /// let order = direction_order(&pts, c);
-    /// let a = ctx.hull_of_images_ordered(&pts, c, inv, Some(&order), 0).unwrap();
+    /// let a = ctx.hull_of_images_ordered(&pts, c, inv, Some(&order)).unwrap();
     /// assert_eq!(a, ctx.hull_of_images(&pts, c, inv).unwrap());
     /// ```
     pub fn hull_of_images_ordered(
@@ -160,21 +143,19 @@ impl OperatorContext {
         center: DVec3,
         inversion: Inversion,
         order: Option<&[u32]>,
-        likely: usize,
     ) -> Result<Vec<u32>, OperatorError> {
         if !center.is_finite() {
             return Err(OperatorError::NonFiniteViewpoint);
         }
-        let index = |k: usize| order.map_or(k as u32, |o| o[k]);
+        let index = |k: usize| order.map_or(k as u32, |o| o[k]) as usize;
         let len = order.map_or(points.len(), <[u32]>::len);
-        if let Some(k) = (0..len).find(|&k| !points[index(k) as usize].is_finite()) {
-            return Err(OperatorError::Hull(HullError::NonFinite {
-                index: index(k) as usize,
-            }));
+        let bad_point = (0..len).map(index).filter(|&i| !points[i].is_finite()).min();
+        if let Some(i) = bad_point {
+            return Err(OperatorError::Hull(HullError::NonFinite { index: i }));
         }
         self.images.clear();
         self.images.reserve(len + 1);
-        // The viewpoint itself, at the origin after translation, goes first (with the likely ones).
+        // The viewpoint itself, at the origin after translation, goes first.
         self.images.push(DVec3::ZERO);
         match order {
             Some(o) => self.images.extend(
@@ -185,19 +166,21 @@ impl OperatorContext {
                 .images
                 .extend(points.iter().map(|&p| invert_point(p, center, inversion))),
         }
-        if let Some(k) = self.images.iter().position(|p| !p.is_finite()) {
-            return Err(OperatorError::ImageOutOfRange {
-                index: index(k - 1) as usize,
-            });
+        // images[k + 1] is the image of point index(k).
+        let bad_image = (0..len)
+            .filter(|&k| !self.images[k + 1].is_finite())
+            .map(index)
+            .min();
+        if let Some(i) = bad_image {
+            return Err(OperatorError::ImageOutOfRange { index: i });
         }
-        let likely = if likely > 0 { likely.min(len) + 1 } else { 0 };
-        let hull = self.builder.build_presorted(&self.images, likely, false)?;
+        let hull = self.builder.build_presorted(&self.images, 0, false)?;
         // Vertices come ascending in image order; through an order they need sorting again.
         let mut out: Vec<u32> = hull
             .vertices
             .into_iter()
             .filter(|&k| k > 0)
-            .map(|k| index(k as usize - 1))
+            .map(|k| index(k as usize - 1) as u32)
             .filter(|&i| points[i as usize] != center)
             .collect();
         if order.is_some() {

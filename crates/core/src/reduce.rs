@@ -355,7 +355,6 @@ fn visible_mask_in_order(
         viewpoint,
         Inversion::Exponential { gamma: gamma_v },
         order,
-        0,
     )?;
     let mut mask = vec![false; points.len()];
     for i in v {
@@ -432,7 +431,7 @@ fn run_job_in_order(
     let inversion = Inversion::Exponential { gamma: g };
     match job {
         CascadeJob::Pit(_) => {
-            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.pits.as_deref(), 0)
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.pits.as_deref())
         }
         CascadeJob::Sil(j) => {
             if !(g > 0.0 && g < 1.0) {
@@ -442,7 +441,7 @@ fn run_job_in_order(
                 )));
             }
             // In range mode V is every point, so this is TPO of P.
-            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.v.as_deref(), 0)
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.v.as_deref())
         }
     }
 }
@@ -599,22 +598,14 @@ pub fn reduce_with_progress(
     for (k, &v) in visible_sorted.iter().enumerate() {
         visible[order[k] as usize] = v;
     }
-    let mut mask = vec![false; points.len()];
-    let mut sets = Vec::with_capacity(results.len());
-    for r in results {
-        let set = r.map_err(|e| unsort_error(e, &order))?;
-        for &k in &set {
-            mask[order[k as usize] as usize] = true;
-        }
-        let mut out = Vec::with_capacity(set.len());
-        for (i, m) in mask.iter_mut().enumerate() {
-            if *m {
-                out.push(i as u32);
-                *m = false;
-            }
-        }
-        sets.push(out);
-    }
+    // `combine` only marks members, so the sets need not be sorted again.
+    let sets = results
+        .into_iter()
+        .map(|r| {
+            r.map(|set| set.into_iter().map(|k| order[k as usize]).collect())
+                .map_err(|e| unsort_error(e, &order))
+        })
+        .collect::<Result<Vec<Vec<u32>>, _>>()?;
     Ok(combine(options, gamma_v, visible, &sets))
 }
 
