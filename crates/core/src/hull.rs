@@ -7,7 +7,7 @@
 //! face or an edge are not vertices; every exact duplicate of an extreme point is reported too.
 //!
 //! Layout (see `ARCHITECTURE.md`): triangles in flat index arrays (three vertex indices and three
-//! twin half-edges per face, half-edge `3f + i` runs from vertex `i` to vertex `i + 1` of face
+//! twin half-edges per face, half-edge `4f + i` runs from vertex `i` to vertex `i + 1` of face
 //! `f`), a free list of dead faces and visit epochs instead of cleared marks. The incremental
 //! construction ([`Algorithm::Incremental`], in `incremental.rs`) locates each point by walking
 //! over the cones from a fixed interior point; quickhull ([`Algorithm::Quickhull`]) keeps conflict
@@ -24,6 +24,14 @@ mod incremental;
 pub use incremental::direction_order;
 
 const NONE: u32 = u32::MAX;
+
+/// The most points one hull takes: a hull of `n` points has at most `2n − 4` faces, and a
+/// half-edge `4f + e` must fit in 32 bits (536,870,904: about 13 GB of input coordinates).
+///
+/// ```
+/// assert_eq!(pitsil_core::hull::MAX_POINTS, 536_870_904);
+/// ```
+pub const MAX_POINTS: usize = (1 << 29) - 8;
 
 /// Why a hull could not be built.
 #[derive(Clone, Debug, PartialEq)]
@@ -52,7 +60,7 @@ pub enum HullError {
         /// Largest coordinate magnitude.
         max: f64,
     },
-    /// More points than 32-bit indices can address.
+    /// More points than the hull's 32-bit half-edge indices can address (see [`MAX_POINTS`]).
     TooManyPoints {
         /// Number of points given.
         count: usize,
@@ -76,10 +84,7 @@ impl fmt::Display for HullError {
                  (rescale the cloud or drop outliers)"
             ),
             HullError::TooManyPoints { count } => {
-                write!(
-                    f,
-                    "{count} points is more than the 4,294,967,294 a hull can index"
-                )
+                write!(f, "{count} points is more than the {MAX_POINTS} a hull can index")
             }
             HullError::Internal(m) => write!(f, "internal hull failure: {m}"),
         }
@@ -91,15 +96,34 @@ impl std::error::Error for HullError {}
 /// `Face::mark` of a dead face (visit epochs are multiples of 4, at least 4).
 const DEAD: u32 = 1;
 
+/// Half-edge `e` (0 to 2, from corner `e` to corner `e + 1`) of face `f`, as `4f + e`: a shift
+/// and a mask take it apart again (no division by 3 in the hot loops).
+#[inline(always)]
+fn he(f: u32, e: usize) -> u32 {
+    (f << 2) | e as u32
+}
+
+/// The face of half-edge `h`.
+#[inline(always)]
+fn he_face(h: u32) -> u32 {
+    h >> 2
+}
+
+/// The edge (0 to 2) of half-edge `h` within its face.
+#[inline(always)]
+fn he_edge(h: u32) -> usize {
+    (h & 3) as usize
+}
+
 /// One triangle of the hull under construction: one 64-byte cache line.
 #[derive(Clone, Copy)]
 #[repr(align(64))]
 struct Face {
     /// Corners, counter-clockwise seen from outside.
     v: [u32; 3],
-    /// Twin half-edge of each edge `v[i] -> v[i+1]`, as `3 * face + edge`.
+    /// Twin half-edge of each edge `v[i] -> v[i+1]`, as [`he`]`(face, edge)`.
     twin: [u32; 3],
-    /// Plane normal `(v1 − v0)×(v2 − v0)` in f64 (the filter's first vertex is `v0`).
+    /// Plane normal `(v1 − v0)×(v2 − v0)` in f64 (the filter may be anchored at any corner).
     n: DVec3,
     /// Filter error scale, see [`Plane`].
     err: f64,
@@ -164,7 +188,6 @@ pub struct HullBuilder {
     live_conflicts: usize,
     // Scratch.
     work: Vec<u32>,
-    bfs: Vec<u32>,
     visible: Vec<u32>,
     /// Horizon edges `[a, b, twin, flat]` (flat: the apex is on the twin's plane).
     horizon: Vec<[u32; 4]>,
@@ -190,6 +213,8 @@ pub struct HullBuilder {
     algorithm: Algorithm,
     // `build_presorted`'s prefix of likely vertices (0: none).
     likely: usize,
+    // Smallest and largest (prescaled) coordinates of the points being built, from the scan.
+    bounds: (DVec3, DVec3),
 }
 
 /// Inputs at least this large are first put in Morton order, so that conflict lists, faces and
@@ -282,11 +307,12 @@ impl HullBuilder {
     /// assert_eq!(h.triangles.len(), 4);
     /// ```
     pub fn build(&mut self, points: &[DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
-        if points.len() >= NONE as usize {
+        if points.len() > MAX_POINTS {
             return Err(HullError::TooManyPoints { count: points.len() });
         }
         let scan = Scan::of(points)?;
         let scale = scale_from_range(scan.max, scan.min_nonzero)?;
+        self.bounds = scan.scaled_bounds(scale);
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
@@ -343,11 +369,12 @@ impl HullBuilder {
         likely: usize,
         triangles: bool,
     ) -> Result<ConvexHull, HullError> {
-        if points.len() >= NONE as usize {
+        if points.len() > MAX_POINTS {
             return Err(HullError::TooManyPoints { count: points.len() });
         }
         let scan = Scan::of(points)?;
         let scale = scale_from_range(scan.max, scan.min_nonzero)?;
+        self.bounds = scan.scaled_bounds(scale);
         self.likely = likely;
         let result = if scale == (1.0, 1.0) {
             let simplex = simplex_among_extremes(points, &scan.extremes, scale);
@@ -437,14 +464,14 @@ impl HullBuilder {
         self.perm.clear();
         self.perm.extend(self.keys.iter().map(|&(_, i)| i));
         self.sorted.clear();
-        self.sorted.reserve(points.len());
         if scale_by == (1.0, 1.0) {
-            self.sorted.extend(self.perm.iter().map(|&i| points[i as usize]));
+            self.sorted
+                .extend(self.keys.iter().map(|&(_, i)| points[i as usize]));
         } else {
             self.sorted.extend(
-                self.perm
+                self.keys
                     .iter()
-                    .map(|&i| points[i as usize] * scale_by.0 * scale_by.1),
+                    .map(|&(_, i)| points[i as usize] * scale_by.0 * scale_by.1),
             );
         }
         self.keys = Vec::new();
@@ -477,43 +504,46 @@ impl HullBuilder {
         self.faces[f as usize].v[i]
     }
 
-    #[inline]
-    fn alive(&self, f: u32) -> bool {
-        self.faces[f as usize].mark != DEAD
+    fn alloc_face(&mut self, points: &[DVec3], v: [u32; 3]) -> u32 {
+        let corners = v.map(|i| points[i as usize]);
+        self.alloc_face_at(corners, v, NONE)
     }
 
-    fn alloc_face(&mut self, points: &[DVec3], v: [u32; 3]) -> u32 {
-        let p = Plane::new(
-            points[v[0] as usize],
-            points[v[1] as usize],
-            points[v[2] as usize],
-        );
+    /// A new face with corners `v` at coordinates `corners`, its first edge's twin `twin0`.
+    #[inline(always)]
+    fn alloc_face_at(&mut self, corners: [DVec3; 3], v: [u32; 3], twin0: u32) -> u32 {
+        let p = Plane::new(corners[0], corners[1], corners[2]);
         let face = Face {
             v,
-            twin: [NONE; 3],
+            twin: [twin0, NONE, NONE],
             n: p.n,
             err: p.err,
             mark: 0,
             flat: 0,
         };
-        let conf = Conflicts {
-            start: 0,
-            len: 0,
-            furthest: NONE,
-        };
-        if let Some(f) = self.free.pop() {
-            self.faces[f as usize] = face;
-            if self.track_conflicts {
-                self.conf[f as usize] = conf;
+        let f = match self.free.pop() {
+            Some(f) => {
+                self.faces[f as usize] = face;
+                f
             }
-            f
-        } else {
-            self.faces.push(face);
-            if self.track_conflicts {
+            None => {
+                self.faces.push(face);
+                (self.faces.len() - 1) as u32
+            }
+        };
+        if self.track_conflicts {
+            let conf = Conflicts {
+                start: 0,
+                len: 0,
+                furthest: NONE,
+            };
+            if (f as usize) < self.conf.len() {
+                self.conf[f as usize] = conf;
+            } else {
                 self.conf.push(conf);
             }
-            (self.faces.len() - 1) as u32
         }
+        f
     }
 
     /// Exact sign of `point` against face `f`'s plane, through the filter.
@@ -532,9 +562,26 @@ impl HullBuilder {
         }
     }
 
+    /// [`HullBuilder::side`] with the filter anchored at `corner`, the coordinates of any corner
+    /// of `f` (the bound of [`Plane`] holds for every corner: the exact value `N·(p − corner)`
+    /// is the same for all three).
+    #[inline(always)]
+    fn side_at(&self, points: &[DVec3], f: u32, corner: DVec3, p: DVec3) -> Ordering {
+        let face = &self.faces[f as usize];
+        let plane = Plane {
+            a: corner,
+            n: face.n,
+            err: face.err,
+        };
+        match plane.test(p).certain {
+            Some(s) => s,
+            None => exact_side(points, face.v, p),
+        }
+    }
+
     #[inline]
     fn set_twin(&mut self, h: u32, t: u32) {
-        self.faces[(h / 3) as usize].twin[(h % 3) as usize] = t;
+        self.faces[he_face(h) as usize].twin[he_edge(h)] = t;
     }
 
     fn start(&mut self, points: &[DVec3], s: [u32; 4]) {
@@ -575,7 +622,7 @@ impl HullBuilder {
                 for &g in &faces {
                     for j in 0..3 {
                         if self.vert(g, j) == v && self.vert(g, (j + 1) % 3) == u {
-                            self.set_twin(3 * f + i as u32, 3 * g + j as u32);
+                            self.set_twin(he(f, i), he(g, j));
                         }
                     }
                 }
@@ -781,9 +828,10 @@ impl HullBuilder {
         Ok(())
     }
 
-    /// Depth-first search of the faces that `q` is strictly above, from `f0` (which it must be
-    /// above): fills `self.visible` and `self.horizon` (the directed edges `a -> b` of visible
-    /// faces whose twin `t` is not visible, in no particular order).
+    /// Breadth-first search of the faces that `q` is strictly above, from `f0` (which it must be
+    /// above): fills `self.visible` (which is also the search's queue) and `self.horizon` (the
+    /// directed edges `a -> b` of visible faces whose twin `t` is not visible, in no particular
+    /// order).
     fn find_visible(&mut self, points: &[DVec3], f0: u32, q: DVec3) {
         self.next_epoch();
         let vis = self.epoch;
@@ -791,25 +839,26 @@ impl HullBuilder {
         let on = self.epoch + 2;
         self.visible.clear();
         self.horizon.clear();
-        self.bfs.clear();
         self.faces[f0 as usize].mark = vis;
-        self.bfs.push(f0);
-        while let Some(f) = self.bfs.pop() {
-            self.visible.push(f);
+        self.visible.push(f0);
+        let mut next = 0;
+        while let Some(&f) = self.visible.get(next) {
+            next += 1;
+            let Face { v, twin, .. } = self.faces[f as usize];
             for i in 0..3 {
-                let face = &self.faces[f as usize];
-                let t = face.twin[i];
-                let (a, b) = (face.v[i], face.v[(i + 1) % 3]);
-                let g = t / 3;
+                let t = twin[i];
+                let g = he_face(t);
                 let mut m = self.faces[g as usize].mark;
                 if m == vis {
                     continue;
                 }
+                let a = v[i];
                 if m != below && m != on {
-                    m = match self.side(points, g, q) {
+                    // `a` is a corner of `g` too: its coordinates do not wait for `g`'s.
+                    m = match self.side_at(points, g, points[a as usize], q) {
                         Ordering::Greater => {
                             self.faces[g as usize].mark = vis;
-                            self.bfs.push(g);
+                            self.visible.push(g);
                             continue;
                         }
                         Ordering::Equal => on,
@@ -817,7 +866,7 @@ impl HullBuilder {
                     };
                     self.faces[g as usize].mark = m;
                 }
-                self.horizon.push([a, b, t, u32::from(m == on)]);
+                self.horizon.push([a, v[(i + 1) % 3], t, u32::from(m == on)]);
             }
         }
     }
@@ -835,40 +884,40 @@ impl HullBuilder {
     /// the new faces are `self.new_faces`.
     fn build_cone(&mut self, points: &[DVec3], apex: u32) -> Result<(), HullError> {
         self.new_faces.clear();
+        let q = points[apex as usize];
         for idx in 0..self.horizon.len() {
             let [a, b, t, flat] = self.horizon[idx];
-            let nf = self.alloc_face(points, [a, b, apex]);
-            self.set_twin(3 * nf, t);
-            self.set_twin(t, 3 * nf);
+            let corners = [points[a as usize], points[b as usize], q];
+            let nf = self.alloc_face_at(corners, [a, b, apex], t);
+            self.set_twin(t, he(nf, 0));
             if flat != 0 {
                 self.faces[nf as usize].flat |= 1;
-                self.faces[(t / 3) as usize].flat |= 1 << (t % 3);
+                self.faces[he_face(t) as usize].flat |= 1 << he_edge(t);
             }
             self.start_face[a as usize] = nf;
             self.new_faces.push(nf);
         }
         for idx in 0..self.new_faces.len() {
             let nf = self.new_faces[idx];
-            let a = self.vert(nf, 0);
-            let b = self.vert(nf, 1);
+            let [a, b, _] = self.faces[nf as usize].v;
             if self.start_face[a as usize] != nf {
                 return Err(HullError::Internal(format!(
                     "horizon is not a simple cycle at point {a}"
                 )));
             }
+            // The face of this cone that starts at `b` (its third corner is the apex).
             let next = self.start_face[b as usize];
-            if next == NONE
-                || (next as usize) >= self.faces.len()
-                || !self.alive(next)
-                || self.vert(next, 0) != b
-            {
+            let [nb, c, napex] = match self.faces.get(next as usize) {
+                Some(face) if face.mark != DEAD => face.v,
+                _ => [NONE; 3],
+            };
+            if nb != b || napex != apex {
                 return Err(HullError::Internal(format!("horizon is not closed at point {b}")));
             }
-            self.set_twin(3 * nf + 1, 3 * next + 2);
-            self.set_twin(3 * next + 2, 3 * nf + 1);
+            self.set_twin(he(nf, 1), he(next, 2));
+            self.set_twin(he(next, 2), he(nf, 1));
             // Edge b -> apex: flat when next's far corner is on nf's plane.
-            let c = points[self.vert(next, 1) as usize];
-            if self.side(points, nf, c) == Ordering::Equal {
+            if self.side_at(points, nf, q, points[c as usize]) == Ordering::Equal {
                 self.faces[nf as usize].flat |= 2;
                 self.faces[next as usize].flat |= 4;
             }
@@ -929,7 +978,7 @@ impl HullBuilder {
                 triangles.push(face.v);
             }
             for i in 0..3 {
-                if (3 * f + i) as u32 > face.twin[i] || face.flat & (1 << i) != 0 {
+                if he(f as u32, i) > face.twin[i] || face.flat & (1 << i) != 0 {
                     continue;
                 }
                 let a = face.v[i] as usize;
@@ -976,27 +1025,33 @@ impl HullBuilder {
     }
 }
 
-/// Stable LSD radix sort of `(key, index)` pairs by `2 * bits`-bit keys, in two passes.
+/// Stable LSD radix sort of `(key, index)` pairs by `2 * bits`-bit keys, in two passes. Both
+/// histograms come from one read, and a digit that is the same in every key costs no pass.
 fn radix_sort(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>, bits: u32) {
     let mask = (1u32 << bits) - 1;
-    let mut counts = vec![0usize; 1 << bits];
-    for pass in 0..2 {
-        let shift = bits * pass;
-        counts.iter_mut().for_each(|c| *c = 0);
-        for &(k, _) in keys.iter() {
-            counts[((k >> shift) & mask) as usize] += 1;
+    let mut counts = vec![0u32; 2 << bits];
+    let (low, high) = counts.split_at_mut(1 << bits);
+    for &(k, _) in keys.iter() {
+        low[(k & mask) as usize] += 1;
+        high[((k >> bits) & mask) as usize] += 1;
+    }
+    let n = keys.len();
+    for (pass, c) in [low, high].into_iter().enumerate() {
+        if c.iter().any(|&x| x as usize == n) {
+            continue;
         }
-        let mut sum = 0;
-        for c in counts.iter_mut() {
-            let t = *c;
-            *c = sum;
+        let mut sum = 0u32;
+        for x in c.iter_mut() {
+            let t = *x;
+            *x = sum;
             sum += t;
         }
         spare.clear();
-        spare.resize(keys.len(), (0, 0));
+        spare.resize(n, (0, 0));
+        let shift = bits * pass as u32;
         for &(k, i) in keys.iter() {
-            let slot = &mut counts[((k >> shift) & mask) as usize];
-            spare[*slot] = (k, i);
+            let slot = &mut c[((k >> shift) & mask) as usize];
+            spare[*slot as usize] = (k, i);
             *slot += 1;
         }
         std::mem::swap(keys, spare);
@@ -1021,42 +1076,65 @@ struct Scan {
     max: f64,
     min_nonzero: f64,
     extremes: [usize; 6],
+    /// Smallest and largest coordinate on each axis.
+    lo: DVec3,
+    hi: DVec3,
 }
 
 impl Scan {
+    /// The bounding box of the points multiplied by `scale.0 * scale.1` (powers of two: the
+    /// products are exactly the prescaled coordinates).
+    fn scaled_bounds(&self, scale: (f64, f64)) -> (DVec3, DVec3) {
+        (self.lo * scale.0 * scale.1, self.hi * scale.0 * scale.1)
+    }
+
     fn of(points: &[DVec3]) -> Result<Scan, HullError> {
-        let mut max = 0.0f64;
-        let mut min_nonzero = f64::INFINITY;
         let mut ext = [0usize; 6];
         let (mut lo, mut hi) = match points.first() {
             Some(&p) => (p, p),
             None => (DVec3::ZERO, DVec3::ZERO),
         };
-        for (i, &p) in points.iter().enumerate() {
-            if !p.is_finite() {
-                return Err(HullError::NonFinite { index: i });
+        let mut min_nonzero = DVec3::INFINITY;
+        // `c · 0` is 0 for a finite coordinate and NaN otherwise: one NaN makes the sum NaN.
+        let mut not_finite = DVec3::ZERO;
+        // Blocks of points: a branch-free pass for the block's box, and only when it reaches
+        // past the box so far (rare after the first blocks), a second look for the indices.
+        const BLOCK: usize = 32;
+        for (b, block) in points.chunks(BLOCK).enumerate() {
+            let (mut blo, mut bhi) = (block[0], block[0]);
+            for &p in block {
+                not_finite += p * 0.0;
+                let a = p.abs();
+                min_nonzero = min_nonzero.min(DVec3::select(a.cmpgt(DVec3::ZERO), a, DVec3::INFINITY));
+                blo = blo.min(p);
+                bhi = bhi.max(p);
             }
-            for axis in 0..3 {
-                let c = p[axis];
-                let a = c.abs();
-                max = max.max(a);
-                if a > 0.0 {
-                    min_nonzero = min_nonzero.min(a);
-                }
-                if c < lo[axis] {
-                    lo[axis] = c;
-                    ext[2 * axis] = i;
-                }
-                if c > hi[axis] {
-                    hi[axis] = c;
-                    ext[2 * axis + 1] = i;
+            if blo.cmplt(lo).any() || bhi.cmpgt(hi).any() {
+                for (k, &p) in block.iter().enumerate() {
+                    for axis in 0..3 {
+                        let c = p[axis];
+                        if c < lo[axis] {
+                            lo[axis] = c;
+                            ext[2 * axis] = b * BLOCK + k;
+                        }
+                        if c > hi[axis] {
+                            hi[axis] = c;
+                            ext[2 * axis + 1] = b * BLOCK + k;
+                        }
+                    }
                 }
             }
         }
+        if !not_finite.is_finite() {
+            let index = points.iter().position(|p| !p.is_finite()).unwrap_or(0);
+            return Err(HullError::NonFinite { index });
+        }
         Ok(Scan {
-            max,
-            min_nonzero,
+            max: lo.abs().max(hi.abs()).max_element(),
+            min_nonzero: min_nonzero.min_element(),
             extremes: ext,
+            lo,
+            hi,
         })
     }
 }

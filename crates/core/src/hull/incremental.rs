@@ -9,7 +9,9 @@
 //! inserted (the faces it sees are replaced by a cone to it); on or below, it lies in the
 //! tetrahedron of `c` and that face, inside the hull, and is dropped for good.
 
-use super::{initial_simplex, radix_sort, simplex_among_extremes, HullBuilder, HullError, NONE};
+use super::{
+    he_edge, he_face, initial_simplex, radix_sort, simplex_among_extremes, HullBuilder, HullError, NONE,
+};
 use crate::predicates::{above, Plane, PLANE_ERR, TINY};
 use glam::DVec3;
 use std::cmp::Ordering;
@@ -48,15 +50,13 @@ impl HullBuilder {
                 .map(|(i, &p)| (direction_key(p - centre), i as u32)),
         );
         radix_sort(&mut self.keys, &mut self.keys_spare, 12);
+        // The sort is stable, so the pairs are in lexicographic order: binary search finds the
+        // corners' places.
+        let out = simplex.map(|i| {
+            let key = (direction_key(points[i as usize] - centre), i);
+            self.keys.binary_search(&key).map_or(NONE, |j| j as u32)
+        });
         self.gather_sorted(points, scale_by);
-        let mut out = [NONE; 4];
-        for (j, &i) in self.perm.iter().enumerate() {
-            for k in 0..4 {
-                if simplex[k] == i {
-                    out[k] = j as u32;
-                }
-            }
-        }
         Ok(out)
     }
 
@@ -68,7 +68,7 @@ impl HullBuilder {
         if (0..4).any(|f| self.side(points, f, centre) != Ordering::Less) {
             return Ok(false);
         }
-        let walk = Walk::new(points, centre);
+        let walk = Walk::new(self.bounds, centre);
         let rounds = self.brio_order(points.len(), s);
         let order = std::mem::take(&mut self.order);
         let mut last = 0u32;
@@ -192,8 +192,8 @@ impl HullBuilder {
                 let b = points[face.v[NEXT[i + 1]] as usize];
                 if walk.outside_edge(a, b, q, w, bound) {
                     let t = face.twin[i];
-                    f = t / 3;
-                    entry = (t % 3) as usize;
+                    f = he_face(t);
+                    entry = he_edge(t);
                     steps += 1;
                     if steps > limit {
                         return self.locate_exhaustively(points, centre, q);
@@ -240,11 +240,11 @@ struct Walk {
 }
 
 impl Walk {
-    fn new(points: &[DVec3], centre: DVec3) -> Self {
-        let m = points
-            .iter()
-            .map(|&p| (p - centre).abs().max_element())
-            .fold(0.0f64, f64::max);
+    /// `bounds`: the smallest and largest coordinate of the points on each axis. `M` comes from
+    /// them: `fl(p − c)` is monotone in `p`, so its largest magnitude is at an extreme.
+    fn new(bounds: (DVec3, DVec3), centre: DVec3) -> Self {
+        let (lo, hi) = bounds;
+        let m = (lo - centre).abs().max((hi - centre).abs()).max_element();
         let err = if m >= 2f64.powi(-500) {
             PLANE_ERR * 2.0 * m * m * (1.0 + 8.0 * f64::EPSILON)
         } else {
@@ -362,15 +362,30 @@ const fn hilbert_table() -> [u8; 64] {
     t
 }
 
+/// Four levels at a time, composed from two steps of [`HILBERT`]: entry
+/// `state << 8 | x4 << 4 | y4` holds the eight-bit curve digit and the next state.
+const HILBERT4: [u16; 1024] = hilbert_table4();
+
+const fn hilbert_table4() -> [u16; 1024] {
+    let mut t = [0u16; 1024];
+    let mut idx = 0;
+    while idx < 1024 {
+        let (state, x4, y4) = (idx >> 8, (idx >> 4) & 15, idx & 15);
+        let e1 = HILBERT[(state << 4) | ((x4 >> 2) << 2) | (y4 >> 2)] as usize;
+        let e2 = HILBERT[((e1 & 3) << 4) | ((x4 & 3) << 2) | (y4 & 3)] as usize;
+        t[idx] = ((((e1 >> 2) << 4 | (e2 >> 2)) << 2) | (e2 & 3)) as u16;
+        idx += 1;
+    }
+    t
+}
+
 /// Index of cell `(x, y)` along the Hilbert curve of the 2^12 × 2^12 grid.
 fn hilbert_2d(x: u32, y: u32) -> u32 {
     let mut state = 0u32;
     let mut d = 0u32;
-    let mut shift = 12;
-    while shift > 0 {
-        shift -= 2;
-        let e = HILBERT[((state << 4) | (((x >> shift) & 3) << 2) | ((y >> shift) & 3)) as usize];
-        d = (d << 4) | u32::from(e >> 2);
+    for shift in [8, 4, 0] {
+        let e = HILBERT4[((state << 8) | (((x >> shift) & 15) << 4) | ((y >> shift) & 15)) as usize];
+        d = (d << 8) | u32::from(e >> 2);
         state = u32::from(e & 3);
     }
     d
@@ -418,7 +433,9 @@ mod tests {
             };
             let pts: Vec<DVec3> = (0..8).map(|_| pt()).collect();
             let centre = DVec3::new(f() - 0.5, f() - 0.5, f() - 0.5) * 0.1 * scale;
-            let walk = Walk::new(&pts, centre);
+            let lo = pts.iter().fold(pts[0], |m, &p| m.min(p));
+            let hi = pts.iter().fold(pts[0], |m, &p| m.max(p));
+            let walk = Walk::new((lo, hi), centre);
             let (a, b) = (pts[0], pts[1]);
             let mut q = pts[2];
             if case % 3 == 0 {
