@@ -4,12 +4,13 @@
 Usage: python3 benches/scripts/compare_hull.py [--pitsil target/release/pitsil] [--repeat 3] [--only shell,sphere,cube]
 
 For each input it writes a binary little-endian PLY of float64 x,y,z, times the whole
-`pitsil hull IN --indices OUT` process (median of --repeat runs, single thread: the hull has no
-threads), times scipy's ConvexHull on the same array in-process (median), checks that both give
-the same vertex set, prints the ratio, and reports pitsil's peak memory (max RSS) per point.
+`pitsil hull IN --indices OUT` process (spawn to exit, no timing wrapper; median of --repeat
+runs, single thread: the hull has no threads), times scipy's ConvexHull on the same array
+in-process (median; runs alternate), checks that both give the same vertex set, prints the ratio, and reports pitsil's peak memory (max RSS, from one more
+run under /usr/bin/time) per point.
 Needs numpy and scipy (pip install numpy scipy).
 """
-import argparse, os, resource, shutil, statistics, subprocess, sys, tempfile, time
+import argparse, os, shutil, statistics, subprocess, sys, tempfile, time
 import numpy as np
 from scipy.spatial import ConvexHull
 
@@ -44,6 +45,32 @@ def write_ply(path, pts):
         f.write(np.ascontiguousarray(pts, dtype="<f8").tobytes())
 
 
+def run_timed(argv):
+    """Wall seconds of the process argv alone (posix_spawn to reap, output discarded, no timing
+    wrapper)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    err = tempfile.TemporaryFile()
+    actions = [(os.POSIX_SPAWN_DUP2, devnull, 1), (os.POSIX_SPAWN_DUP2, err.fileno(), 2)]
+    t = time.perf_counter()
+    pid = os.posix_spawn(argv[0], argv, os.environ, file_actions=actions)
+    _, status = os.waitpid(pid, 0)
+    wall = time.perf_counter() - t
+    os.close(devnull)
+    if os.waitstatus_to_exitcode(status) != 0:
+        err.seek(0)
+        sys.exit(f"pitsil failed: {err.read().decode(errors='replace')}")
+    return wall
+
+
+def peak_rss(argv):
+    """Peak RSS in bytes of the process argv, from one more run under /usr/bin/time (a fork of
+    this Python process would report the parent's RSS as its own high-water mark)."""
+    p = subprocess.run(["/usr/bin/time", "-f", "%M"] + argv, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"pitsil failed: {p.stderr}")
+    return int(p.stderr.strip().splitlines()[-1]) * 1024
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--pitsil", default=os.path.join(os.path.dirname(__file__), "../../target/release/pitsil"))
@@ -62,15 +89,10 @@ def main():
         out = os.path.join(tmp, key + ".txt")
         write_ply(ply, pts)
         ours, qh = [], []
-        rss = 0
+        argv = [a.pitsil, "hull", ply, "--indices", out]
+        rss = peak_rss(argv)
         for _ in range(a.repeat):
-            t = time.perf_counter()
-            p = subprocess.run(["/usr/bin/time", "-f", "%M", a.pitsil, "hull", ply, "--indices", out],
-                               capture_output=True, text=True)
-            ours.append(time.perf_counter() - t)
-            if p.returncode != 0:
-                sys.exit(f"pitsil failed: {p.stderr}")
-            rss = max(rss, int(p.stderr.strip().splitlines()[-1]) * 1024)
+            ours.append(run_timed(argv))
             t = time.perf_counter()
             h = ConvexHull(pts)
             qh.append(time.perf_counter() - t)

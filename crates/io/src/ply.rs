@@ -270,12 +270,19 @@ pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PR
         let start = r
             .stream_position()
             .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
-        // The first MiB only (a longer header is left to `read_header`'s catch_unwind).
+        // The header's lines, up to the first MiB (a longer header is left to `read_header`'s
+        // catch_unwind).
         let mut head = Vec::new();
-        (&mut *r)
-            .take(1 << 20)
-            .read_to_end(&mut head)
-            .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
+        let mut limited = (&mut *r).take(1 << 20);
+        loop {
+            let from = head.len();
+            let got = limited
+                .read_until(b'\n', &mut head)
+                .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
+            if got == 0 || head[from..].trim_ascii() == b"end_header" {
+                break;
+            }
+        }
         precheck_header(&head)?;
         r.seek(std::io::SeekFrom::Start(start))
             .map_err(|e| Fail::bad(format!("cannot read: {e}")))?;
@@ -336,9 +343,17 @@ pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PR
             props: v.props.clone(),
         };
         let off = (start as usize).saturating_add(done * stride);
-        let (p, d) = read_binary(b, off, &[e], 0, lay.xyz, &lay.attrs, lay.be)?;
-        positions.extend_from_slice(&p);
-        data.extend_from_slice(&d);
+        read_binary_into(
+            b,
+            off,
+            &[e],
+            0,
+            lay.xyz,
+            &lay.attrs,
+            lay.be,
+            &mut positions,
+            &mut data,
+        )?;
         done += k;
     }
     Ok(Some(finish(lay, positions, data)))
@@ -502,6 +517,35 @@ fn read_binary(
     attrs: &Attrs,
     be: bool,
 ) -> PResult<Body> {
+    let (mut positions, mut data) = (Vec::new(), Vec::new());
+    read_binary_into(
+        body,
+        body_start,
+        elems,
+        vi,
+        xyz,
+        attrs,
+        be,
+        &mut positions,
+        &mut data,
+    )?;
+    Ok((positions, data))
+}
+
+/// [`read_binary`], appending to `positions` and `data` (the streaming reader's chunks go
+/// straight into the cloud's arrays).
+#[allow(clippy::too_many_arguments)]
+fn read_binary_into(
+    body: &[u8],
+    body_start: usize,
+    elems: &[Elem],
+    vi: usize,
+    xyz: [usize; 3],
+    attrs: &Attrs,
+    be: bool,
+    positions: &mut Vec<[f64; 3]>,
+    data: &mut Vec<u8>,
+) -> PResult<()> {
     let truncated = |pos: usize, what: &str| {
         Fail::at_offset(
             body_start + pos,
@@ -559,10 +603,10 @@ fn read_binary(
         }
         let n = v.count;
         let data_bytes = &body[pos..pos + n * stride];
-        let mut positions: Vec<[f64; 3]> = Vec::with_capacity(n);
+        positions.reserve(n);
         let xo = [offs[xyz[0]], offs[xyz[1]], offs[xyz[2]]];
         if stride == 0 {
-            positions.resize(n, [0.0; 3]);
+            positions.resize(positions.len() + n, [0.0; 3]);
         } else if !be && xt == [Ty::F32; 3] && xo == [0, 4, 8] {
             for rec in data_bytes.chunks_exact(stride) {
                 let f = |k: usize| f32::from_le_bytes([rec[k], rec[k + 1], rec[k + 2], rec[k + 3]]) as f64;
@@ -588,7 +632,7 @@ fn read_binary(
         }
         // Attribute bytes: copy runs of adjacent non-xyz properties (little endian) or swap
         // each value (big endian).
-        let mut data = Vec::with_capacity(n * attrs.stride);
+        data.reserve(n * attrs.stride);
         if attrs.stride > 0 {
             let mut segs: Vec<(usize, usize)> = Vec::new();
             let mut swaps: Vec<(usize, usize)> = Vec::new();
@@ -622,12 +666,12 @@ fn read_binary(
                 }
             }
         }
-        Ok((positions, data))
+        Ok(())
     } else {
         // Vertex element with list properties: walk every record.
         let cap = v.count.min((body.len() - pos) / 4 + 1);
-        let mut positions = Vec::with_capacity(cap);
-        let mut data = Vec::with_capacity(cap.saturating_mul(attrs.stride));
+        positions.reserve(cap);
+        data.reserve(cap.saturating_mul(attrs.stride));
         for _ in 0..v.count {
             let rec = &body[pos..];
             let size = list_record_size(rec, &v.props, be).ok_or_else(|| truncated(pos, &v.name))?;
@@ -657,6 +701,6 @@ fn read_binary(
             positions.push(p);
             pos += size;
         }
-        Ok((positions, data))
+        Ok(())
     }
 }
