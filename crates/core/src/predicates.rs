@@ -106,10 +106,13 @@ impl Plane {
         let px = ua.y * va.z + ua.z * va.y;
         let py = ua.z * va.x + ua.x * va.z;
         let pz = ua.x * va.y + ua.y * va.x;
+        // Plain comparisons (one instruction each): the terms are never NaN for finite input.
+        let m = if px > py { px } else { py };
+        let m = if m > pz { m } else { pz };
         Plane {
             a,
             n,
-            err: PLANE_ERR * px.max(py).max(pz),
+            err: PLANE_ERR * m,
         }
     }
 
