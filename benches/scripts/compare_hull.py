@@ -6,8 +6,10 @@ Usage: python3 benches/scripts/compare_hull.py [--pitsil target/release/pitsil] 
 For each input it writes a binary little-endian PLY of float64 x,y,z, times the whole
 `pitsil hull IN --indices OUT` process (spawn to exit, no timing wrapper; median of --repeat
 runs, single thread: the hull has no threads), times scipy's ConvexHull on the same array
-in-process (median; runs alternate), checks that both give the same vertex set, prints the ratio, and reports pitsil's peak memory (max RSS, from one more
-run under /usr/bin/time) per point.
+in-process (median; runs alternate), checks that both give the same vertex set, prints the
+speed-up (the median over run pairs of qhull's time over pitsil's: a pair runs back to back, on
+the same machine state) and the ratio of the medians, and reports pitsil's peak memory (max
+RSS, from one more run under /usr/bin/time) per point.
 Needs numpy and scipy (pip install numpy scipy).
 """
 import argparse, os, shutil, statistics, subprocess, sys, tempfile, time
@@ -79,7 +81,7 @@ def main():
     a = ap.parse_args()
     rng = np.random.default_rng(20261214)
     tmp = tempfile.mkdtemp(prefix="pitsil-bench-")
-    print(f"| input | n | vertices | pitsil hull (process, median) | qhull (scipy, median) | speed-up | same set | pitsil peak RSS |")
+    print(f"| input | n | vertices | pitsil hull (process, median) | qhull (scipy, median) | speed-up (median of run pairs) | same set | pitsil peak RSS |")
     print(f"|---|---|---|---|---|---|---|---|")
     ok = True
     for key in a.only.split(","):
@@ -100,9 +102,11 @@ def main():
         theirs = np.sort(h.vertices)
         same = np.array_equal(np.sort(mine), theirs)
         mo, mq = statistics.median(ours), statistics.median(qh)
-        ratio = mq / mo
+        # Each pitsil run and the qhull run right after it see the same machine state (which
+        # drifts over seconds here): the median of the pairs' ratios, beside the ratio of medians.
+        ratio = statistics.median(q / o for q, o in zip(qh, ours))
         ok &= same and ratio >= target
-        print(f"| {desc} | {len(pts):,} | {len(mine):,} | {mo:.3f} s | {mq:.3f} s | {ratio:.1f}x (target {target:g}x) | {same} | {rss / len(pts):.0f} B/point |")
+        print(f"| {desc} | {len(pts):,} | {len(mine):,} | {mo:.3f} s | {mq:.3f} s | {ratio:.1f}x (target {target:g}x; ratio of medians {mq / mo:.1f}x) | {same} | {rss / len(pts):.0f} B/point |")
         sys.stdout.flush()
     shutil.rmtree(tmp, ignore_errors=True)
     print("all targets met" if ok else "some target missed")
