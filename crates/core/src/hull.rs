@@ -115,6 +115,16 @@ fn he_edge(h: u32) -> usize {
     (h & 3) as usize
 }
 
+/// A placeholder for face slots about to be written.
+const UNUSED_FACE: Face = Face {
+    v: [NONE; 3],
+    twin: [NONE; 3],
+    n: DVec3::ZERO,
+    err: 0.0,
+    mark: DEAD,
+    flat: 0,
+};
+
 /// One triangle of the hull under construction: one 64-byte cache line.
 #[derive(Clone, Copy)]
 #[repr(align(64))]
@@ -883,19 +893,47 @@ impl HullBuilder {
     /// The cone of new faces from `apex` to the horizon, linked to each other and to the rest;
     /// the new faces are `self.new_faces`.
     fn build_cone(&mut self, points: &[DVec3], apex: u32) -> Result<(), HullError> {
+        // The slots, all at once: the faces freed last first (as popping them one by one would
+        // give them), then new ones at the end of the array.
+        let k = self.horizon.len();
+        let reused = k.min(self.free.len());
+        let split = self.free.len() - reused;
         self.new_faces.clear();
+        self.new_faces.extend(self.free[split..].iter().rev());
+        self.free.truncate(split);
+        let end = self.faces.len();
+        let grown = end + (k - reused);
+        self.new_faces.extend(end as u32..grown as u32);
+        self.faces.resize(grown, UNUSED_FACE);
+        if self.track_conflicts {
+            let empty = Conflicts {
+                start: 0,
+                len: 0,
+                furthest: NONE,
+            };
+            self.conf.resize(grown, empty);
+            for idx in 0..k {
+                self.conf[self.new_faces[idx] as usize] = empty;
+            }
+        }
         let q = points[apex as usize];
-        for idx in 0..self.horizon.len() {
+        for idx in 0..k {
             let [a, b, t, flat] = self.horizon[idx];
-            let corners = [points[a as usize], points[b as usize], q];
-            let nf = self.alloc_face_at(corners, [a, b, apex], t);
+            let nf = self.new_faces[idx];
+            let p = Plane::new(points[a as usize], points[b as usize], q);
+            self.faces[nf as usize] = Face {
+                v: [a, b, apex],
+                twin: [t, NONE, NONE],
+                n: p.n,
+                err: p.err,
+                mark: 0,
+                flat,
+            };
             self.set_twin(t, he(nf, 0));
             if flat != 0 {
-                self.faces[nf as usize].flat |= 1;
                 self.faces[he_face(t) as usize].flat |= 1 << he_edge(t);
             }
             self.start_face[a as usize] = nf;
-            self.new_faces.push(nf);
         }
         for idx in 0..self.new_faces.len() {
             let nf = self.new_faces[idx];
