@@ -256,7 +256,20 @@ pub(crate) fn read_ply(bytes: &[u8]) -> PResult<Cloud> {
     let (positions, data) = if lay.ascii {
         read_ascii(body, header_lines + 1, &lay.elems, lay.vi, lay.xyz, &lay.attrs)?
     } else {
-        read_binary(body, body_start, &lay.elems, lay.vi, lay.xyz, &lay.attrs, lay.be)?
+        let (mut positions, mut data) = (Vec::new(), Vec::new());
+        let (elems, attrs) = (&lay.elems, &lay.attrs);
+        read_binary_into(
+            body,
+            body_start,
+            elems,
+            lay.vi,
+            lay.xyz,
+            attrs,
+            lay.be,
+            &mut positions,
+            &mut data,
+        )?;
+        (positions, data)
     };
     Ok(finish(lay, positions, data))
 }
@@ -508,32 +521,8 @@ fn fixed_stride(props: &[(String, Prop)]) -> Option<usize> {
     })
 }
 
-fn read_binary(
-    body: &[u8],
-    body_start: usize,
-    elems: &[Elem],
-    vi: usize,
-    xyz: [usize; 3],
-    attrs: &Attrs,
-    be: bool,
-) -> PResult<Body> {
-    let (mut positions, mut data) = (Vec::new(), Vec::new());
-    read_binary_into(
-        body,
-        body_start,
-        elems,
-        vi,
-        xyz,
-        attrs,
-        be,
-        &mut positions,
-        &mut data,
-    )?;
-    Ok((positions, data))
-}
-
-/// [`read_binary`], appending to `positions` and `data` (the streaming reader's chunks go
-/// straight into the cloud's arrays).
+/// Decodes the binary body's vertex element, appending to `positions` and `data` (the
+/// streaming reader's chunks go straight into the cloud's arrays).
 #[allow(clippy::too_many_arguments)]
 fn read_binary_into(
     body: &[u8],
