@@ -58,9 +58,11 @@ def run_timed(argv):
     _, status = os.waitpid(pid, 0)
     wall = time.perf_counter() - t
     os.close(devnull)
+    err.seek(0)
+    message = err.read().decode(errors="replace")
+    err.close()
     if os.waitstatus_to_exitcode(status) != 0:
-        err.seek(0)
-        sys.exit(f"pitsil failed: {err.read().decode(errors='replace')}")
+        sys.exit(f"pitsil failed: {message}")
     return wall
 
 

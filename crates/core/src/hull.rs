@@ -514,18 +514,17 @@ impl HullBuilder {
         self.faces[f as usize].v[i]
     }
 
+    /// A new face with corners `v` (the tetrahedron's; a cone takes its slots in
+    /// [`HullBuilder::build_cone`]).
     fn alloc_face(&mut self, points: &[DVec3], v: [u32; 3]) -> u32 {
-        let corners = v.map(|i| points[i as usize]);
-        self.alloc_face_at(corners, v, NONE)
-    }
-
-    /// A new face with corners `v` at coordinates `corners`, its first edge's twin `twin0`.
-    #[inline(always)]
-    fn alloc_face_at(&mut self, corners: [DVec3; 3], v: [u32; 3], twin0: u32) -> u32 {
-        let p = Plane::new(corners[0], corners[1], corners[2]);
+        let p = Plane::new(
+            points[v[0] as usize],
+            points[v[1] as usize],
+            points[v[2] as usize],
+        );
         let face = Face {
             v,
-            twin: [twin0, NONE, NONE],
+            twin: [NONE; 3],
             n: p.n,
             err: p.err,
             mark: 0,
