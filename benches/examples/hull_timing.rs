@@ -1,5 +1,7 @@
 //! Quick in-process hull timings: `cargo run --release -p pitsil-benches --example hull_timing [shell|sphere|cube]`.
 //! Prints wall time and this process's CPU time (from /proc), which is steadier on a busy machine.
+//! `ITERS=n` sets the number of hulls, `FRESH=1` builds each with a new workspace, `INPLACE=1`
+//! uses `build_in_place` on a copy of the points (made outside the timing).
 use pitsil_core::hull::HullBuilder;
 use std::time::Instant;
 
@@ -32,12 +34,18 @@ fn main() {
             .ok()
             .and_then(|v| v.parse().ok())
             .unwrap_or(5);
+        let in_place = std::env::var_os("INPLACE").is_some();
         for _ in 0..iters {
+            let mut copy = if in_place { pts.clone() } else { Vec::new() };
             let (t, c) = (Instant::now(), cpu_seconds());
             if std::env::var_os("FRESH").is_some() {
                 b = HullBuilder::new();
             }
-            nv = b.vertices(&pts).unwrap().len();
+            nv = if in_place {
+                b.build_in_place(&mut copy, false).unwrap().vertices.len()
+            } else {
+                b.vertices(&pts).unwrap().len()
+            };
             times.push(t.elapsed().as_secs_f64());
             cpu.push(cpu_seconds() - c);
         }

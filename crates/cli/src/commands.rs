@@ -166,12 +166,14 @@ pub fn hull(a: HullArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
     check_outputs(inp, &[a.indices.as_deref(), a.triangles.as_deref()], a.json)?;
     let t0 = Instant::now();
-    let loaded = load(&a.input)?;
+    let mut loaded = load(&a.input)?;
     let t_read = t0.elapsed();
     let t1 = Instant::now();
     let stage = Stage::start(show_progress(&a.input), "convex hull");
+    // The coordinates are not needed afterwards (only the indices, which keep referring to the
+    // file's order), so the hull sorts them in place instead of a copy.
     let h = HullBuilder::new()
-        .build(loaded.points(), a.triangles.is_some())
+        .build_in_place(loaded.points_mut(), a.triangles.is_some())
         .map_err(|e| hull_error(inp, e, loaded.points()))?;
     stage.done();
     let t_hull = t1.elapsed();

@@ -23,6 +23,15 @@ impl Loaded {
         }
     }
 
+    /// The finite points, mutable (for a hull that sorts them in place: after that they are
+    /// no longer in file order, though the indices keep referring to it).
+    pub fn points_mut(&mut self) -> &mut [DVec3] {
+        match &mut self.filtered {
+            Some((p, _)) => p,
+            None => pitsil_core::as_dvec3_mut(&mut self.cloud.positions),
+        }
+    }
+
     /// File index of finite point `i`.
     pub fn file_index(&self, i: u32) -> u32 {
         match &self.filtered {

@@ -214,8 +214,8 @@ pub struct HullBuilder {
     // Spatial presort.
     sorted: Vec<DVec3>,
     perm: Vec<u32>,
-    keys: Vec<(u32, u32)>,
-    keys_spare: Vec<(u32, u32)>,
+    keys: Vec<u32>,
+    keys_spare: Vec<u32>,
     // Insertion order of the incremental algorithm.
     order: Vec<u32>,
     // Quickhull only: keep a conflict list per face.
@@ -327,27 +327,78 @@ impl HullBuilder {
             return self.build_in_order(points, triangles);
         }
         let simplex = if self.algorithm == Algorithm::Incremental {
-            Some(self.presort_by_direction(points, scale, &scan.extremes)?)
+            Some(self.sort_by_direction(points, scale, &scan.extremes)?)
         } else {
-            self.presort(points, scale);
+            self.presort(points);
             None
         };
+        self.gather_sorted(points, scale);
         let sorted = std::mem::take(&mut self.sorted);
         let result = self.build_sorted(&sorted, triangles, simplex);
         self.sorted = sorted;
-        let mut hull = result?;
+        Ok(self.to_input_indices(result?, points.len()))
+    }
+
+    /// [`HullBuilder::build`] for callers that do not need `points` in their order afterwards:
+    /// the hull works on the slice itself, put in its spatial order, instead of on a copy of it
+    /// kept for the whole build (its scratch copy is freed before the faces grow: one copy of
+    /// the points less at the peak, and fewer fresh pages for a process to fault in). On return
+    /// the slice holds the same points in an unspecified order (also on error); the indices in
+    /// the result refer to the order before the call.
+    ///
+    /// ```
+    /// use pitsil_core::{hull::HullBuilder, DVec3};
+    /// let mut pts: Vec<DVec3> = (0..5000)
+    ///     .map(|i| {
+    ///         let t = i as f64 * 0.618;
+    ///         DVec3::new(t.cos(), t.sin(), (i % 7) as f64)
+    ///     })
+    ///     .collect();
+    /// let expected = HullBuilder::new().build(&pts, true).unwrap();
+    /// let h = HullBuilder::new().build_in_place(&mut pts, true).unwrap();
+    /// assert_eq!(h.vertices, expected.vertices);
+    /// ```
+    pub fn build_in_place(&mut self, points: &mut [DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
+        if points.len() > MAX_POINTS {
+            return Err(HullError::TooManyPoints { count: points.len() });
+        }
+        let scan = Scan::of(points)?;
+        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
+        // Prescaled inputs need their copy; small ones are not sorted at all.
+        if scale != (1.0, 1.0) || points.len() < PRESORT_MIN {
+            return self.build(points, triangles);
+        }
+        self.bounds = scan.scaled_bounds(scale);
+        let simplex = if self.algorithm == Algorithm::Incremental {
+            Some(self.sort_by_direction(points, scale, &scan.extremes)?)
+        } else {
+            self.presort(points);
+            None
+        };
+        // Gathering into a scratch copy and copying it back is faster than following the
+        // permutation's cycles in place (one random read per point instead of a dependent
+        // chain of them); the copy is freed before the faces grow into memory.
+        self.gather_sorted(points, scale);
+        points.copy_from_slice(&self.sorted);
+        self.sorted = Vec::new();
+        let result = self.build_sorted(points, triangles, simplex);
+        Ok(self.to_input_indices(result?, points.len()))
+    }
+
+    /// A hull built on the sorted points, in input indices (`self.perm`).
+    fn to_input_indices(&self, mut hull: ConvexHull, n: usize) -> ConvexHull {
         // Back to input indices, ascending: a mask in input order is cheaper than a sort.
-        let mut is_vertex = vec![false; points.len()];
+        let mut is_vertex = vec![false; n];
         for &v in &hull.vertices {
             is_vertex[self.perm[v as usize] as usize] = true;
         }
         hull.vertices.clear();
         hull.vertices
-            .extend((0..points.len() as u32).filter(|&i| is_vertex[i as usize]));
+            .extend((0..n as u32).filter(|&i| is_vertex[i as usize]));
         for t in &mut hull.triangles {
             *t = t.map(|v| self.perm[v as usize]);
         }
-        Ok(hull)
+        hull
     }
 
     /// Builds the hull of `points` taken in the given order, without the spatial presort of
@@ -434,10 +485,9 @@ impl HullBuilder {
         Ok(self.finish(points, triangles))
     }
 
-    /// Puts the points in Morton order (10 bits per axis over the bounding box, LSD radix sort
-    /// in two 15-bit passes; stable, so ties keep input order) into `self.sorted`, with
-    /// `self.perm[i]` the input index of sorted point `i`.
-    fn presort(&mut self, points: &[DVec3], scale_by: (f64, f64)) {
+    /// `self.perm`: the input indices in Morton order (10 bits per axis over the bounding box,
+    /// LSD radix sort in two 15-bit passes; stable, so ties keep input order).
+    fn presort(&mut self, points: &[DVec3]) {
         let (mut lo, mut hi) = (points[0], points[0]);
         for &p in points {
             lo = lo.min(p);
@@ -458,34 +508,33 @@ impl HullBuilder {
             x
         };
         self.keys.clear();
-        self.keys.extend(points.iter().enumerate().map(|(i, &p)| {
+        self.keys.extend(points.iter().map(|&p| {
             let q = ((p - lo) * scale).min(DVec3::splat(1023.0)).max(DVec3::ZERO);
-            let code = spread(q.x as u32) | (spread(q.y as u32) << 1) | (spread(q.z as u32) << 2);
-            (code, i as u32)
+            spread(q.x as u32) | (spread(q.y as u32) << 1) | (spread(q.z as u32) << 2)
         }));
-        radix_sort(&mut self.keys, &mut self.keys_spare, 15);
-        self.gather_sorted(points, scale_by);
+        radix_sort(&self.keys, &mut self.perm, &mut self.keys_spare, 15);
+        self.release_sort_buffers();
     }
 
-    /// From sorted `self.keys`: `self.perm` (input index of each sorted point) and
-    /// `self.sorted` (the points, multiplied by `scale_by`, in that order); then releases the
-    /// sort buffers, which are as large as the input.
-    fn gather_sorted(&mut self, points: &[DVec3], scale_by: (f64, f64)) {
-        self.perm.clear();
-        self.perm.extend(self.keys.iter().map(|&(_, i)| i));
-        self.sorted.clear();
-        if scale_by == (1.0, 1.0) {
-            self.sorted
-                .extend(self.keys.iter().map(|&(_, i)| points[i as usize]));
-        } else {
-            self.sorted.extend(
-                self.keys
-                    .iter()
-                    .map(|&(_, i)| points[i as usize] * scale_by.0 * scale_by.1),
-            );
-        }
+    /// Frees the sort's key buffers, which are as large as the input.
+    fn release_sort_buffers(&mut self) {
         self.keys = Vec::new();
         self.keys_spare = Vec::new();
+    }
+
+    /// `self.sorted`: the points in the order of `self.perm` (the input index of each sorted
+    /// point), multiplied by `scale_by`.
+    fn gather_sorted(&mut self, points: &[DVec3], scale_by: (f64, f64)) {
+        self.sorted.clear();
+        if scale_by == (1.0, 1.0) {
+            self.sorted.extend(self.perm.iter().map(|&i| points[i as usize]));
+        } else {
+            self.sorted.extend(
+                self.perm
+                    .iter()
+                    .map(|&i| points[i as usize] * scale_by.0 * scale_by.1),
+            );
+        }
     }
 
     fn reset(&mut self, n: usize) {
@@ -1062,20 +1111,22 @@ impl HullBuilder {
     }
 }
 
-/// Stable LSD radix sort of `(key, index)` pairs by `2 * bits`-bit keys, in two passes. Both
+/// `order`: the indices `0..keys.len()` sorted by `keys[i]` (stable: equal keys keep index
+/// order), for keys of `2 * bits` bits. An LSD radix sort in two passes that moves indices
+/// only (the second pass reads the keys through them): three arrays of `n` u32 in all. Both
 /// histograms come from one read, and a digit that is the same in every key costs no pass.
-fn radix_sort(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>, bits: u32) {
+fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut Vec<u32>, bits: u32) {
     let mask = (1u32 << bits) - 1;
+    let n = keys.len();
     let mut counts = vec![0u32; 2 << bits];
     let (low, high) = counts.split_at_mut(1 << bits);
-    for &(k, _) in keys.iter() {
+    for &k in keys {
         low[(k & mask) as usize] += 1;
         high[((k >> bits) & mask) as usize] += 1;
     }
-    let n = keys.len();
-    for (pass, c) in [low, high].into_iter().enumerate() {
+    let offsets = |c: &mut [u32]| -> bool {
         if c.iter().any(|&x| x as usize == n) {
-            continue;
+            return false;
         }
         let mut sum = 0u32;
         for x in c.iter_mut() {
@@ -1083,15 +1134,30 @@ fn radix_sort(keys: &mut Vec<(u32, u32)>, spare: &mut Vec<(u32, u32)>, bits: u32
             *x = sum;
             sum += t;
         }
-        spare.clear();
-        spare.resize(n, (0, 0));
-        let shift = bits * pass as u32;
-        for &(k, i) in keys.iter() {
-            let slot = &mut c[((k >> shift) & mask) as usize];
-            spare[*slot as usize] = (k, i);
+        true
+    };
+    let sort_low = offsets(low);
+    let sort_high = offsets(high);
+    order.clear();
+    if !sort_low {
+        order.extend(0..n as u32);
+    } else {
+        order.resize(n, 0);
+        for (i, &k) in keys.iter().enumerate() {
+            let slot = &mut low[(k & mask) as usize];
+            order[*slot as usize] = i as u32;
             *slot += 1;
         }
-        std::mem::swap(keys, spare);
+    }
+    if sort_high {
+        tmp.clear();
+        tmp.resize(n, 0);
+        for &i in order.iter() {
+            let slot = &mut high[((keys[i as usize] >> bits) & mask) as usize];
+            tmp[*slot as usize] = i;
+            *slot += 1;
+        }
+        std::mem::swap(order, tmp);
     }
 }
 

@@ -46,3 +46,14 @@ pub use reduce::{reduce, GammaChoice, Level, ReduceError, ReduceOptions, Reducti
 pub fn as_dvec3(points: &[[f64; 3]]) -> &[DVec3] {
     bytemuck::cast_slice(points)
 }
+
+/// Reinterprets a mutable slice of `[f64; 3]` as a mutable slice of [`DVec3`] without copying.
+///
+/// ```
+/// let mut raw = vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]];
+/// pitsil_core::as_dvec3_mut(&mut raw)[0].x = 7.0;
+/// assert_eq!(raw[0], [7.0, 2.0, 3.0]);
+/// ```
+pub fn as_dvec3_mut(points: &mut [[f64; 3]]) -> &mut [DVec3] {
+    bytemuck::cast_slice_mut(points)
+}

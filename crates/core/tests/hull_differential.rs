@@ -197,6 +197,23 @@ fn presorted_structured_sets_agree_between_algorithms() {
             .unwrap();
         check_hull(pts, &b).unwrap_or_else(|e| panic!("{name} (quickhull): {e}"));
         assert_eq!(a.vertices, b.vertices, "{name}");
+        // In place: the same hull, triangles included, for both algorithms, and the slice
+        // keeps the same points.
+        for algorithm in [Algorithm::Incremental, Algorithm::Quickhull] {
+            let mut moved = pts.clone();
+            let c = HullBuilder::new()
+                .algorithm(algorithm)
+                .build_in_place(&mut moved, true)
+                .unwrap();
+            let d = HullBuilder::new().algorithm(algorithm).build(pts, true).unwrap();
+            assert_eq!(c, d, "{name} in place ({algorithm:?})");
+            let key = |p: &DVec3| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+            let mut x: Vec<_> = moved.iter().map(key).collect();
+            let mut y: Vec<_> = pts.iter().map(key).collect();
+            x.sort_unstable();
+            y.sort_unstable();
+            assert_eq!(x, y, "{name}: in place keeps the points");
+        }
     }
     assert_eq!(
         HullBuilder::new().vertices(&lattice).unwrap().len(),
@@ -242,6 +259,11 @@ fn huge_and_tiny_coordinates_keep_the_answer() {
                 continue;
             }
             let got = ConvexHull::new(&scaled).map(|h| h.vertices);
+            let mut moved = scaled.clone();
+            let in_place = HullBuilder::new()
+                .build_in_place(&mut moved, false)
+                .map(|h| h.vertices);
+            assert_eq!(in_place, got, "case {case} scale 2^{e} in place");
             // Subnormal results are rounded; only compare where the scaling was exact.
             let exact = pts.iter().zip(&scaled).all(|(p, q)| (*q / s) == *p);
             if exact {

@@ -20,11 +20,11 @@ use std::cmp::Ordering;
 const FIRST_ROUND: usize = 128;
 
 impl HullBuilder {
-    /// Puts the points, multiplied by `scale_by`, into `self.sorted` in the order of a 2D Hilbert
-    /// curve over their directions from the centre of the first tetrahedron (octahedral map,
-    /// 12 bits per axis), with `self.perm[i]` the input index of sorted point `i`; the walks
-    /// happen on exactly these directions. Returns the first tetrahedron in sorted indices.
-    pub(super) fn presort_by_direction(
+    /// `self.perm`: the input indices in the order of a 2D Hilbert curve over the points'
+    /// directions from the centre of the first tetrahedron (octahedral map, 12 bits per axis);
+    /// the walks happen on exactly these directions. Returns the first tetrahedron in sorted
+    /// places (`scale_by` is the prescaling the hull will work with).
+    pub(super) fn sort_by_direction(
         &mut self,
         points: &[DVec3],
         scale_by: (f64, f64),
@@ -43,20 +43,19 @@ impl HullBuilder {
         let [a, b, c, d] = simplex.map(|i| points[i as usize]);
         let centre = ((a + b) + (c + d)) * 0.25;
         self.keys.clear();
-        self.keys.extend(
-            points
-                .iter()
-                .enumerate()
-                .map(|(i, &p)| (direction_key(p - centre), i as u32)),
-        );
-        radix_sort(&mut self.keys, &mut self.keys_spare, 12);
-        // The sort is stable, so the pairs are in lexicographic order: binary search finds the
-        // corners' places.
+        self.keys
+            .extend(points.iter().map(|&p| direction_key(p - centre)));
+        radix_sort(&self.keys, &mut self.perm, &mut self.keys_spare, 12);
+        // The sort is stable, so the (key, index) pairs are in lexicographic order: binary
+        // search finds the corners' places.
+        let keys = &self.keys;
         let out = simplex.map(|i| {
-            let key = (direction_key(points[i as usize] - centre), i);
-            self.keys.binary_search(&key).map_or(NONE, |j| j as u32)
+            let key = (keys[i as usize], i);
+            self.perm
+                .binary_search_by(|&j| (keys[j as usize], j).cmp(&key))
+                .map_or(NONE, |j| j as u32)
         });
-        self.gather_sorted(points, scale_by);
+        self.release_sort_buffers();
         Ok(out)
     }
 
@@ -302,14 +301,10 @@ fn outside_edge(centre: DVec3, a: DVec3, b: DVec3, q: DVec3) -> bool {
 /// assert_eq!(pos(0).abs_diff(pos(3)), 1);
 /// ```
 pub fn direction_order(points: &[DVec3], centre: DVec3) -> Vec<u32> {
-    let mut keys: Vec<(u32, u32)> = points
-        .iter()
-        .enumerate()
-        .map(|(i, &p)| (direction_key(p - centre), i as u32))
-        .collect();
-    let mut spare = Vec::new();
-    radix_sort(&mut keys, &mut spare, 12);
-    keys.into_iter().map(|(_, i)| i).collect()
+    let keys: Vec<u32> = points.iter().map(|&p| direction_key(p - centre)).collect();
+    let (mut order, mut tmp) = (Vec::new(), Vec::new());
+    radix_sort(&keys, &mut order, &mut tmp, 12);
+    order
 }
 
 /// Position of the direction `d` on a 2D Hilbert curve over the octahedral map of the sphere
