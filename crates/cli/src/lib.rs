@@ -3,7 +3,6 @@
 pub mod app;
 mod args;
 mod commands;
-pub mod huge_pages;
 mod input;
 mod output;
 pub mod render;

@@ -668,7 +668,9 @@ fn hull_matches_brute_force_on_lattice_and_random_points() {
 #[test]
 fn hull_of_a_larger_cloud_is_validated() {
     let d = tmp();
-    let pts = bumpy_sphere(4000, 3);
+    // Above the hull's presort threshold (4096 points): the in-place sort and its way back to
+    // file indices are exercised.
+    let pts = bumpy_sphere(6000, 3);
     let inp = d.path().join("sphere.ply");
     write_binary_ply(&inp, &pts);
     let idx = d.path().join("hull.txt");
@@ -703,7 +705,7 @@ fn hull_of_a_larger_cloud_is_validated() {
     check_hull(&p64, &hull).expect("the CLI's hull must pass the validator");
     let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
     assert_eq!(v["vertices"], got.len());
-    assert_eq!(v["points"], 4000);
+    assert_eq!(v["points"], 6000);
 }
 
 // ---------------------------------------------------------------------------------------------
