@@ -67,6 +67,10 @@ fuzz_target!(|data: &[u8]| {
                     .collect();
                 assert_eq!(h.vertices, expect, "presorted build differs on {copies} copies");
                 check_hull(&big, &h).unwrap_or_else(|e| panic!("presorted hull invalid: {e}"));
+                // In place: the same hull, triangles included.
+                let mut moved = big.clone();
+                let ip = HullBuilder::new().build_in_place(&mut moved, true);
+                assert_eq!(ip.as_ref().ok(), ConvexHull::new(&big).ok().as_ref(), "in place differs");
             }
             (Err(a), Err(b)) => assert_eq!(a, b, "copies change the error"),
             (a, b) => panic!("copies change the outcome: {:?} vs {:?}", a.err(), b.err()),
