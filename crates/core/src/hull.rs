@@ -326,13 +326,7 @@ impl HullBuilder {
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
-        let simplex = if self.algorithm == Algorithm::Incremental {
-            Some(self.sort_by_direction(points, scale, &scan.extremes)?)
-        } else {
-            self.presort(points);
-            None
-        };
-        self.gather_sorted(points, scale);
+        let simplex = self.sort_and_gather(points, scale, &scan.extremes)?;
         let sorted = std::mem::take(&mut self.sorted);
         let result = self.build_sorted(&sorted, triangles, simplex);
         self.sorted = sorted;
@@ -369,20 +363,32 @@ impl HullBuilder {
             return self.build(points, triangles);
         }
         self.bounds = scan.scaled_bounds(scale);
-        let simplex = if self.algorithm == Algorithm::Incremental {
-            Some(self.sort_by_direction(points, scale, &scan.extremes)?)
-        } else {
-            self.presort(points);
-            None
-        };
         // Gathering into a scratch copy and copying it back is faster than following the
         // permutation's cycles in place (one random read per point instead of a dependent
         // chain of them); the copy is freed before the faces grow into memory.
-        self.gather_sorted(points, scale);
+        let simplex = self.sort_and_gather(points, scale, &scan.extremes)?;
         points.copy_from_slice(&self.sorted);
         self.sorted = Vec::new();
         let result = self.build_sorted(points, triangles, simplex);
         Ok(self.to_input_indices(result?, points.len()))
+    }
+
+    /// `self.perm` (the spatial order of the chosen algorithm) and `self.sorted` (the points
+    /// in that order, multiplied by `scale`); the first tetrahedron for the incremental one.
+    fn sort_and_gather(
+        &mut self,
+        points: &[DVec3],
+        scale: (f64, f64),
+        extremes: &[usize; 6],
+    ) -> Result<Option<[u32; 4]>, HullError> {
+        let simplex = if self.algorithm == Algorithm::Incremental {
+            Some(self.sort_by_direction(points, scale, extremes)?)
+        } else {
+            self.presort(points);
+            None
+        };
+        self.gather_sorted(points, scale);
+        Ok(simplex)
     }
 
     /// A hull built on the sorted points, in input indices (`self.perm`).
