@@ -70,7 +70,7 @@ fuzz_target!(|data: &[u8]| {
                 // In place: the same hull, triangles included.
                 let mut moved = big.clone();
                 let ip = HullBuilder::new().build_in_place(&mut moved, true);
-                assert_eq!(ip.as_ref().ok(), ConvexHull::new(&big).ok().as_ref(), "in place differs");
+                assert_eq!(ip.as_ref().ok(), Some(&h), "in place differs");
             }
             (Err(a), Err(b)) => assert_eq!(a, b, "copies change the error"),
             (a, b) => panic!("copies change the outcome: {:?} vs {:?}", a.err(), b.err()),

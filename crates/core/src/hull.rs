@@ -317,12 +317,18 @@ impl HullBuilder {
     /// assert_eq!(h.triangles.len(), 4);
     /// ```
     pub fn build(&mut self, points: &[DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
-        if points.len() > MAX_POINTS {
-            return Err(HullError::TooManyPoints { count: points.len() });
-        }
-        let scan = Scan::of(points)?;
-        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
-        self.bounds = scan.scaled_bounds(scale);
+        let (scan, scale) = self.scan(points)?;
+        self.build_scanned(points, triangles, &scan, scale)
+    }
+
+    /// [`HullBuilder::build`] after [`HullBuilder::scan`].
+    fn build_scanned(
+        &mut self,
+        points: &[DVec3],
+        triangles: bool,
+        scan: &Scan,
+        scale: (f64, f64),
+    ) -> Result<ConvexHull, HullError> {
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
@@ -353,16 +359,11 @@ impl HullBuilder {
     /// assert_eq!(h.vertices, expected.vertices);
     /// ```
     pub fn build_in_place(&mut self, points: &mut [DVec3], triangles: bool) -> Result<ConvexHull, HullError> {
-        if points.len() > MAX_POINTS {
-            return Err(HullError::TooManyPoints { count: points.len() });
-        }
-        let scan = Scan::of(points)?;
-        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
+        let (scan, scale) = self.scan(points)?;
         // Prescaled inputs need their copy; small ones are not sorted at all.
         if scale != (1.0, 1.0) || points.len() < PRESORT_MIN {
-            return self.build(points, triangles);
+            return self.build_scanned(points, triangles, &scan, scale);
         }
-        self.bounds = scan.scaled_bounds(scale);
         // Gathering into a scratch copy and copying it back is faster than following the
         // permutation's cycles in place (one random read per point instead of a dependent
         // chain of them); the copy is freed before the faces grow into memory.
@@ -371,6 +372,18 @@ impl HullBuilder {
         self.sorted = Vec::new();
         let result = self.build_sorted(points, triangles, simplex);
         Ok(self.to_input_indices(result?, points.len()))
+    }
+
+    /// What every build starts with: the size check, the scan (finiteness, range, extremes,
+    /// `self.bounds`) and the prescaling.
+    fn scan(&mut self, points: &[DVec3]) -> Result<(Scan, (f64, f64)), HullError> {
+        if points.len() > MAX_POINTS {
+            return Err(HullError::TooManyPoints { count: points.len() });
+        }
+        let scan = Scan::of(points)?;
+        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
+        self.bounds = scan.scaled_bounds(scale);
+        Ok((scan, scale))
     }
 
     /// `self.perm` (the spatial order of the chosen algorithm) and `self.sorted` (the points
@@ -436,12 +449,7 @@ impl HullBuilder {
         likely: usize,
         triangles: bool,
     ) -> Result<ConvexHull, HullError> {
-        if points.len() > MAX_POINTS {
-            return Err(HullError::TooManyPoints { count: points.len() });
-        }
-        let scan = Scan::of(points)?;
-        let scale = scale_from_range(scan.max, scan.min_nonzero)?;
-        self.bounds = scan.scaled_bounds(scale);
+        let (scan, scale) = self.scan(points)?;
         self.likely = likely;
         let result = if scale == (1.0, 1.0) {
             let simplex = simplex_among_extremes(points, &scan.extremes, scale);
