@@ -49,6 +49,10 @@ fn main() {
             times.push(t.elapsed().as_secs_f64());
             cpu.push(cpu_seconds() - c);
         }
+        if iters == 0 {
+            // Nothing timed (the cost model's baseline run: input generation only).
+            continue;
+        }
         times.sort_by(f64::total_cmp);
         cpu.sort_by(f64::total_cmp);
         println!(

@@ -201,6 +201,8 @@ pub struct HullBuilder {
     visible: Vec<u32>,
     /// Horizon edges `[a, b, twin, flat]` (flat: the apex is on the twin's plane).
     horizon: Vec<[u32; 4]>,
+    /// The visibility search's stack: `[face, next edge, edges left]`.
+    stack: Vec<[u32; 3]>,
     segments: Vec<(u32, u32)>,
     new_faces: Vec<u32>,
     hot: Vec<HotPlane>,
@@ -209,7 +211,6 @@ pub struct HullBuilder {
     best: Vec<f64>,
     pending: Vec<(u32, u32)>,
     counts: Vec<u32>,
-    start_face: Vec<u32>,
     candidates: Vec<u32>,
     // Spatial presort.
     sorted: Vec<DVec3>,
@@ -568,8 +569,6 @@ impl HullBuilder {
         self.live_conflicts = 0;
         self.work.clear();
         self.candidates.clear();
-        self.start_face.clear();
-        self.start_face.resize(n, NONE);
     }
 
     #[inline]
@@ -622,33 +621,7 @@ impl HullBuilder {
     #[inline(always)]
     fn side(&self, points: &[DVec3], f: u32, p: DVec3) -> Ordering {
         let face = &self.faces[f as usize];
-        let a = points[face.v[0] as usize];
-        let plane = Plane {
-            a,
-            n: face.n,
-            err: face.err,
-        };
-        match plane.test(p).certain {
-            Some(s) => s,
-            None => exact_side(points, face.v, p),
-        }
-    }
-
-    /// [`HullBuilder::side`] with the filter anchored at `corner`, the coordinates of any corner
-    /// of `f` (the bound of [`Plane`] holds for every corner: the exact value `N·(p − corner)`
-    /// is the same for all three).
-    #[inline(always)]
-    fn side_at(&self, points: &[DVec3], f: u32, corner: DVec3, p: DVec3) -> Ordering {
-        let face = &self.faces[f as usize];
-        let plane = Plane {
-            a: corner,
-            n: face.n,
-            err: face.err,
-        };
-        match plane.test(p).certain {
-            Some(s) => s,
-            None => exact_side(points, face.v, p),
-        }
+        face_side(face, points, points[face.v[0] as usize], p)
     }
 
     #[inline]
@@ -882,7 +855,6 @@ impl HullBuilder {
                 c.len = 0;
             }
         }
-        self.free_visible();
         self.build_cone(points, apex)?;
         // Reassign the orphaned conflict points.
         self.prepare_hot(points);
@@ -900,71 +872,94 @@ impl HullBuilder {
         Ok(())
     }
 
-    /// Breadth-first search of the faces that `q` is strictly above, from `f0` (which it must be
-    /// above): fills `self.visible` (which is also the search's queue) and `self.horizon` (the
-    /// directed edges `a -> b` of visible faces whose twin `t` is not visible, in no particular
-    /// order).
+    /// Depth-first search of the faces that `q` is strictly above, from `f0` (which it must be
+    /// above): fills `self.visible` and `self.horizon`, the directed edges `a -> b` of visible
+    /// faces whose twin `t` is not visible, in order around the visible region (counter-clockwise
+    /// seen from outside: each edge starts where the one before it ends, the last one ends where
+    /// the first starts). Each face's edges are taken in their cyclic order, starting after the
+    /// edge the search came in by.
     fn find_visible(&mut self, points: &[DVec3], f0: u32, q: DVec3) {
+        const NEXT: [u32; 3] = [1, 2, 0];
         self.next_epoch();
         let vis = self.epoch;
         let below = self.epoch + 1;
         let on = self.epoch + 2;
-        self.visible.clear();
-        self.horizon.clear();
-        self.faces[f0 as usize].mark = vis;
-        self.visible.push(f0);
-        let mut next = 0;
-        while let Some(&f) = self.visible.get(next) {
-            next += 1;
-            let Face { v, twin, .. } = self.faces[f as usize];
-            for i in 0..3 {
-                let t = twin[i];
-                let g = he_face(t);
-                let mut m = self.faces[g as usize].mark;
-                if m == vis {
-                    continue;
-                }
-                let a = v[i];
-                if m != below && m != on {
-                    // `a` is a corner of `g` too: its coordinates do not wait for `g`'s.
-                    m = match self.side_at(points, g, points[a as usize], q) {
-                        Ordering::Greater => {
-                            self.faces[g as usize].mark = vis;
-                            self.visible.push(g);
-                            continue;
-                        }
-                        Ordering::Equal => on,
-                        Ordering::Less => below,
-                    };
-                    self.faces[g as usize].mark = m;
-                }
-                self.horizon.push([a, v[(i + 1) % 3], t, u32::from(m == on)]);
+        let mut visible = std::mem::take(&mut self.visible);
+        let mut horizon = std::mem::take(&mut self.horizon);
+        // (face, next edge to look across, edges left).
+        let mut stack = std::mem::take(&mut self.stack);
+        visible.clear();
+        horizon.clear();
+        stack.clear();
+        let faces = &mut self.faces;
+        faces[f0 as usize].mark = vis;
+        visible.push(f0);
+        stack.push([f0, 0, 3]);
+        while let Some(top) = stack.last_mut() {
+            let [f, e, left] = *top;
+            if left == 1 {
+                stack.pop();
+            } else {
+                *top = [f, NEXT[e as usize], left - 1];
             }
+            let face = &faces[f as usize];
+            let e = e as usize;
+            let (t, a, b) = (face.twin[e], face.v[e], face.v[NEXT[e] as usize]);
+            let g = he_face(t) as usize;
+            let mut m = faces[g].mark;
+            if m == vis {
+                continue;
+            }
+            if m != below && m != on {
+                // `a` is a corner of `g` too: its coordinates do not wait for `g`'s.
+                m = match face_side(&faces[g], points, points[a as usize], q) {
+                    Ordering::Greater => {
+                        faces[g].mark = vis;
+                        visible.push(g as u32);
+                        stack.push([g as u32, NEXT[he_edge(t)], 2]);
+                        continue;
+                    }
+                    Ordering::Equal => on,
+                    Ordering::Less => below,
+                };
+                faces[g].mark = m;
+            }
+            horizon.push([a, b, t, u32::from(m == on)]);
         }
+        self.visible = visible;
+        self.horizon = horizon;
+        self.stack = stack;
     }
 
-    /// Marks the faces of `self.visible` dead and puts them on the free list.
-    fn free_visible(&mut self) {
-        for idx in 0..self.visible.len() {
-            let f = self.visible[idx];
+    /// The cone of new faces from `apex` to the horizon (in its cyclic order, see
+    /// [`HullBuilder::find_visible`]), linked to each other and to the rest, in place of the
+    /// visible faces; the new faces are `self.new_faces`, face `i` on horizon edge `i`.
+    fn build_cone(&mut self, points: &[DVec3], apex: u32) -> Result<(), HullError> {
+        let k = self.horizon.len();
+        if k < 3 {
+            return Err(HullError::Internal(format!("horizon of {k} edges")));
+        }
+        // The slots: the visible faces (last found first), then faces freed before (last freed
+        // first), then new ones at the end of the array. Visible faces left over are freed.
+        let m = self.visible.len();
+        let from_visible = k.min(m);
+        self.new_faces.clear();
+        for i in (m - from_visible..m).rev() {
+            self.new_faces.push(self.visible[i]);
+        }
+        for i in 0..m - from_visible {
+            let f = self.visible[i];
             self.faces[f as usize].mark = DEAD;
             self.free.push(f);
         }
-    }
-
-    /// The cone of new faces from `apex` to the horizon, linked to each other and to the rest;
-    /// the new faces are `self.new_faces`.
-    fn build_cone(&mut self, points: &[DVec3], apex: u32) -> Result<(), HullError> {
-        // The slots, all at once: the faces freed last first (as popping them one by one would
-        // give them), then new ones at the end of the array.
-        let k = self.horizon.len();
-        let reused = k.min(self.free.len());
-        let split = self.free.len() - reused;
-        self.new_faces.clear();
-        self.new_faces.extend(self.free[split..].iter().rev());
+        let from_free = (k - from_visible).min(self.free.len());
+        let split = self.free.len() - from_free;
+        for i in (split..self.free.len()).rev() {
+            self.new_faces.push(self.free[i]);
+        }
         self.free.truncate(split);
         let end = self.faces.len();
-        let grown = end + (k - reused);
+        let grown = end + (k - from_visible - from_free);
         self.new_faces.extend(end as u32..grown as u32);
         self.faces.resize(grown, UNUSED_FACE);
         if self.track_conflicts {
@@ -979,49 +974,58 @@ impl HullBuilder {
             }
         }
         let q = points[apex as usize];
-        for idx in 0..k {
-            let [a, b, t, flat] = self.horizon[idx];
-            let nf = self.new_faces[idx];
-            let p = Plane::new(points[a as usize], points[b as usize], q);
-            self.faces[nf as usize] = Face {
-                v: [a, b, apex],
-                twin: [t, NONE, NONE],
-                n: p.n,
-                err: p.err,
-                mark: 0,
-                flat,
-            };
-            self.set_twin(t, he(nf, 0));
-            if flat != 0 {
-                self.faces[he_face(t) as usize].flat |= 1 << he_edge(t);
-            }
-            self.start_face[a as usize] = nf;
-        }
-        for idx in 0..self.new_faces.len() {
-            let nf = self.new_faces[idx];
-            let [a, b, _] = self.faces[nf as usize].v;
-            if self.start_face[a as usize] != nf {
+        // Face `i` is `(a_i, b_i, apex)`; its plane is that of `(apex, a_i, b_i)`, from
+        // `u = a_i − q` and `v = b_i − q = a_{i+1} − q`: each difference is computed once, in a
+        // window of three horizon edges that wraps around.
+        let horizon = &mut self.horizon;
+        horizon.push(horizon[0]);
+        horizon.push(horizon[1]);
+        let faces = &mut self.faces;
+        let new_faces = &self.new_faces;
+        let mut prev = new_faces[k - 1];
+        let mut u = points[horizon[0][0] as usize] - q;
+        let mut v = points[horizon[1][0] as usize] - q;
+        // Whether edge b -> apex of the previous face is flat (it is edge apex -> a here).
+        let mut prev_flat = 0u32;
+        let nexts = new_faces[1..].iter().chain(std::iter::once(&new_faces[0]));
+        for ((win, &nf), &next) in horizon.windows(3).zip(new_faces).zip(nexts) {
+            let [a, b, t, flat] = win[0];
+            let c = win[2][0];
+            if win[1][0] != b {
                 return Err(HullError::Internal(format!(
-                    "horizon is not a simple cycle at point {a}"
+                    "horizon is not a closed chain at point {b}"
                 )));
             }
-            // The face of this cone that starts at `b` (its third corner is the apex).
-            let next = self.start_face[b as usize];
-            let [nb, c, napex] = match self.faces.get(next as usize) {
-                Some(face) if face.mark != DEAD => face.v,
-                _ => [NONE; 3],
+            let w = points[c as usize] - q;
+            let plane = Plane::from_differences(q, u, v);
+            // Edge b -> apex is flat when the far corner of the next face (`c`) is on this
+            // plane: the filter anchored at the apex, with the difference at hand.
+            let value = plane.n.dot(w);
+            let bound = plane.err * (w.x.abs() + w.y.abs() + w.z.abs());
+            let on_plane = if bound > TINY && value.abs() > bound {
+                0
+            } else {
+                u32::from(exact_side(points, [a, b, apex], points[c as usize]) == Ordering::Equal)
             };
-            if nb != b || napex != apex {
-                return Err(HullError::Internal(format!("horizon is not closed at point {b}")));
-            }
-            self.set_twin(he(nf, 1), he(next, 2));
-            self.set_twin(he(next, 2), he(nf, 1));
-            // Edge b -> apex: flat when next's far corner is on nf's plane.
-            if self.side_at(points, nf, q, points[c as usize]) == Ordering::Equal {
-                self.faces[nf as usize].flat |= 2;
-                self.faces[next as usize].flat |= 4;
-            }
+            faces[nf as usize] = Face {
+                v: [a, b, apex],
+                twin: [t, he(next, 2), he(prev, 1)],
+                n: plane.n,
+                err: plane.err,
+                mark: 0,
+                flat: flat | (on_plane << 1) | (prev_flat << 2),
+            };
+            let old = &mut faces[he_face(t) as usize];
+            old.twin[he_edge(t)] = he(nf, 0);
+            old.flat |= flat << he_edge(t);
+            prev = nf;
+            prev_flat = on_plane;
+            u = v;
+            v = w;
         }
+        // The first face's edge apex -> a is the last face's edge b -> apex.
+        faces[new_faces[0] as usize].flat |= prev_flat << 2;
+        horizon.truncate(k);
         Ok(())
     }
 
@@ -1175,7 +1179,25 @@ fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut Vec<u32>, bits: u32)
     }
 }
 
-/// The exact predicate behind [`HullBuilder::side`]'s filter (rarely needed: kept out of line).
+/// Exact sign of `p` against `face`'s plane through the filter anchored at `corner`, the
+/// coordinates of any corner of the face (the bound of [`Plane`] holds for every corner: the
+/// exact value `N·(p − corner)` is the same for all three).
+#[inline(always)]
+fn face_side(face: &Face, points: &[DVec3], corner: DVec3, p: DVec3) -> Ordering {
+    // `Plane::test`'s arithmetic, branching on the outcome directly.
+    let w = p - corner;
+    let value = face.n.dot(w);
+    let bound = face.err * (w.x.abs() + w.y.abs() + w.z.abs());
+    if value > bound && bound > TINY {
+        Ordering::Greater
+    } else if value < -bound && bound > TINY {
+        Ordering::Less
+    } else {
+        exact_side(points, face.v, p)
+    }
+}
+
+/// The exact predicate behind the faces' filter (rarely needed: kept out of line).
 #[cold]
 #[inline(never)]
 fn exact_side(points: &[DVec3], v: [u32; 3], p: DVec3) -> Ordering {

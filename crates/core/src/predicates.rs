@@ -98,8 +98,20 @@ impl Plane {
     /// ```
     #[inline]
     pub fn new(a: DVec3, b: DVec3, c: DVec3) -> Self {
-        let u = b - a;
-        let v = c - a;
+        Self::from_differences(a, b - a, c - a)
+    }
+
+    /// The plane of the triangle `(a, b, c)` from `u = b − a` and `v = c − a` as rounded to
+    /// f64 (for callers that already hold them): the same plane as [`Plane::new`].
+    ///
+    /// ```
+    /// use pitsil_core::{predicates::Plane, DVec3};
+    /// let (a, b, c) = (DVec3::ONE, DVec3::new(2.0, 1.0, 1.0), DVec3::new(1.0, 3.0, 1.0));
+    /// let p = Plane::from_differences(a, b - a, c - a);
+    /// assert_eq!((p.n, p.err), (Plane::new(a, b, c).n, Plane::new(a, b, c).err));
+    /// ```
+    #[inline(always)]
+    pub fn from_differences(a: DVec3, u: DVec3, v: DVec3) -> Self {
         let n = u.cross(v);
         let ua = u.abs();
         let va = v.abs();

@@ -79,7 +79,6 @@ impl HullBuilder {
                 match self.side(points, f, q) {
                     Ordering::Greater => {
                         self.find_visible(points, f, q);
-                        self.free_visible();
                         self.build_cone(points, p)?;
                         last = self.new_faces[0];
                     }
