@@ -160,6 +160,12 @@ impl HullBuilder {
 
     /// A face whose closed cone from `centre` holds `q`, found by a stochastic visibility walk
     /// from face `start` (alive); an exhaustive search if the walk is unexpectedly long.
+    ///
+    /// Edge `x -> y` is crossed when `q` is strictly beyond the plane `(c, x, y)`, the sign of
+    /// `((x − c)×(y − c))·(q − c) = (x − c)·((y − c)×w)` with `w = q − c`. The walk keeps, for
+    /// the two corners of the edge it came in by, the difference `x − c` and its product with
+    /// `w`, so a step computes them for the face's third corner only, and each edge test is
+    /// one dot product (see [`Walk`] for its bound).
     fn locate(
         &self,
         points: &[DVec3],
@@ -168,38 +174,83 @@ impl HullBuilder {
         start: u32,
         rng: &mut u64,
     ) -> Result<u32, HullError> {
+        const NEXT: [usize; 5] = [1, 2, 0, 1, 2];
         let centre = walk.centre;
         let (w, bound) = walk.prepare(q);
-        const NEXT: [usize; 5] = [0, 1, 2, 0, 1];
-        let limit = 64 + self.faces.len();
-        let mut f = start;
-        let mut entry = 3usize;
-        let mut steps = 0usize;
-        'walk: loop {
-            let face = &self.faces[f as usize];
+        let faces = &self.faces;
+        // Is `q` strictly beyond the plane through `centre`, `x` and `y` (`dx = x − c`,
+        // `gy = (y − c)×w`)?
+        let outside = |dx: DVec3, gy: DVec3, x: u32, y: u32| walk.outside(dx, gy, bound, points, [x, y], q);
+        let mut draw = || {
             *rng ^= *rng << 13;
             *rng ^= *rng >> 7;
             *rng ^= *rng << 17;
-            let r = (((*rng >> 32) * 3) >> 32) as usize;
-            for k in 0..3 {
-                let i = NEXT[r + k];
-                if i == entry {
-                    continue;
-                }
-                let a = points[face.v[i] as usize];
-                let b = points[face.v[NEXT[i + 1]] as usize];
-                if walk.outside_edge(a, b, q, w, bound) {
-                    let t = face.twin[i];
-                    f = he_face(t);
-                    entry = he_edge(t);
-                    steps += 1;
-                    if steps > limit {
-                        return self.locate_exhaustively(points, centre, q);
-                    }
-                    continue 'walk;
+            *rng
+        };
+        // The start face: its three edges from a random one, `x -> y` as `(i, NEXT[i])`.
+        let face = &faces[start as usize];
+        let v = face.v;
+        let rel = |k: usize| points[v[k] as usize] - centre;
+        let i0 = (((draw() >> 32) * 3) >> 32) as usize;
+        let (i1, i2) = (NEXT[i0], NEXT[i0 + 1]);
+        let (d0, d1) = (rel(i0), rel(i1));
+        let g1 = d1.cross(w);
+        // The edge crossed, with what the next face needs of its ends (see below).
+        let (i, ga, db) = if outside(d0, g1, v[i0], v[i1]) {
+            (i0, g1, d0)
+        } else {
+            let d2 = rel(i2);
+            let g2 = d2.cross(w);
+            if outside(d1, g2, v[i1], v[i2]) {
+                (i1, g2, d1)
+            } else {
+                let g0 = d0.cross(w);
+                if outside(d2, g0, v[i2], v[i0]) {
+                    (i2, g0, d2)
+                } else {
+                    return Ok(start);
                 }
             }
-            return Ok(f);
+        };
+        // Across edge `x -> y` the next face has `y -> x` as edge `e`: its corner `e` is `y`
+        // (called A below), `e + 1` is `x` (B), and `e + 2` is new (C). Of A only `(a − c)×w`
+        // is needed, of B only `b − c`.
+        let t = face.twin[i];
+        let (mut f, mut e) = (he_face(t), he_edge(t));
+        let (mut ia, mut ga) = (v[NEXT[i]], ga);
+        let (mut ib, mut db) = (v[i], db);
+        let limit = 64 + faces.len();
+        let mut steps = 1usize;
+        loop {
+            let face = &faces[f as usize];
+            let ic = face.v[NEXT[e + 1]];
+            let dc = points[ic as usize] - centre;
+            let gc = dc.cross(w);
+            // Edges B -> C (e + 1) and C -> A (e + 2), in a random order.
+            let (bc, ca) = if draw() & 1 == 0 {
+                let bc = outside(db, gc, ib, ic);
+                (bc, !bc && outside(dc, ga, ic, ia))
+            } else {
+                let ca = outside(dc, ga, ic, ia);
+                (!ca && outside(db, gc, ib, ic), ca)
+            };
+            let t = if bc {
+                // The next face enters by C -> B: A is C, B stays.
+                (ia, ga) = (ic, gc);
+                face.twin[NEXT[e]]
+            } else if ca {
+                // By A -> C: A stays, B is C.
+                (ib, db) = (ic, dc);
+                face.twin[NEXT[e + 1]]
+            } else {
+                return Ok(f);
+            };
+            f = he_face(t);
+            e = he_edge(t);
+            steps += 1;
+            if steps > limit {
+                return self.locate_exhaustively(points, centre, q);
+            }
         }
     }
 
@@ -223,15 +274,18 @@ impl HullBuilder {
     }
 }
 
-/// What the walks share: the centre, and one error scale of the plane filter valid for every
+/// What the walks share: the centre, and one error scale of the edge test valid for every
 /// plane through the centre and two of the points.
 ///
-/// [`Plane`] bounds the error of `((a−c)×(b−c))·(q−c)` by `err·|q−c|₁` with
-/// `err = PLANE_ERR·max_i(|u_j||v_k| + |u_k||v_j|)`, `u = a−c`, `v = b−c` (rounded). With
-/// `M` the largest `|p−c|∞` over all points (the same rounded differences), `err ≤ PLANE_ERR·2M²`,
-/// so one scale serves every edge, and most edge tests need no per-edge bound. When `M` is below
+/// The walk evaluates `u·(v×w)` for `u = a−c`, `v = b−c`, `w = q−c` (each difference rounded),
+/// which is `((a−c)×(b−c))·(q−c)`. Its error is at most `8ε·P + O(ε²)` with
+/// `P = Σ_i |u_i|(|v_j||w_k| + |v_k||w_j|)`: `3ε` from the rounded differences, `2ε` from the
+/// cross product, `3ε` from the dot product, the count behind [`Plane`]'s `10ε`. With `M` the
+/// largest `|p−c|∞` over all points (the same rounded differences), `P ≤ 2M²·|w|₁`, so one
+/// scale `PLANE_ERR·2M²` serves every edge. Coordinates within the prescaled range keep every
+/// nonzero product of three differences far above the underflow threshold; when `M` is below
 /// 2^-500 (never after the prescaling of tiny inputs) the scale is 0 and every test takes the
-/// per-edge filter: products could underflow below what the relative bound covers.
+/// per-edge filter.
 struct Walk {
     centre: DVec3,
     err: f64,
@@ -259,18 +313,15 @@ impl Walk {
         (w, bound)
     }
 
-    /// [`outside_edge`] through the shared bound first; `(w, bound)` from [`Walk::prepare`].
+    /// [`outside_edge`] for the corners `[x, y]` (indices into `points`), through the shared
+    /// bound first: `dx = x − c`, `gy = (y − c)×w`, `(w, bound)` from [`Walk::prepare`].
     #[inline(always)]
-    fn outside_edge(&self, a: DVec3, b: DVec3, q: DVec3, w: DVec3, bound: f64) -> bool {
-        // n and its product with w are computed exactly as the plane filter computes them.
-        let n = (a - self.centre).cross(b - self.centre);
-        let value = n.dot(w);
-        if value > bound && bound > TINY {
-            false
-        } else if value < -bound && bound > TINY {
-            true
+    fn outside(&self, dx: DVec3, gy: DVec3, bound: f64, points: &[DVec3], ends: [u32; 2], q: DVec3) -> bool {
+        let value = dx.dot(gy);
+        if bound > TINY && value.abs() > bound {
+            value < 0.0
         } else {
-            outside_edge(self.centre, a, b, q)
+            outside_edge(self.centre, points[ends[0] as usize], points[ends[1] as usize], q)
         }
     }
 }
@@ -439,14 +490,14 @@ mod tests {
                 q.x += q.x * f64::EPSILON * (f() - 0.5) * 8.0;
             }
             let (w, bound) = walk.prepare(q);
-            let fast = walk.outside_edge(a, b, q, w, bound);
+            let (du, gv) = (a - centre, (b - centre).cross(w));
+            let fast = walk.outside(du, gv, bound, &[a, b], [0, 1], q);
             assert_eq!(
                 fast,
                 above(centre, a, b, q) == Ordering::Less,
                 "{centre:?} {a:?} {b:?} {q:?}"
             );
-            let n = (a - centre).cross(b - centre);
-            if n.dot(w).abs() > bound && bound > TINY {
+            if du.dot(gv).abs() > bound && bound > TINY {
                 decided_fast += 1;
             }
         }
