@@ -125,9 +125,10 @@ const UNUSED_FACE: Face = Face {
     flat: 0,
 };
 
-/// One triangle of the hull under construction: one 64-byte cache line.
-#[derive(Clone, Copy)]
-#[repr(align(64))]
+/// One triangle of the hull under construction: one 64-byte cache line (plain data, so that
+/// [`HullBuilder::build_in_place`] can use the array's memory as scratch first).
+#[derive(Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C, align(64))]
 struct Face {
     /// Corners, counter-clockwise seen from outside.
     v: [u32; 3],
@@ -367,10 +368,19 @@ impl HullBuilder {
         }
         // Gathering into a scratch copy and copying it back is faster than following the
         // permutation's cycles in place (one random read per point instead of a dependent
-        // chain of them); the copy is freed before the faces grow into memory.
-        let simplex = self.sort_and_gather(points, scale, &scan.extremes)?;
-        points.copy_from_slice(&self.sorted);
-        self.sorted = Vec::new();
+        // chain of them). The scratch is the start of the face array, so the faces later grow
+        // into memory that is already in use instead of into fresh pages.
+        let simplex = self.sort(points, scale, &scan.extremes)?;
+        self.faces.clear();
+        self.reserve_faces(points.len());
+        let slots = std::mem::size_of_val(points).div_ceil(std::mem::size_of::<Face>());
+        self.faces.resize(slots, UNUSED_FACE);
+        let bytes = bytemuck::cast_slice_mut::<Face, u8>(&mut self.faces);
+        let scratch: &mut [DVec3] = bytemuck::cast_slice_mut(&mut bytes[..std::mem::size_of_val(points)]);
+        for (s, &i) in scratch.iter_mut().zip(&self.perm) {
+            *s = points[i as usize];
+        }
+        points.copy_from_slice(scratch);
         let result = self.build_sorted(points, triangles, simplex);
         Ok(self.to_input_indices(result?, points.len()))
     }
@@ -395,14 +405,25 @@ impl HullBuilder {
         scale: (f64, f64),
         extremes: &[usize; 6],
     ) -> Result<Option<[u32; 4]>, HullError> {
-        let simplex = if self.algorithm == Algorithm::Incremental {
-            Some(self.sort_by_direction(points, scale, extremes)?)
-        } else {
-            self.presort(points);
-            None
-        };
+        let simplex = self.sort(points, scale, extremes)?;
         self.gather_sorted(points, scale);
         Ok(simplex)
+    }
+
+    /// `self.perm` for the algorithm: directions for the incremental construction (returning
+    /// the first tetrahedron in sorted places), Morton order for quickhull.
+    fn sort(
+        &mut self,
+        points: &[DVec3],
+        scale: (f64, f64),
+        extremes: &[usize; 6],
+    ) -> Result<Option<[u32; 4]>, HullError> {
+        if self.algorithm == Algorithm::Incremental {
+            Ok(Some(self.sort_by_direction(points, scale, extremes)?))
+        } else {
+            self.presort(points);
+            Ok(None)
+        }
     }
 
     /// A hull built on the sorted points, in input indices (`self.perm`).
@@ -552,15 +573,20 @@ impl HullBuilder {
         }
     }
 
-    fn reset(&mut self, n: usize) {
-        self.faces.clear();
+    /// Room for every face a hull of `n` points can have (natively).
+    fn reserve_faces(&mut self, n: usize) {
         // A hull of n points has at most 2n − 4 faces, and the faces of one insertion are freed
         // before its new ones are taken: with room for 2n, the face array never moves. Natively
         // this reserves address space only; wasm memory is committed when grown, so there it
         // grows on demand.
         if !cfg!(target_arch = "wasm32") {
-            self.faces.reserve(2 * n + 8);
+            self.faces.reserve((2 * n + 8).saturating_sub(self.faces.len()));
         }
+    }
+
+    fn reset(&mut self, n: usize) {
+        self.faces.clear();
+        self.reserve_faces(n);
         self.conf.clear();
         self.free.clear();
         self.epoch = 0;

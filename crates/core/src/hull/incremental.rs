@@ -55,6 +55,8 @@ impl HullBuilder {
                 .binary_search_by(|&j| (keys[j as usize], j).cmp(&key))
                 .map_or(NONE, |j| j as u32)
         });
+        // The keys' buffer becomes the insertion order's (same length, already in memory).
+        std::mem::swap(&mut self.keys, &mut self.order);
         self.release_sort_buffers();
         Ok(out)
     }
