@@ -202,7 +202,7 @@ pub struct HullBuilder {
     visible: Vec<u32>,
     /// Horizon edges `[a, b, twin, flat]` (flat: the apex is on the twin's plane).
     horizon: Vec<[u32; 4]>,
-    /// The visibility search's stack: `[face, next edge, edges left]`.
+    /// The visibility search's faces to come back to: `[face, next edge, edges left after it]`.
     stack: Vec<[u32; 3]>,
     segments: Vec<(u32, u32)>,
     new_faces: Vec<u32>,
@@ -912,7 +912,6 @@ impl HullBuilder {
         let on = self.epoch + 2;
         let mut visible = std::mem::take(&mut self.visible);
         let mut horizon = std::mem::take(&mut self.horizon);
-        // (face, next edge to look across, edges left).
         let mut stack = std::mem::take(&mut self.stack);
         visible.clear();
         horizon.clear();
@@ -920,37 +919,50 @@ impl HullBuilder {
         let faces = &mut self.faces;
         faces[f0 as usize].mark = vis;
         visible.push(f0);
-        stack.push([f0, 0, 3]);
-        while let Some(top) = stack.last_mut() {
-            let [f, e, left] = *top;
-            if left == 1 {
-                stack.pop();
-            } else {
-                *top = [f, NEXT[e as usize], left - 1];
-            }
+        // The face being searched, the edge to look across next, and how many of its edges
+        // are left after this one; the stack holds the faces to come back to.
+        let (mut f, mut e, mut left) = (f0, 0u32, 2u32);
+        loop {
             let face = &faces[f as usize];
-            let e = e as usize;
-            let (t, a, b) = (face.twin[e], face.v[e], face.v[NEXT[e] as usize]);
+            let (t, a, b) = (
+                face.twin[e as usize],
+                face.v[e as usize],
+                face.v[NEXT[e as usize] as usize],
+            );
             let g = he_face(t) as usize;
-            let mut m = faces[g].mark;
-            if m == vis {
-                continue;
-            }
-            if m != below && m != on {
+            let m = faces[g].mark;
+            // Marks at or above `vis` are this search's (older epochs are smaller).
+            if m < vis {
                 // `a` is a corner of `g` too: its coordinates do not wait for `g`'s.
-                m = match face_side(&faces[g], points, points[a as usize], q) {
+                match face_side(&faces[g], points, points[a as usize], q) {
                     Ordering::Greater => {
                         faces[g].mark = vis;
                         visible.push(g as u32);
-                        stack.push([g as u32, NEXT[he_edge(t)], 2]);
+                        if left > 0 {
+                            stack.push([f, NEXT[e as usize], left - 1]);
+                        }
+                        (f, e, left) = (g as u32, NEXT[he_edge(t)], 1);
                         continue;
                     }
-                    Ordering::Equal => on,
-                    Ordering::Less => below,
-                };
-                faces[g].mark = m;
+                    Ordering::Equal => {
+                        faces[g].mark = on;
+                        horizon.push([a, b, t, 1]);
+                    }
+                    Ordering::Less => {
+                        faces[g].mark = below;
+                        horizon.push([a, b, t, 0]);
+                    }
+                }
+            } else if m != vis {
+                horizon.push([a, b, t, u32::from(m == on)]);
             }
-            horizon.push([a, b, t, u32::from(m == on)]);
+            if left > 0 {
+                (e, left) = (NEXT[e as usize], left - 1);
+            } else if let Some([f2, e2, l2]) = stack.pop() {
+                (f, e, left) = (f2, e2, l2);
+            } else {
+                break;
+            }
         }
         self.visible = visible;
         self.horizon = horizon;
