@@ -433,9 +433,7 @@ impl HullBuilder {
         for &v in &hull.vertices {
             is_vertex[self.perm[v as usize] as usize] = true;
         }
-        hull.vertices.clear();
-        hull.vertices
-            .extend((0..n as u32).filter(|&i| is_vertex[i as usize]));
+        hull.vertices = compact_mask(&is_vertex);
         for t in &mut hull.triangles {
             *t = t.map(|v| self.perm[v as usize]);
         }
@@ -1055,7 +1053,9 @@ impl HullBuilder {
             };
             let old = &mut faces[he_face(t) as usize];
             old.twin[he_edge(t)] = he(nf, 0);
-            old.flat |= flat << he_edge(t);
+            if flat != 0 {
+                old.flat |= flat << he_edge(t);
+            }
             prev = nf;
             prev_flat = on_plane;
             u = v;
@@ -1120,19 +1120,19 @@ impl HullBuilder {
                 triangles.push(face.v);
             }
             for i in 0..3 {
-                if he(f as u32, i) > face.twin[i] || face.flat & (1 << i) != 0 {
-                    continue;
-                }
+                // Each edge once (from the side with the smaller half-edge), unless flat; added
+                // without a branch (the outcome is a coin toss).
+                let crease = (he(f as u32, i) < face.twin[i]) & (face.flat & (1 << i) == 0);
                 let a = face.v[i] as usize;
                 let b = face.v[(i + 1) % 3] as usize;
-                creases[a] = creases[a].saturating_add(1);
-                creases[b] = creases[b].saturating_add(1);
+                creases[a] = creases[a].saturating_add(u8::from(crease));
+                creases[b] = creases[b].saturating_add(u8::from(crease));
             }
         }
         let mut is_vertex: Vec<bool> = creases.iter().map(|&c| c >= 3).collect();
         drop(creases);
         self.mark_duplicates(points, &mut is_vertex);
-        let vertices = (0..n as u32).filter(|&i| is_vertex[i as usize]).collect();
+        let vertices = compact_mask(&is_vertex);
         ConvexHull { vertices, triangles }
     }
 
@@ -1165,6 +1165,20 @@ impl HullBuilder {
             }
         }
     }
+}
+
+/// The indices of the `true` entries of `mask`, ascending. Every index is written and the
+/// position advances by the mask: no branch on the mask (a coin toss for hull vertices).
+fn compact_mask(mask: &[bool]) -> Vec<u32> {
+    let count = mask.iter().filter(|&&m| m).count();
+    let mut out = vec![0u32; count + 1];
+    let mut k = 0usize;
+    for (i, &m) in mask.iter().enumerate() {
+        out[k] = i as u32;
+        k += usize::from(m);
+    }
+    out.truncate(count);
+    out
 }
 
 /// `order`: the indices `0..keys.len()` sorted by `keys[i]` (stable: equal keys keep index
