@@ -228,14 +228,11 @@ impl HullBuilder {
             let ic = face.v[NEXT[e + 1]];
             let dc = points[ic as usize] - centre;
             let gc = dc.cross(w);
-            // Edges B -> C (e + 1) and C -> A (e + 2), in a random order.
-            let (bc, ca) = if draw() & 1 == 0 {
-                let bc = outside(db, gc, ib, ic);
-                (bc, !bc && outside(dc, ga, ic, ia))
-            } else {
-                let ca = outside(dc, ga, ic, ia);
-                (!ca && outside(db, gc, ib, ic), ca)
-            };
+            // Edges B -> C (e + 1) and C -> A (e + 2): both tests (a dot product each), and a
+            // random one of them when both would do (chosen without a branch: a coin toss
+            // would be mispredicted every other time).
+            let (bc, ca) = (outside(db, gc, ib, ic), outside(dc, ga, ic, ia));
+            let bc = bc & (!ca | (draw() & 1 == 0));
             let t = if bc {
                 // The next face enters by C -> B: A is C, B stays.
                 (ia, ga) = (ic, gc);
