@@ -978,26 +978,24 @@ impl HullBuilder {
         // The slots: the visible faces (last found first), then faces freed before (last freed
         // first), then new ones at the end of the array. Visible faces left over are freed.
         let m = self.visible.len();
-        let from_visible = k.min(m);
         self.new_faces.clear();
-        for i in (m - from_visible..m).rev() {
-            self.new_faces.push(self.visible[i]);
+        for idx in 0..k {
+            let slot = if idx < m {
+                self.visible[m - 1 - idx]
+            } else if let Some(f) = self.free.pop() {
+                f
+            } else {
+                self.faces.push(UNUSED_FACE);
+                (self.faces.len() - 1) as u32
+            };
+            self.new_faces.push(slot);
         }
-        for i in 0..m - from_visible {
+        for i in 0..m.saturating_sub(k) {
             let f = self.visible[i];
             self.faces[f as usize].mark = DEAD;
             self.free.push(f);
         }
-        let from_free = (k - from_visible).min(self.free.len());
-        let split = self.free.len() - from_free;
-        for i in (split..self.free.len()).rev() {
-            self.new_faces.push(self.free[i]);
-        }
-        self.free.truncate(split);
-        let end = self.faces.len();
-        let grown = end + (k - from_visible - from_free);
-        self.new_faces.extend(end as u32..grown as u32);
-        self.faces.resize(grown, UNUSED_FACE);
+        let grown = self.faces.len();
         if self.track_conflicts {
             let empty = Conflicts {
                 start: 0,
