@@ -370,11 +370,12 @@ impl HullBuilder {
         // permutation's cycles in place (one random read per point instead of a dependent
         // chain of them). The scratch is the start of the face array, so the faces later grow
         // into memory that is already in use instead of into fresh pages.
-        let simplex = self.sort(points, scale, &scan.extremes)?;
         self.faces.clear();
         self.reserve_faces(points.len());
         let slots = std::mem::size_of_val(points).div_ceil(std::mem::size_of::<Face>());
         self.faces.resize(slots, UNUSED_FACE);
+        // The sort's scratch is there too (`sort_scratch`).
+        let simplex = self.sort(points, scale, &scan.extremes)?;
         let bytes = bytemuck::cast_slice_mut::<Face, u8>(&mut self.faces);
         let scratch: &mut [DVec3] = bytemuck::cast_slice_mut(&mut bytes[..std::mem::size_of_val(points)]);
         for (s, &i) in scratch.iter_mut().zip(&self.perm) {
@@ -546,7 +547,8 @@ impl HullBuilder {
             let q = ((p - lo) * scale).min(DVec3::splat(1023.0)).max(DVec3::ZERO);
             spread(q.x as u32) | (spread(q.y as u32) << 1) | (spread(q.z as u32) << 2)
         }));
-        radix_sort(&self.keys, &mut self.perm, &mut self.keys_spare, 15);
+        let tmp = sort_scratch(&mut self.faces, &mut self.keys_spare, points.len());
+        radix_sort(&self.keys, &mut self.perm, tmp, 15);
         self.release_sort_buffers();
     }
 
@@ -1183,7 +1185,7 @@ fn compact_mask(mask: &[bool]) -> Vec<u32> {
 /// order), for keys of `2 * bits` bits. An LSD radix sort in two passes that moves indices
 /// only (the second pass reads the keys through them): three arrays of `n` u32 in all. Both
 /// histograms come from one read, and a digit that is the same in every key costs no pass.
-fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut Vec<u32>, bits: u32) {
+fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut [u32], bits: u32) {
     let mask = (1u32 << bits) - 1;
     let n = keys.len();
     let mut counts = vec![0u32; 2 << bits];
@@ -1207,25 +1209,39 @@ fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut Vec<u32>, bits: u32)
     let sort_low = offsets(low);
     let sort_high = offsets(high);
     order.clear();
-    if !sort_low {
-        order.extend(0..n as u32);
-    } else {
-        order.resize(n, 0);
+    order.resize(n, 0);
+    // The low pass goes to `tmp` when the high pass follows, else straight to `order`.
+    let first: &mut [u32] = if sort_high { &mut tmp[..n] } else { order };
+    if sort_low {
         for (i, &k) in keys.iter().enumerate() {
             let slot = &mut low[(k & mask) as usize];
-            order[*slot as usize] = i as u32;
+            first[*slot as usize] = i as u32;
             *slot += 1;
+        }
+    } else {
+        for (i, x) in first.iter_mut().enumerate() {
+            *x = i as u32;
         }
     }
     if sort_high {
-        tmp.clear();
-        tmp.resize(n, 0);
-        for &i in order.iter() {
+        for &i in tmp[..n].iter() {
             let slot = &mut high[((keys[i as usize] >> bits) & mask) as usize];
-            tmp[*slot as usize] = i;
+            order[*slot as usize] = i;
             *slot += 1;
         }
-        std::mem::swap(order, tmp);
+    }
+}
+
+/// `n` u32 of scratch for the radix sort: the face array's memory when it already holds that
+/// much ([`HullBuilder::build_in_place`] sets it up; every build starts its faces afresh), else
+/// `spare`.
+fn sort_scratch<'a>(faces: &'a mut [Face], spare: &'a mut Vec<u32>, n: usize) -> &'a mut [u32] {
+    if std::mem::size_of_val(faces) >= n * std::mem::size_of::<u32>() {
+        &mut bytemuck::cast_slice_mut::<Face, u32>(faces)[..n]
+    } else {
+        spare.clear();
+        spare.resize(n, 0);
+        spare
     }
 }
 

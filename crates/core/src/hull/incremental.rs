@@ -45,7 +45,8 @@ impl HullBuilder {
         self.keys.clear();
         self.keys
             .extend(points.iter().map(|&p| direction_key(p - centre)));
-        radix_sort(&self.keys, &mut self.perm, &mut self.keys_spare, 12);
+        let tmp = super::sort_scratch(&mut self.faces, &mut self.keys_spare, points.len());
+        radix_sort(&self.keys, &mut self.perm, tmp, 12);
         // The sort is stable, so the (key, index) pairs are in lexicographic order: binary
         // search finds the corners' places.
         let keys = &self.keys;
@@ -352,6 +353,7 @@ fn outside_edge(centre: DVec3, a: DVec3, b: DVec3, q: DVec3) -> bool {
 pub fn direction_order(points: &[DVec3], centre: DVec3) -> Vec<u32> {
     let keys: Vec<u32> = points.iter().map(|&p| direction_key(p - centre)).collect();
     let (mut order, mut tmp) = (Vec::new(), Vec::new());
+    tmp.resize(keys.len(), 0);
     radix_sort(&keys, &mut order, &mut tmp, 12);
     order
 }
