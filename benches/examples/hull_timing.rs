@@ -1,7 +1,8 @@
 //! Quick in-process hull timings: `cargo run --release -p pitsil-benches --example hull_timing [shell|sphere|cube]`.
 //! Prints wall time and this process's CPU time (from /proc), which is steadier on a busy machine.
-//! `ITERS=n` sets the number of hulls, `FRESH=1` builds each with a new workspace, `INPLACE=1`
-//! uses `build_in_place` on a copy of the points (made outside the timing).
+//! `ITERS=n` sets the number of hulls (0: only the input is made, the cost model's baseline),
+//! `FRESH=1` builds each with a new workspace, `INPLACE=1` uses `build_in_place` on a copy of
+//! the points (made outside the timing).
 use pitsil_core::hull::HullBuilder;
 use std::time::Instant;
 
