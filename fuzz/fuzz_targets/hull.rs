@@ -1,4 +1,5 @@
-//! The exact hull against the validator and the brute-force oracle on small decoded sets.
+//! The exact hull against the validator and the brute-force oracle on small decoded sets (the
+//! same sets repeated past the presort threshold are `hull_big`'s).
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use pitsil_core::hull::{direction_order, Algorithm, HullBuilder};
@@ -52,28 +53,6 @@ fuzz_target!(|data: &[u8]| {
             (Ok(a), Ok(b)) => assert_eq!(a, b, "the given order changes the vertex set"),
             (Err(_), Err(_)) => {}
             (a, b) => panic!("the given order changes the outcome: {a:?} vs {b:?}"),
-        }
-    }
-    // Bit 1: repeat the set past the presort threshold (4096 points): every copy of an
-    // extreme point is a vertex, nothing else.
-    if flags & 2 != 0 {
-        let n = pts.len();
-        let copies = 4096 / n + 1;
-        let big: Vec<DVec3> = (0..copies).flat_map(|_| pts.iter().copied()).collect();
-        match (ConvexHull::new(&pts), ConvexHull::new(&big)) {
-            (Ok(small), Ok(h)) => {
-                let expect: Vec<u32> = (0..big.len() as u32)
-                    .filter(|&i| small.vertices.binary_search(&(i % n as u32)).is_ok())
-                    .collect();
-                assert_eq!(h.vertices, expect, "presorted build differs on {copies} copies");
-                check_hull(&big, &h).unwrap_or_else(|e| panic!("presorted hull invalid: {e}"));
-                // In place: the same hull, triangles included.
-                let mut moved = big.clone();
-                let ip = HullBuilder::new().build_in_place(&mut moved, true);
-                assert_eq!(ip.as_ref().ok(), Some(&h), "in place differs");
-            }
-            (Err(a), Err(b)) => assert_eq!(a, b, "copies change the error"),
-            (a, b) => panic!("copies change the outcome: {:?} vs {:?}", a.err(), b.err()),
         }
     }
 });
