@@ -6,17 +6,13 @@ use pitsil_core::hull::{direction_order, Algorithm, HullBuilder};
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};
 use pitsil_core::{ConvexHull, DVec3, HullError};
 use pitsil_fuzz::{
-    all_collinear, all_coplanar, decode_points, distinct, in_exact_range, scaled_into_exact_range, Bytes,
+    all_collinear, all_coplanar, distinct, flags_and_points, in_exact_range, scaled_into_exact_range,
 };
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&flags, rest)) = data.split_first() else {
+    let Some((flags, pts)) = flags_and_points(data) else {
         return;
     };
-    let pts = decode_points(&mut Bytes::new(rest), 4, 40).points;
-    if std::env::var_os("PITSIL_FUZZ_PRINT").is_some() {
-        eprintln!("flags {flags:#04x} points {pts:?}");
-    }
     check(&pts);
     if !in_exact_range(&pts) {
         return;

@@ -6,16 +6,12 @@ use libfuzzer_sys::fuzz_target;
 use pitsil_core::hull::{Algorithm, HullBuilder};
 use pitsil_core::validate::check_hull;
 use pitsil_core::{ConvexHull, DVec3};
-use pitsil_fuzz::{decode_points, in_exact_range, Bytes};
+use pitsil_fuzz::{flags_and_points, in_exact_range};
 
 fuzz_target!(|data: &[u8]| {
-    let Some((&flags, rest)) = data.split_first() else {
+    let Some((flags, pts)) = flags_and_points(data) else {
         return;
     };
-    let pts = decode_points(&mut Bytes::new(rest), 4, 40).points;
-    if std::env::var_os("PITSIL_FUZZ_PRINT").is_some() {
-        eprintln!("flags {flags:#04x} points {pts:?}");
-    }
     if !in_exact_range(&pts) {
         return;
     }

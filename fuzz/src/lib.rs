@@ -117,6 +117,17 @@ pub struct PointSet {
     pub points: Vec<DVec3>,
 }
 
+/// The hull targets' input: a flag byte, then [`decode_points`]`(.., 4, 40)`; `None` for no
+/// bytes. `PITSIL_FUZZ_PRINT=1` prints what was decoded.
+pub fn flags_and_points(data: &[u8]) -> Option<(u8, Vec<DVec3>)> {
+    let (&flags, rest) = data.split_first()?;
+    let pts = decode_points(&mut Bytes::new(rest), 4, 40).points;
+    if std::env::var_os("PITSIL_FUZZ_PRINT").is_some() {
+        eprintln!("flags {flags:#04x} points {pts:?}");
+    }
+    Some((flags, pts))
+}
+
 /// Decodes 4–40 points: a header (count, mode, exponent, offset), 3 bytes per point on a
 /// small integer lattice, then edit operations until the bytes run out: duplicate a point,
 /// midpoint of two points, next float in one coordinate, or raw f64 bits for one coordinate.
