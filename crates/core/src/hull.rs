@@ -334,7 +334,8 @@ impl HullBuilder {
         if points.len() < PRESORT_MIN && scale == (1.0, 1.0) {
             return self.build_in_order(points, triangles);
         }
-        let simplex = self.sort_and_gather(points, scale, &scan.extremes)?;
+        let simplex = self.sort(points, scale, &scan.extremes)?;
+        self.gather_sorted(points, scale);
         let sorted = std::mem::take(&mut self.sorted);
         let result = self.build_sorted(&sorted, triangles, simplex);
         self.sorted = sorted;
@@ -343,8 +344,9 @@ impl HullBuilder {
 
     /// [`HullBuilder::build`] for callers that do not need `points` in their order afterwards:
     /// the hull works on the slice itself, put in its spatial order, instead of on a copy of it
-    /// kept for the whole build (its scratch copy is freed before the faces grow: one copy of
-    /// the points less at the peak, and fewer fresh pages for a process to fault in). On return
+    /// kept for the whole build (the sort's scratch lives in memory the faces reuse afterwards:
+    /// one copy of the points less at the peak, and fewer fresh pages for a process to fault
+    /// in). On return
     /// the slice holds the same points in an unspecified order (also on error); the indices in
     /// the result refer to the order before the call.
     ///
@@ -396,19 +398,6 @@ impl HullBuilder {
         let scale = scale_from_range(scan.max, scan.min_nonzero)?;
         self.bounds = scan.scaled_bounds(scale);
         Ok((scan, scale))
-    }
-
-    /// `self.perm` (the spatial order of the chosen algorithm) and `self.sorted` (the points
-    /// in that order, multiplied by `scale`); the first tetrahedron for the incremental one.
-    fn sort_and_gather(
-        &mut self,
-        points: &[DVec3],
-        scale: (f64, f64),
-        extremes: &[usize; 6],
-    ) -> Result<Option<[u32; 4]>, HullError> {
-        let simplex = self.sort(points, scale, extremes)?;
-        self.gather_sorted(points, scale);
-        Ok(simplex)
     }
 
     /// `self.perm` for the algorithm: directions for the incremental construction (returning
