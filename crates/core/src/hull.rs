@@ -65,6 +65,8 @@ pub enum HullError {
         /// Number of points given.
         count: usize,
     },
+    /// The build was cancelled through its [`CancelToken`](crate::cancel::CancelToken).
+    Cancelled,
     /// An internal invariant failed (a bug: please report it with the input).
     Internal(String),
 }
@@ -86,6 +88,7 @@ impl fmt::Display for HullError {
             HullError::TooManyPoints { count } => {
                 write!(f, "{count} points is more than the {MAX_POINTS} a hull can index")
             }
+            HullError::Cancelled => write!(f, "cancelled"),
             HullError::Internal(m) => write!(f, "internal hull failure: {m}"),
         }
     }

@@ -21,6 +21,7 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod cancel;
 pub mod gamma;
 pub mod hull;
 pub mod inversion;
