@@ -27,6 +27,7 @@ pub mod hull;
 pub mod inversion;
 pub mod operators;
 pub mod predicates;
+pub mod progressive;
 pub mod reduce;
 pub mod rng;
 pub mod validate;

@@ -524,6 +524,13 @@ pub fn hull_vertices(positions: &[f64]) -> Result<Vec<u32>, JsError> {
     pitsil_core::hull_vertices(&pts).map_err(|e| JsError::new(&e.to_string()))
 }
 
+/// The preview subsample of a cloud of `n` points (`pitsil_core::progressive::preview_indices`):
+/// `⌈n / factor⌉` ascending indices, the same for every viewpoint (`seed` is a `BigInt` in JS).
+#[wasm_bindgen(js_name = previewIndices)]
+pub fn preview_indices(n: u32, factor: u32, seed: u64) -> Vec<u32> {
+    pitsil_core::progressive::preview_indices(n as usize, factor as usize, seed)
+}
+
 /// A point cloud read from a file's bytes by [`read_cloud`].
 #[wasm_bindgen]
 pub struct LoadedCloud {
