@@ -59,3 +59,8 @@ pub fn as_dvec3(points: &[[f64; 3]]) -> &[DVec3] {
 pub fn as_dvec3_mut(points: &mut [[f64; 3]]) -> &mut [DVec3] {
     bytemuck::cast_slice_mut(points)
 }
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -340,3 +340,8 @@ mod tests {
         assert_eq!(Format::from_name("LAZ"), Some(Format::Laz));
     }
 }
+
+/// The README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
