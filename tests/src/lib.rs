@@ -12,11 +12,27 @@ pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// `../shared/data` beside the repository, if present (prints a clear note when missing).
+/// The shared data folder: `$PITSIL_DATA` when set, else `../shared/data` beside the
+/// repository. When it is missing this prints `skipped: shared data missing at …` and returns
+/// `None` (the test returns early), except under `CI=true`, where it panics with that path: a
+/// CI run must not pass without the data it claims to test.
+///
+/// ```
+/// if let Some(dir) = pitsil_tests::shared_data() {
+///     assert!(dir.is_dir());
+/// }
+/// ```
 pub fn shared_data() -> Option<PathBuf> {
-    let p = repo_root().join("../shared/data");
+    let p = std::env::var_os("PITSIL_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo_root().join("../shared/data"));
     if p.is_dir() {
         Some(p)
+    } else if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "shared data missing at {} (CI=true: tests that need it fail)",
+            p.display()
+        );
     } else {
         eprintln!("skipped: shared data missing at {}", p.display());
         None

@@ -1,55 +1,14 @@
-//! Regression tests for the findings of the fuzz targets in `fuzz/` (see `FUZZING.md`).
-//!
-//! Each test holds its input as fixed data. Tests of bugs that are not fixed yet are
-//! `#[ignore = "bug: ..."]`: run them with `cargo test -p pitsil-tests --test fuzz_regressions --
-//! --ignored --skip laz --skip evlr`, and those two alone (while open they abort the test binary
-//! on a failed allocation). The last test replays every seed file of the fuzz corpora.
+//! Regression tests for the findings of the fuzz targets in `fuzz/` (the table in
+//! `FUZZING.md`), each with its input as fixed data; all findings are fixed and every test
+//! runs. The reader findings whose failure was an absurd allocation request (6, 7 and 12) are
+//! in `reader_allocations.rs`, whose allocator measures them. `fuzz_seeds_never_panic` replays
+//! every seed file of the fuzz corpora.
 
 use pitsil_core::inversion::{invert_point, Inversion};
 use pitsil_core::validate::{check_hull, is_extreme_brute_force};
 use pitsil_core::{hpr, ConvexHull, DVec3};
 use pitsil_io::{Format, ReadOptions};
 use std::path::Path;
-
-/// Records the largest single allocation request of this test binary, so tests can check that
-/// no header count makes a reader reserve absurd amounts (with overcommit the reservation itself
-/// succeeds, but it aborts where memory is limited: `ulimit -v`, wasm32, containers).
-#[allow(unsafe_code)]
-mod alloc_probe {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::sync::atomic::{AtomicUsize, Ordering};
-
-    pub static LARGEST: AtomicUsize = AtomicUsize::new(0);
-
-    pub struct Probe;
-
-    // SAFETY: every call is forwarded unchanged to the system allocator.
-    unsafe impl GlobalAlloc for Probe {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
-            System.alloc(layout)
-        }
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            System.dealloc(ptr, layout)
-        }
-        unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-            LARGEST.fetch_max(layout.size(), Ordering::Relaxed);
-            System.alloc_zeroed(layout)
-        }
-        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-            LARGEST.fetch_max(new_size, Ordering::Relaxed);
-            System.realloc(ptr, layout, new_size)
-        }
-    }
-
-    #[global_allocator]
-    static GLOBAL: Probe = Probe;
-}
-
-/// Largest single allocation request so far in this test binary.
-fn largest_allocation() -> usize {
-    alloc_probe::LARGEST.load(std::sync::atomic::Ordering::Relaxed)
-}
 
 /// `2^e` exactly, for `e` in -1074..=1023.
 fn pow2(e: i32) -> f64 {
@@ -76,13 +35,11 @@ fn brute(points: &[DVec3]) -> Vec<u32> {
         .collect()
 }
 
-/// Found by `fuzz/hull` (input `000a0b7e000000 8979 85fe f804 2792 bcfe 5425 c15a 336b 0ae8
+/// Finding 1 (`fuzz/hull`, input `000a0b7e000000 8979 85fe f804 2792 bcfe 5425 c15a 336b 0ae8
 /// 9856 2c83 6f92 1445 c16b f63b`): ten lattice points and four copies of the origin, scaled by
-/// 2^1008 (exactly). The hull must be that of the unscaled set; `ConvexHull::new` said
-/// `Coplanar`, because `robust::orient3d` overflowed to inf/NaN on coordinates this large and
-/// `predicates::above` maps a NaN determinant to `Ordering::Equal`. Fixed in 094aa06 (exact
-/// power-of-two prescaling in `HullBuilder::build`); these tests keep it fixed, for tiny
-/// coordinates too.
+/// 2^1008 (exactly). Unscaled, `robust::orient3d` overflows to inf/NaN on coordinates this large
+/// (and a NaN determinant would read as coplanar); the hull prescales such sets by an exact power
+/// of two, so the hull must be that of the unscaled set, for huge and for tiny coordinates.
 const HUGE_SET: [[i32; 3]; 14] = [
     [-119, 121, -123],
     [-2, -8, 4],
@@ -139,10 +96,10 @@ fn hull_tiny_coordinates_power_of_two_scaling() {
     }
 }
 
-/// Found by `fuzz/operators` (artifact `crash-9a55d41d7ec7603eedd26ec242c646855e5833f5`:
-/// spherical flipping, R = 10, of points of size ~2.7e303, whose images are as large): the hull
-/// of the images overflowed the predicates as above (fixed by the same prescaling). Scaling the scene and the radius by 2^k
-/// about the viewpoint scales every image by 2^k exactly, so the visible set must not change.
+/// Finding 2 (`fuzz/operators`, artifact `crash-9a55d41d7ec7603eedd26ec242c646855e5833f5`:
+/// spherical flipping, R = 10, of points of size ~2.7e303, whose images are as large): the same
+/// overflow through `hpr`. Scaling the scene and the radius by 2^k about the viewpoint scales
+/// every image by 2^k exactly, so the visible set must not change.
 #[test]
 fn hpr_huge_coordinates_power_of_two_scaling() {
     let small = lattice(&HUGE_SET[..10]);
@@ -165,11 +122,11 @@ fn hpr_huge_coordinates_power_of_two_scaling() {
     }
 }
 
-/// Found by `fuzz/hull` (artifact `crash-beb459bb61fe72fea42052d580b6c49e3335eae5`): subnormal
-/// and huge coordinates mixed with small lattice points. `ConvexHull::new` returns
-/// `Err(Internal("horizon is not a simple cycle at point 1"))`, which its docs call a bug: the
-/// predicates underflow/overflow and give inconsistent signs. Any outcome but `Internal` (a
-/// valid hull, or a documented error) would be acceptable here.
+/// Finding 3 (`fuzz/hull`, artifact `crash-beb459bb61fe72fea42052d580b6c49e3335eae5`): subnormal
+/// and huge coordinates (1.5e-323 … 1.1e74) mixed with small lattice points, too wide a range
+/// for any exact prescaling: the predicates would underflow and give inconsistent signs (the
+/// hull once failed with `Internal("horizon is not a simple cycle")`). The answer is
+/// `HullError::OutOfRange` with the smallest nonzero and the largest magnitude.
 #[test]
 fn hull_subnormal_coordinates_internal_error() {
     let pts = [
@@ -185,19 +142,19 @@ fn hull_subnormal_coordinates_internal_error() {
         DVec3::new(0.0, 0.0, 0.0),
     ];
     match ConvexHull::new(&pts) {
-        Ok(h) => check_hull(&pts, &h).unwrap(),
-        Err(pitsil_core::HullError::Internal(m)) => panic!("internal hull failure: {m}"),
-        Err(_) => {}
+        Err(pitsil_core::HullError::OutOfRange { min, max }) => {
+            assert_eq!((min, max), (1.5e-323, 1.1063927031522029e74));
+        }
+        other => panic!("expected OutOfRange, got {other:?}"),
     }
 }
 
-/// Found by `fuzz/hull` (artifact `crash-f01e4940dc7c1e514d95fe7eba059c44584c30c3`, input
+/// Finding 4 (`fuzz/hull`, artifact `crash-f01e4940dc7c1e514d95fe7eba059c44584c30c3`, input
 /// `0201955bab000200010203820302ffffffffffffffffffffff75d0dec0172dfc03a36a949a5b0e73f193cab5d027
-/// 56000102380102020202`): five finite points whose coordinates range from 1.3e-212 to 1.4e290, too
-/// wide for the power-of-two prescaling. `ConvexHull::new` panics: "index out of bounds: the len
-/// is 5 but the index is 4294967295" at pitsil-core `hull.rs:587` (`add_point`, `points[apex]`
-/// with `apex = face.furthest == NONE` for a face whose `conf_len != 0`, reached from `run`,
-/// hull.rs:577). It must return a valid hull or a documented error, never panic.
+/// 56000102380102020202`): five finite points whose coordinates range from 1.3e-212 to 1.4e290,
+/// too wide for the power-of-two prescaling. NaN distances once left a quickhull face with
+/// points but no apex, and the insertion panicked (index out of bounds). The answer is
+/// `HullError::OutOfRange`, without a panic.
 #[test]
 fn hull_wide_dynamic_range_index_out_of_bounds() {
     let pts = [
@@ -214,22 +171,20 @@ fn hull_wide_dynamic_range_index_out_of_bounds() {
     let r = std::panic::catch_unwind(|| ConvexHull::new(&pts));
     match r {
         Err(_) => panic!("ConvexHull::new panicked"),
-        Ok(Ok(h)) => assert!(h.vertices.len() >= 4),
-        Ok(Err(pitsil_core::HullError::Internal(m))) => panic!("internal hull failure: {m}"),
-        Ok(Err(_)) => {}
+        Ok(Err(pitsil_core::HullError::OutOfRange { min, max })) => {
+            assert_eq!((min, max), (1.2958194961337075e-212, 1.4175917101810074e290));
+        }
+        Ok(other) => panic!("expected OutOfRange, got {other:?}"),
     }
 }
 
-/// Found by `fuzz/hull` (artifact `crash-30bf620e528791a33c8fbe697ca1528a8f648a7c`): a cluster
-/// of points near 10878 (differences down to 1.8e-12) plus one point at x = 1.19e103. The
-/// largest coordinate is beyond 2^200, so `HullBuilder::build` prescales (094aa06,
-/// `power_of_two_scale`) to bring it near 1: the cluster's differences become ~1e-115 and the
-/// products of three of them (~1e-345) underflow, so the predicates call non-coplanar points
-/// coplanar. `ConvexHull::new` gives vertices [2, 3, 7, 11, 14]; the exact answer (brute
-/// force in rational arithmetic, and `ConvexHull::new` of the same set scaled by 2^-242) is
-/// [0, 2, 3, 7, 11, 14]. Prescaling the largest coordinate to about 2^100..2^300 instead of 1
-/// would leave room for small differences (products of three differences must stay within
-/// the normal range).
+/// Finding 9 (`fuzz/hull`, artifact `crash-30bf620e528791a33c8fbe697ca1528a8f648a7c`): a cluster
+/// of points near 10878 (differences down to 1.8e-12) plus one point at x = 1.19e103. The hull
+/// prescales this set; had it brought the largest coordinate near 1, the cluster's differences
+/// would be ~1e-115 and products of three of them (~1e-345) would underflow, missing vertex 0.
+/// It brings the largest coordinate to about 2^300 instead, which leaves room for the small
+/// differences. The exact answer (brute force in rational arithmetic, and the hull of the same
+/// set scaled by 2^-242) is [0, 2, 3, 7, 11, 14].
 #[test]
 fn hull_prescaling_underflows_small_differences() {
     let pts = [
@@ -261,11 +216,12 @@ fn hull_prescaling_underflows_small_differences() {
     assert_eq!(ConvexHull::new(&pts).unwrap().vertices, exact);
 }
 
-/// Found by `fuzz/operators` (artifact `crash-4c8815af642ec687cbf80b52f3456c33b832a30a`): HPR
+/// Finding 10 (`fuzz/operators`, artifact `crash-4c8815af642ec687cbf80b52f3456c33b832a30a`): HPR
 /// with spherical flipping (R = 10) from (0, 100, 0) of four points, one of them at
-/// y = 1.19e103. The images range from 1.1e-73 to 1.7e30 (below the prescaling threshold).
-/// `hpr` returns [0, 2, 3]; the exact answer (rational brute force on the images; also
-/// `is_extreme_brute_force`) is [0, 1, 2, 3]. `ConvexHull::new` of the images misses vertex 1.
+/// y = 1.19e103. The images range from 1.1e-73 to 1.7e30, and an unscaled hull of them missed
+/// vertex 1. The exact answer (rational brute force on the images; also
+/// `is_extreme_brute_force`) is [0, 1, 2, 3] for `hpr`, and the hull of the images with the
+/// viewpoint has all five points as vertices.
 #[test]
 fn hpr_images_of_mixed_magnitude_miss_a_vertex() {
     let pts = [
@@ -298,10 +254,11 @@ property float x\nproperty float y\nproperty float z\nend_header\n";
 const PLY_HUGE_VERSION: &[u8] = b"ply\nformat binary_little_endian 99999999999999999999.0\n\
 element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
 
-/// Found by `fuzz/read_ply` (artifact `crash-7ff0fa4766c3e9b9a5617ca25601fde23971c8b6`, minimized by
-/// hand): ply-rs 0.1.3 panics in `ply_grammar.rs:23` (`n.parse().unwrap()`, `ParseIntError {
-/// kind: PosOverflow }`) inside `Parser::read_header`, called unguarded from pitsil-io
-/// `ply.rs` `read_ply` (in memory) and `read_ply_stream` (files). It must be an error.
+/// Finding 5 (`fuzz/read_ply`, artifact `crash-7ff0fa4766c3e9b9a5617ca25601fde23971c8b6`,
+/// minimized by hand): ply-rs 0.1.3 panics in `ply_grammar.rs:23` (`n.parse().unwrap()`,
+/// `ParseIntError { kind: PosOverflow }`) inside `Parser::read_header` on such numbers.
+/// pitsil-io's `precheck_header` rejects them before ply-rs sees the header: reading them in
+/// memory and from a file must be an error, not a panic.
 #[test]
 fn ply_header_number_overflow_in_memory() {
     for bytes in [PLY_HUGE_COUNT, PLY_HUGE_VERSION] {
@@ -331,14 +288,13 @@ fn ply_header_number_overflow_from_file() {
     let _ = std::fs::remove_dir(&dir);
 }
 
-/// Found by `fuzz/read_ply` in session 2 (artifact `crash-27625ab58111177ec6f86b2056e67c686dbc56e3`,
-/// `format ascii 0.000000500000000000000000000000000000000rojert+ as`), once the fuzz target no
-/// longer skipped the inputs of finding 5: the check added for finding 5 looked only at tokens
-/// (or `.`-parts) made of digits alone, but ply-rs's grammar parses the longest digit run where
-/// a number starts and unwraps the `u64` parse before it looks at what follows, so a digit run
-/// beyond `u64` followed by anything else still panicked (`ply_grammar.rs:23`). Each input must
-/// be rejected by pitsil-io's own header check ("out of range"), not reach ply-rs (whose
-/// panics pitsil-io now also catches, which would give a different error).
+/// Finding 11 (`fuzz/read_ply`, artifact `crash-27625ab58111177ec6f86b2056e67c686dbc56e3`,
+/// `format ascii 0.000000500000000000000000000000000000000rojert+ as`): ply-rs's grammar parses
+/// the longest digit run where a number starts and unwraps the `u64` parse before it looks at
+/// what follows, so a digit run beyond `u64` followed by other characters panics in ply-rs.
+/// pitsil-io's header check looks at the leading digit run of every `.`-part of every
+/// `format`/`element` token: each input must be rejected by that check ("out of range"), not
+/// reach ply-rs (whose panics pitsil-io also catches, with a different error).
 #[test]
 fn ply_header_number_overflow_before_other_characters() {
     let inputs: [&[u8]; 3] = [
@@ -389,176 +345,11 @@ fn ply_header_number_overflow_after_a_long_header() {
     assert!(disk.is_err(), "from a file: {disk:?}");
 }
 
-/// Found by `fuzz/read_las` (artifact `crash-b0ee86fc15b9dda8ba67dcd3f307aabb4e3b6dd9`, 606
-/// bytes): a LAZ file (point format byte 130 = compressed pf 2) whose chunk table pointer (8
-/// bytes at `offset_to_point_data` = 475) points to byte 512, where the chunk count reads
-/// 2,793,866,852. laz 0.13.0 `ChunkTable::read` (chunk_table.rs:154 -> `with_capacity`,
-/// chunk_table.rs:279) allocates 16 bytes per chunk up front: 44.7 GB (0xa68706640 bytes),
-/// from `las::Reader::new` called by pitsil-io `las_io.rs:73` `read_las`. An allocation
-/// failure aborts the process (`guarded` cannot catch it): `pitsil info x.laz` dies with
-/// "memory allocation of 44701869632 bytes failed" (SIGABRT). Where the kernel grants the
-/// untouched reservation (overcommit), the read fails cleanly later, so the test also checks the
-/// largest allocation request. pitsil-io should check the chunk count against the file size
-/// before handing the file to `las` (each chunk entry takes at least one byte of the file) and
-/// report bad input.
-///
-/// While the bug is present this test aborts the whole test binary: run it alone
-/// (`cargo test -p pitsil-tests --test fuzz_regressions laz -- --ignored`).
-const LAZ_HUGE_CHUNK_TABLE: [&str; 13] = [
-    "4c41534600000300000000000000f5000000000000000000010400000000000000000000000000000000000000000000",
-    "0000000000000000000070697473696c0000020000000000000000000000000000000000000000007700000000000001",
-    "db01000001000000821a0007000000070000000000000000000000000000000000000000000000000000000000000000",
-    "00000000007069740000000000000000000000000000000000000000fffffff700000000000000000000000000000000",
-    "000000000000000000000000000000000000000000000000000200000000000000000000000000000000000000000000",
-    "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000",
-    "0000000000006c61737a697020656e636f6465640000bc562e0068747470733a2f2f6c61737a69702e6f726700000000",
-    "0000000000000000000002000000020200000000000050c300000000000000000000000000000000006c61737a697020",
-    "656e636f6465640000bc562e0068747470733a2f2f6c61737a69702e6f72670000000000000000000000000000020000",
-    "00020200000000000050c30000ffffffffffffffffffffffffffffffff02000600140002000800060002510002000000",
-    "000000404b4c00c0b4b3ffc0b4b3ff000009010000000001010202030302f4e24d1e19e5640687a6efa32dd57e000000",
-    "014e41ae57831d8d722e030000000000000000000000000000000000000000000000000000000000008732acf33247b8",
-    "1c404500848979ffdfa7d6c116d5ffffffff000000010000003ce7000000",
-];
-
-fn hex(lines: &[&str]) -> Vec<u8> {
-    let s: String = lines.concat();
-    (0..s.len())
-        .step_by(2)
-        .map(|i| u8::from_str_radix(&s[i..i + 2], 16).unwrap())
-        .collect()
-}
-
-#[test]
-fn laz_absurd_chunk_count_is_an_error() {
-    let bytes = hex(&LAZ_HUGE_CHUNK_TABLE);
-    assert_eq!(bytes.len(), 606);
-    for f in [Format::Las, Format::Laz] {
-        let r = pitsil_io::read_bytes(Path::new("x.laz"), &bytes, f, &ReadOptions::default());
-        assert!(r.is_err(), "{:?}", r.map(|c| c.positions.len()));
-        let big = largest_allocation();
-        assert!(
-            big < 1 << 30,
-            "a 606-byte file made a reader request {big} bytes at once"
-        );
-    }
-    // From a file, as `pitsil info x.laz` reads it: this aborts today with "memory allocation
-    // of 44701869632 bytes failed" when the kernel refuses the reservation.
-    let path = std::env::temp_dir().join(format!("pitsil-fuzz-regr-{}.laz", std::process::id()));
-    std::fs::write(&path, &bytes).unwrap();
-    let r = pitsil_io::read(&path, &ReadOptions::default());
-    let _ = std::fs::remove_file(&path);
-    assert!(r.is_err(), "{:?}", r.map(|c| c.positions.len()));
-    let big = largest_allocation();
-    assert!(
-        big < 1 << 30,
-        "a 606-byte file made a reader request {big} bytes at once"
-    );
-}
-
-/// Found by `fuzz/read_las` (artifact `crash-0d8b632fa231d11880fe2e14f873fa93a89f47d4`, 606
-/// bytes): a LAS 1.4 header with one EVLR at byte 514 whose `record_length_after_header` reads
-/// 0x74f1032e728d1d (32.9 PB). las 0.11.2 `raw::Vlr::read_from` (`raw/vlr.rs:86`, called from
-/// `header/mod.rs:178`) resizes a buffer to that length before reading: `las::Reader::new` at
-/// pitsil-io `las_io.rs:73` aborts the process ("memory allocation of 32916093264891165 bytes
-/// failed"; `pitsil info x.las` dies the same way). pitsil-io should check the EVLR lengths
-/// (start of first EVLR at byte 235, count at 243, each EVLR's u64 length 20 bytes into it)
-/// against the file size before handing the file to `las`.
-///
-/// While the bug is present this test aborts the whole test binary: run it alone
-/// (`cargo test -p pitsil-tests --test fuzz_regressions evlr -- --ignored`).
-const LAS_HUGE_EVLR: [&str; 13] = [
-    "4c4153460000000000000000000000000000000000000000010400000000000000000000000000000000000000000000",
-    "0000000000000000000070697473696c0000000000000000000000000000000000000000000000000000000000007701",
-    "db01000001000000821a0007000000070000000000000000000000000000000000000048afbc9af2d77a3e48afbc9af2",
-    "d77a3e48afbc9af2d77a3e000000000000e03f000000000000e03f000000000000e03f0061737a697020656e636f6465",
-    "640000bc562e0068747470733ad9d0939e737a69702e6f72670000000000000000000000000000020000000202000000",
-    "00000050c30000ffffffffffffffffffffffffffffffff02000600140002000800060002005102000000000000404b4c",
-    "00c0b4b3ffc0b4b3ff000009010000000001010202030302f4e24d1e19e5640687a6efa32dd57e000000014e41ae5783",
-    "1d8d722e03f1740000027927972c71b41e877aa982794338648ab4147d0d73516f1caa8732acf33247b91c4045697020",
-    "656e636f6465640000bc562e0068747470733ad9d0939e737a69702e6f72670000000000000000000000000000020000",
-    "00020200000000000050c30000ffffffffffffffffffffffffffffffff02000600140002000800060002005102000000",
-    "000000404b4c00c0b4b3ffc0b4b3ff000009010000000001010202030302f4e24d1e19e5640687a6efa32dd57e000000",
-    "014e41ae57831d8d722e03f1740000027927972c71b41e877aa982794338648ab4147d0d73516f1caa8732acf33247b9",
-    "1c404500848979ffdfa7303ee92a00000000000000000000000000e03f00",
-];
-
-#[test]
-fn las_absurd_evlr_length_is_an_error() {
-    let bytes = hex(&LAS_HUGE_EVLR);
-    assert_eq!(bytes.len(), 606);
-    let r = pitsil_io::read_bytes(Path::new("x.las"), &bytes, Format::Las, &ReadOptions::default());
-    assert!(r.is_err(), "{:?}", r.map(|c| c.positions.len()));
-    let big = largest_allocation();
-    assert!(
-        big < 1 << 30,
-        "a 606-byte file made a reader request {big} bytes at once"
-    );
-}
-
-/// The LAZ seed of `fuzz/read_las` (7 points, point format 2, one chunk, fixed chunk size 50000).
-fn laz_seed() -> Vec<u8> {
-    std::fs::read(pitsil_tests::repo_root().join("fuzz/seeds/read_las/seed.laz")).unwrap()
-}
-
-/// Reads `bytes` in memory and from a file: both must give the points of the LAZ seed, and no
-/// allocation request may reach 1 GiB.
-fn assert_reads_like_the_seed(bytes: &[u8], what: &str) {
-    let opts = ReadOptions::default();
-    let seed = pitsil_io::read_bytes(Path::new("seed.laz"), &laz_seed(), Format::Laz, &opts).unwrap();
-    let path = std::env::temp_dir().join(format!("pitsil-fuzz-regr-{what}-{}.laz", std::process::id()));
-    std::fs::write(&path, bytes).unwrap();
-    let disk = pitsil_io::read(&path, &opts);
-    let _ = std::fs::remove_file(&path);
-    let mem = pitsil_io::read_bytes(Path::new("x.laz"), bytes, Format::Laz, &opts);
-    for (how, r) in [("from a file", disk), ("in memory", mem)] {
-        let c = r.unwrap_or_else(|e| panic!("{what}, {how}: {e}"));
-        assert_eq!(c.positions, seed.positions, "{what}, {how}");
-    }
-    let big = largest_allocation();
-    assert!(
-        big < 1 << 30,
-        "{what}: a {}-byte file made a reader request {big} bytes at once",
-        bytes.len()
-    );
-}
-
-/// Found by `fuzz/read_las` in session 2 (artifact `oom-dfe7ad1c208efdcbb0eb0327c0c462a6b9f6ca7f`,
-/// minimized: the LAZ seed with the LASzip VLR's chunk size, bytes 441..445, changed from 50000
-/// to 0xffffc350 = 4,294,951,760). The parallel LAZ decoder of laz 0.13 (used through
-/// `las::LazParallelism::Yes` since cf4da70) trusts the chunk size: `ParLasZipDecompressor::
-/// selective` (`parallel/decompression.rs:70`) reserves it in bytes (4.3 GB, where libFuzzer's
-/// malloc limit stopped it), then `decompress_many` (line 196) resizes its rest buffer to
-/// chunk size x point size: `pitsil info` of this 606-byte file aborted with "memory allocation
-/// of 111668745578 bytes failed". The sequential decoder reads the 7 points.
-#[test]
-fn laz_absurd_chunk_size_is_not_reserved() {
-    let mut bytes = laz_seed();
-    assert_eq!(&bytes[441..445], &50000u32.to_le_bytes());
-    bytes[441..445].copy_from_slice(&0xffff_c350u32.to_le_bytes());
-    assert_reads_like_the_seed(&bytes, "chunk-size");
-}
-
-/// Same decoder, found while triaging the previous finding (input written with laz 0.13's own
-/// `ChunkTable::write_to`, not by the fuzzer): the LAZ seed whose chunk table (at byte 593) says
-/// 2,000,000,000 bytes for its only chunk. `ParLasZipDecompressor::decompress_many`
-/// (`parallel/decompression.rs:149`) zero-fills a buffer of the chunks' byte counts before
-/// reading them: `pitsil info` of this 609-byte file used 1.96 GB of memory for 9 s before "failed
-/// to fill whole buffer" (a byte count of 2^31 or more wraps to ~2^64: "capacity overflow"
-/// panic). The sequential decoder does not use the byte counts to read.
-#[test]
-fn laz_chunk_byte_count_beyond_the_file_is_not_allocated() {
-    let mut bytes = laz_seed();
-    bytes.truncate(593);
-    bytes.extend_from_slice(&hex(&["0000000001000000f7b5e85175000000"]));
-    assert_reads_like_the_seed(&bytes, "byte-count");
-}
-
-/// Found by `fuzz/operators` (artifact `crash-ec0c7b775a97616cfc62ee4a22b30d7530383106`): TPO
-/// (γ = 0.5) about the origin of (0, 0, −5e-324), (0, 0, 0) ×3 returned
-/// `Hull(NonFinite { index: 0 })` for finite input. Cause: pitsil-core `inversion.rs`
-/// `robust_norm` (lines 39–51): for a largest component below 2^-1023 (subnormal) it scales by
-/// `2f64.powi(-e)` with `e = floor(log2 m) <= -1024`, which is infinite, so the norm is NaN and
-/// `invert_point` gives a NaN image. (Scaling in two steps, or by 2^1022 first, would fix it.)
+/// Finding 8 (`fuzz/operators`, artifact `crash-ec0c7b775a97616cfc62ee4a22b30d7530383106`): TPO
+/// (γ = 0.5) about the origin of (0, 0, −5e-324) and three origins. Scaling a subnormal vector
+/// by `2^-e` in one step (`e = floor(log2 m) <= -1024`) gives an infinite factor, a NaN norm and
+/// a NaN image, which `tpo` reported as `Hull(NonFinite { index: 0 })` for finite input;
+/// `inversion::robust_norm` scales in two steps, so the norms of subnormal vectors are exact.
 #[test]
 fn robust_norm_of_subnormal_vector_is_finite() {
     use pitsil_core::inversion::robust_norm;
@@ -619,12 +410,12 @@ fn fuzz_seeds_never_panic() {
     assert!(n > 0 || !seeds.is_dir(), "no seeds found in {}", seeds.display());
 }
 
-/// Found by `fuzz/hull` in session 2 on the incremental construction (finding 13): subnormal
-/// coordinates (5e-324, 1.65e-309) beside coordinates near 2^31. The prescaling kept them normal,
-/// but products of three small differences (and the tails of their exact expansions) still
-/// underflowed, the predicates lost exactness and the walk's topology broke: `Internal("horizon
-/// is not a simple cycle at point 0")`. Magnitudes more than 2^500 apart now give the typed
-/// `HullError::OutOfRange` before any predicate runs (both constructions).
+/// Finding 13 (`fuzz/hull`, artifact `crash-ada701e798024e9e7cbde5585be788339d5fef27`):
+/// subnormal coordinates (5e-324, 1.65e-309) beside coordinates near 2^31. Products of three
+/// small differences (and the tails of their exact expansions) would underflow and the
+/// predicates lose exactness (the incremental walk once failed with `Internal("horizon is not a
+/// simple cycle")`). Magnitudes more than 2^500 apart give `HullError::OutOfRange` before any
+/// predicate runs, in both constructions.
 #[test]
 fn hull_subnormal_beside_large_coordinates_is_out_of_range() {
     use pitsil_core::hull::{Algorithm, HullBuilder};
@@ -661,10 +452,10 @@ fn hull_subnormal_beside_large_coordinates_is_out_of_range() {
     pitsil_core::validate::check_hull(&ok, &h).unwrap();
 }
 
-/// Found by `fuzz/operators` in session 2 (finding 14): HPR with γ = −2 of a finite point
-/// 6.7e-250 from the viewpoint maps it to r^γ ≈ 2e498, which overflows, and the error said
-/// `Hull(NonFinite { index: 3 })`, blaming a finite input point. It is now
-/// `OperatorError::ImageOutOfRange { index: 3 }`, which names the cause.
+/// Finding 14 (`fuzz/operators`, artifact `crash-781998d782b1337506b5e09a0128913af8ad78eb`): HPR
+/// with γ = −2 of a finite point 6.7e-250 from the viewpoint maps it to r^γ ≈ 2e498, which
+/// overflows. The error must name the cause, `OperatorError::ImageOutOfRange { index: 3 }`, not
+/// blame the finite input point as non-finite.
 #[test]
 fn hpr_image_overflow_is_named() {
     use pitsil_core::{hpr, Inversion, OperatorError};
@@ -679,12 +470,12 @@ fn hpr_image_overflow_is_named() {
     assert!(r.unwrap_err().to_string().contains("point 3"));
 }
 
-/// Found by `fuzz/operators` in session 2 (finding 15): HPR (γ = −0.5, viewpoint (0, 18, 0)) of
-/// points from 4e12 to 6e206 away: the images run from 2^101 down to 2^-222. The hull did not
-/// prescale them (the largest was in range), but with coordinates below 2^-200 beside large ones
-/// the predicates were no longer exact: both constructions returned a hull with a reflex edge
-/// and two extra vertices. Sets whose smallest nonzero coordinate is below 2^-200 are now
-/// prescaled too; the answer is that of the images scaled by 2^200 (validated, brute force).
+/// Finding 15 (`fuzz/operators`, artifact `crash-c1ae856822a68c03d7ecf09f98a197fb393d5751`): HPR
+/// (γ = −0.5, viewpoint (0, 18, 0)) of points from 4e12 to 6e206 away: the images run from 2^101
+/// down to 2^-222. Unscaled, coordinates below 2^-200 beside large ones make the predicates
+/// inexact (both constructions gave a hull with a reflex edge and two extra vertices), so the
+/// hull prescales sets whose smallest nonzero coordinate is below 2^-200. The answer must be
+/// that of the images scaled by 2^200 (validated, brute force), in both constructions.
 #[test]
 fn hpr_images_with_tiny_beside_large_coordinates_are_prescaled() {
     use pitsil_core::hull::{Algorithm, HullBuilder};

@@ -50,6 +50,12 @@ const cases = [];
 }
 
 const shared = (f) => path.join(sharedDir, f);
+// Without the shared data the cases fall back to the repository's sample, except under CI=true,
+// where missing data fails the test (a CI run must test the data it claims to test).
+if (!fs.existsSync(shared('stanford_bun_zipper.ply'))) {
+  if (process.env.CI === 'true') throw new Error(`shared data missing at ${sharedDir} (CI=true: tests that need it fail)`);
+  console.error(`skipped: shared data missing at ${sharedDir} (the repository's sample is used instead)`);
+}
 if (fs.existsSync(shared('stanford_bun_zipper.ply'))) {
   serve(shared('stanford_bun_zipper.ply'), 'stanford_bun_zipper.ply');
   cases.push({ name: 'stanford_bun_zipper.ply (ASCII PLY, defaults)', file: 'stanford_bun_zipper.ply',

@@ -170,7 +170,10 @@ const realFiles = ['stanford_bun_zipper.ply', 'cyberware_horse.ply', 'open3d_fra
   'extra/elephant.ply', 'extra/igea.ply', 'extra/armadillo.ply', 'extra/maxplanck.ply'];
 for (const f of realFiles) {
   const p = path.join(shared, f);
-  test(`JS reader equals the CLI reader on ${f}`, { skip: !fs.existsSync(p) && 'no shared data' }, () => {
+  // Missing data skips with a message, but fails under CI=true (a CI run must test the data).
+  const missing = !fs.existsSync(p) && process.env.CI !== 'true';
+  test(`JS reader equals the CLI reader on ${f}`, { skip: missing && `skipped: shared data missing at ${p}` }, () => {
+    assert.ok(fs.existsSync(p), `shared data missing at ${p} (CI=true: tests that need it fail)`);
     const bytes = fs.readFileSync(p);
     const js = parseCloud(f, bytes);
     const w = readCloud(f, bytes);

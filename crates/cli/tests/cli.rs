@@ -3,7 +3,8 @@
 //! image of the reduced bunny, and the help texts.
 //!
 //! Run with `cargo test -p pitsil --test cli`. Tests that need the shared data
-//! (`../shared/data` beside the repository) print `skipped: ...` and pass when it is missing.
+//! (`../shared/data` beside the repository, or `$PITSIL_DATA`) print `skipped: ...` and pass
+//! when it is missing, and fail under `CI=true`.
 //! Regenerate the golden image with `PITSIL_BLESS=1 cargo test -p pitsil --test cli golden`.
 
 use std::fs;
@@ -96,11 +97,20 @@ fn bunny() -> PathBuf {
     repo_root().join("data").join("bunny.ply")
 }
 
-/// The shared test data, or `None` (after printing why) when it is not there.
+/// The shared test data (`$PITSIL_DATA` when set, else `../shared/data` beside the repository),
+/// or `None` after printing `skipped: shared data missing at …` when it is not there; under
+/// `CI=true` a missing folder fails the test instead.
 fn shared() -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    let p = std::env::var_os("PITSIL_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
     if p.join("README.md").is_file() {
         Some(p)
+    } else if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "shared data missing at {} (CI=true: tests that need it fail)",
+            p.display()
+        );
     } else {
         println!("skipped: shared data missing at {}", p.display());
         None

@@ -3,6 +3,8 @@
 use pitsil_io::{read, read_bytes, write, Cloud, Format, ReadOptions, WriteOptions};
 use std::path::Path;
 
+mod common;
+
 fn err_of(name: &str, bytes: &[u8]) -> pitsil_io::IoError {
     let tmp = tempfile::tempdir().unwrap();
     let p = tmp.path().join(name);
@@ -265,7 +267,7 @@ fn write_errors_leave_no_file() {
 /// Mutated real LAS, LAZ and E57 files: errors, never panics (the decoders are guarded).
 #[test]
 fn mutated_library_formats_never_panic() {
-    let d = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    let Some(d) = common::data_dir() else { return };
     let files = [
         ("laspy_simple.las", Format::Las),
         ("laspy_simple.laz", Format::Laz),
@@ -279,10 +281,7 @@ fn mutated_library_formats_never_panic() {
         seed
     };
     for (f, fmt) in files {
-        let Ok(good) = std::fs::read(d.join(f)) else {
-            println!("skipped: shared data missing at {}", d.display());
-            return;
-        };
+        let good = std::fs::read(d.join(f)).unwrap_or_else(|e| panic!("{}: {e}", d.join(f).display()));
         for round in 0..60 {
             let mut b = good.clone();
             if round % 3 == 0 {

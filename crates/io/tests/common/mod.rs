@@ -3,12 +3,21 @@
 
 use std::path::{Path, PathBuf};
 
-/// The shared test data folder (`../../../shared/data` from this crate), or `None` after
-/// printing a skip message when it is absent.
+/// The shared test data folder (`$PITSIL_DATA` when set, else `../../../shared/data` from this
+/// crate), or `None` after printing `skipped: shared data missing at …` when it is absent;
+/// under `CI=true` a missing folder fails the test instead (a CI run must not pass without the
+/// data it claims to test).
 pub fn data_dir() -> Option<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    let d = std::env::var_os("PITSIL_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
     if d.join("README.md").is_file() {
         Some(d)
+    } else if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "shared data missing at {} (CI=true: tests that need it fail)",
+            d.display()
+        );
     } else {
         println!("skipped: shared data missing at {}", d.display());
         None
