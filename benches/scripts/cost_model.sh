@@ -5,11 +5,17 @@
 # prints the difference (the hull alone), and a rough time: I/4 + 12 cycles per D1 miss + 60 per
 # L2 miss, at 2 GHz. Needs valgrind.
 # Usage: bash benches/scripts/cost_model.sh [shell|sphere|cube]
+# HULL_TIMING=path measures that build of `hull_timing` instead (say, one kept from another
+# commit, to compare two builds under the same valgrind).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 w=${1:-shell}
-cargo build --release -q -p pitsil-benches --example hull_timing
-bin=target/release/examples/hull_timing
+if [ -n "${HULL_TIMING:-}" ]; then
+    bin=$HULL_TIMING
+else
+    cargo build --release -q -p pitsil-benches --example hull_timing
+    bin=target/release/examples/hull_timing
+fi
 run() {
     ITERS=$1 valgrind --tool=cachegrind --cache-sim=yes --LL=2097152,16,64 --cachegrind-out-file=/dev/null \
         "$bin" "$w" 2>&1 | grep -E "I *refs|D1  misses|LLd misses" | sed 's/,//g' | awk '{print $4}' | tr '\n' ' '

@@ -94,6 +94,29 @@ impl OperatorContext {
         Self::default()
     }
 
+    /// Makes this context's hulls check `token` (see [`HullBuilder::set_cancel`]): an operator
+    /// then fails with [`OperatorError::Hull`]`(`[`HullError::Cancelled`]`)` once it is cancelled;
+    /// `None` stops checking.
+    ///
+    /// ```
+    /// use pitsil_core::{cancel::CancelToken, operators::OperatorContext, DVec3, HullError};
+    /// use pitsil_core::{Inversion, OperatorError};
+    /// let pts: Vec<DVec3> = (0..100)
+    ///     .map(|i| { let t = i as f64; DVec3::new(t.cos(), t.sin(), (i % 5) as f64) })
+    ///     .collect();
+    /// let (c, inv) = (DVec3::new(0.0, 0.0, 9.0), Inversion::Exponential { gamma: -0.1 });
+    /// let mut ctx = OperatorContext::new();
+    /// let token = CancelToken::new();
+    /// ctx.set_cancel(Some(token.clone()));
+    /// token.cancel();
+    /// assert_eq!(ctx.hull_of_images(&pts, c, inv), Err(OperatorError::Hull(HullError::Cancelled)));
+    /// ctx.set_cancel(None);
+    /// assert!(ctx.hull_of_images(&pts, c, inv).is_ok());
+    /// ```
+    pub fn set_cancel(&mut self, token: Option<crate::cancel::CancelToken>) {
+        self.builder.set_cancel(token);
+    }
+
     /// Indices (into `points`, ascending) of the points whose images under `inversion` about
     /// `center` are vertices of `conv(F(P) ∪ {C})`. No parameter checks: see [`hpr`] and [`tpo`].
     ///

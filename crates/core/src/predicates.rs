@@ -141,16 +141,47 @@ impl Plane {
     pub fn test(&self, d: DVec3) -> PlaneTest {
         let w = d - self.a;
         let value = self.n.dot(w);
-        let bound = self.err * (w.x.abs() + w.y.abs() + w.z.abs());
-        let certain = if value > bound && bound > TINY {
-            Some(Ordering::Greater)
-        } else if value < -bound && bound > TINY {
-            Some(Ordering::Less)
-        } else {
-            None
-        };
+        let certain = certain_sign(value, filter_bound(self.err, w));
         PlaneTest { certain, value }
     }
+}
+
+/// The filter's bound on the error of `N·w` for a plane of error scale `err` (see [`Plane`]):
+/// `err·‖w‖₁`.
+#[inline(always)]
+pub(crate) fn filter_bound(err: f64, w: DVec3) -> f64 {
+    err * (w.x.abs() + w.y.abs() + w.z.abs())
+}
+
+/// The sign of a filtered `value` when its error `bound` decides it: `value` is outside
+/// `[−bound, bound]` and the bound is above [`TINY`]. `None`: the exact predicate must decide.
+#[inline(always)]
+pub(crate) fn certain_sign(value: f64, bound: f64) -> Option<Ordering> {
+    if value > bound && bound > TINY {
+        Some(Ordering::Greater)
+    } else if value < -bound && bound > TINY {
+        Some(Ordering::Less)
+    } else {
+        None
+    }
+}
+
+/// Whether the filter decides the sign of `value` against its error `bound` (the sign is then
+/// that of `value`): [`certain_sign`]`(value, bound).is_some()`, in the form that needs no sign.
+#[inline(always)]
+pub(crate) fn is_certain(value: f64, bound: f64) -> bool {
+    bound > TINY && value.abs() > bound
+}
+
+/// A hash key of a point's exact coordinates: equal keys exactly when the points are equal
+/// (`-0.0` and `0.0` are one key).
+#[inline]
+pub(crate) fn coordinate_key(p: DVec3) -> [u64; 3] {
+    [
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    ]
 }
 
 #[cfg(test)]

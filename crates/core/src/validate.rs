@@ -16,7 +16,7 @@
 //! the differential tests on small sets.
 
 use crate::hull::ConvexHull;
-use crate::predicates::{above, collinear, Plane};
+use crate::predicates::{above, collinear, coordinate_key, Plane};
 use glam::DVec3;
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -131,13 +131,7 @@ pub fn check_hull(points: &[DVec3], hull: &ConvexHull) -> Result<(), String> {
     for &(u, w) in edges.keys() {
         neighbours.entry(u).or_default().push(w);
     }
-    let key = |p: DVec3| {
-        [
-            (p.x + 0.0).to_bits(),
-            (p.y + 0.0).to_bits(),
-            (p.z + 0.0).to_bits(),
-        ]
-    };
+    let key = coordinate_key;
     let mut extreme_coords = std::collections::HashSet::new();
     for (&v, nb) in &neighbours {
         let nbp: Vec<DVec3> = nb.iter().map(|&w| points[w as usize]).collect();

@@ -306,3 +306,44 @@ fn presorted_orders_and_likely_prefixes_give_the_same_hull() {
         }
     }
 }
+
+/// A cancelled token stops a large build in either construction: from the start (the
+/// presorted build has no presort, so the constructions' own checks answer), and from another
+/// thread while the build runs; the workspace then builds the same hull as a fresh one.
+#[test]
+fn a_cancelled_token_stops_a_large_build() {
+    use pitsil_core::cancel::CancelToken;
+    use std::sync::{Arc, Barrier};
+    let mut rng = Rng(41);
+    let pts: Vec<DVec3> = (0..1_000_000).map(|_| rng.unit()).collect();
+    let expect = HullBuilder::new().vertices(&pts[..20_000]).unwrap();
+    for algorithm in [Algorithm::Incremental, Algorithm::Quickhull] {
+        let mut b = HullBuilder::new().algorithm(algorithm);
+        let token = CancelToken::new();
+        token.cancel();
+        b.set_cancel(Some(token));
+        assert_eq!(
+            b.build_presorted(&pts, 0, false),
+            Err(HullError::Cancelled),
+            "{algorithm:?}"
+        );
+        assert_eq!(b.vertices(&pts), Err(HullError::Cancelled), "{algorithm:?}");
+        // Cancelled while it runs: the builder starts right after the barrier.
+        let token = CancelToken::new();
+        b.set_cancel(Some(token.clone()));
+        let start = Arc::new(Barrier::new(2));
+        let go = start.clone();
+        let shared = Arc::new(pts.clone());
+        let worker = std::thread::spawn(move || {
+            go.wait();
+            let r = b.vertices(&shared);
+            (b, r)
+        });
+        start.wait();
+        token.cancel();
+        let (mut b, r) = worker.join().unwrap();
+        assert_eq!(r, Err(HullError::Cancelled), "{algorithm:?}");
+        b.set_cancel(None);
+        assert_eq!(b.vertices(&pts[..20_000]).unwrap(), expect, "{algorithm:?}");
+    }
+}
