@@ -39,6 +39,7 @@
 use std::path::Path;
 
 mod cloud;
+mod columns;
 #[cfg(feature = "e57")]
 mod e57_io;
 mod error;
@@ -47,10 +48,12 @@ mod las_io;
 mod pcd;
 mod ply;
 mod text;
+mod view;
 mod write;
 
 pub use cloud::{Cloud, Info, Scan};
 pub use error::IoError;
+pub use view::{view_point, DEFAULT_VIEW_DISTANCE};
 pub use write::write;
 
 use error::Fail;
