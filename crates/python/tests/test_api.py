@@ -35,7 +35,7 @@ def test_every_input_kind_gives_the_same_answer():
     as_list = p.tolist()
     fortran = np.asfortranarray(p)
     f32 = p.astype(np.float32)
-    strided = np.hstack([p, p])[:, ::2]  # a non-contiguous view
+    strided = np.repeat(p, 2, axis=1)[:, ::2]  # a non-contiguous view of the same numbers
     for x in (as_list, fortran, strided):
         assert np.array_equal(pitsil.hpr(x, EYE, gamma=-1e-3), want)
     # float32 rounds the coordinates; the answer is that of the rounded points.
@@ -92,8 +92,11 @@ def test_odd_but_valid_inputs_answer_or_raise_clearly():
         pitsil.hull([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
     with pytest.raises(ValueError, match="coplanar"):
         pitsil.hull([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0], [0.5, 0.2, 0]])
-    with pytest.raises(ValueError):
-        pitsil.reduce([[0, 0, 0], [1, 0, 0], [0, 1, 0]], EYE)
+    # Visibility of three (or coplanar) points is well defined: the hull includes the eye.
+    tri = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    assert pitsil.hpr(tri, EYE).tolist() == [0, 1, 2]
+    r = pitsil.reduce(tri, EYE)
+    assert r.visible.tolist() == [True, True, True] and r.pit_level.shape == (3,)
     # Exact duplicates of a vertex are vertices too.
     tet = [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 0, 0], [0.1, 0.1, 0.1]]
     assert pitsil.hull(tet).tolist() == [0, 1, 2, 3, 4]
@@ -212,7 +215,7 @@ def test_write_errors(tmp_path):
         pitsil.write(tmp_path / "a.ply", p, {"x": np.zeros(10)})
     with pytest.raises(TypeError):
         pitsil.write(tmp_path / "a.ply", p, {"i": np.array(["a"] * 10)})
-    with pytest.raises(OSError):
+    with pytest.raises(FileNotFoundError):
         pitsil.write(tmp_path / "no" / "such" / "dir" / "a.ply", p)
     assert not (tmp_path / "a.ply").exists()
 

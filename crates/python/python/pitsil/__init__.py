@@ -375,6 +375,11 @@ class Cloud:
         )
 
 
+def _tuple(v: Any) -> Any:
+    """A list from the native module as a tuple (None stays None)."""
+    return None if v is None else tuple(v)
+
+
 def read(path: PathLike) -> Cloud:
     """Reads a point-cloud file: PLY, XYZ/TXT/CSV, PTS, OBJ, OFF, PTX, PCD, LAS, LAZ, E57, BIN
     (``.gz`` for text formats and PLY), the format chosen by the extension as the CLI does.
@@ -399,9 +404,9 @@ def read(path: PathLike) -> Cloud:
         Scan(
             start=s["start"],
             stop=s["stop"],
-            sensor=s["sensor"],
+            sensor=_tuple(s["sensor"]),
             rotation=None if s["rotation"] is None else tuple(tuple(r) for r in s["rotation"]),
-            grid=s["grid"],
+            grid=_tuple(s["grid"]),
             name=s["name"],
         )
         for s in d["scans"]
@@ -411,8 +416,8 @@ def read(path: PathLike) -> Cloud:
         attributes=dict(d["attributes"]),
         scans=scans,
         format=d["format"],
-        grid=d["grid"],
-        viewpoint=d["viewpoint"],
+        grid=_tuple(d["grid"]),
+        viewpoint=_tuple(d["viewpoint"]),
     )
 
 
@@ -454,4 +459,8 @@ def write(
         cols.append(np.ascontiguousarray(v, dtype=np.float64))
     if len(set(n.lower() for n in names)) != len(names):
         raise ValueError(f"attribute names repeat: {names}")
-    _pitsil.write(os.fspath(path), a, names, cols, bool(ascii))
+    p = os.fspath(path)
+    folder = os.path.dirname(os.path.abspath(p))
+    if not os.path.isdir(folder):
+        raise FileNotFoundError(2, "the output folder does not exist", folder)
+    _pitsil.write(p, a, names, cols, bool(ascii))
