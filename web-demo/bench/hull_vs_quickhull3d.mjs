@@ -8,10 +8,10 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 // The package's bundled ES module (its dist/index.js uses extensionless imports that Node rejects).
 import qh from 'quickhull3d/dist/quickhull3d.js';
-import { initSync, hullVertices } from '../dist/pkg/pitsil_wasm.js';
+import { init, hull as hullVertices } from '../dist/vendor/pitsil/node.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-initSync({ module: fs.readFileSync(path.join(here, '../dist/pkg/pitsil_wasm_bg.wasm')) });
+await init();
 
 const N = Number(process.argv[2] || 500000);
 const GAMMA = -1e-5;

@@ -1,10 +1,10 @@
 // The demo page: load a cloud (parse worker), show it with three.js, reduce it from the camera
-// position in a pool of wasm workers (pool.js), and show, count and download the result.
+// position in a pool of wasm workers (pitsil/pool), and show, count and download the result.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { Pool } from './pool.js';
+import { Pool } from 'pitsil/pool';
 import { writePly } from './parse.js';
-import init, { Options } from './pkg/pitsil_wasm.js';
+import { init, defaultOptions } from 'pitsil';
 
 const $ = (id) => document.getElementById(id);
 const statusEl = $('status');
@@ -383,15 +383,13 @@ $('download-png').addEventListener('click', () => {
 // ------------------------------------------------------------------ start
 /** Fills the option fields with the core's defaults (so the page follows the CLI's defaults). */
 async function applyDefaults() {
-  await init({ module_or_path: new URL('./pkg/pitsil_wasm_bg.wasm', import.meta.url) });
-  const o = new Options();
-  try {
-    $('gamma-v').value = o.gammaV === undefined ? 'auto' : String(o.gammaV);
-    $('pit-e').value = Array.from(o.pitE).join(',');
-    $('tones').value = Array.from(o.pitTones).join(',');
-    $('sil-e').value = Array.from(o.silE).join(',');
-    $('sil-tones').value = Array.from(o.silTones).join(',');
-  } finally { o.free(); }
+  await init();
+  const o = defaultOptions();
+  $('gamma-v').value = String(o.gammaV);
+  $('pit-e').value = o.pitE.join(',');
+  $('tones').value = o.tones.join(',');
+  $('sil-e').value = o.silE.join(',');
+  $('sil-tones').value = o.silTones.join(',');
 }
 
 window.pitsil = { state, runReduce, loadBuffer };

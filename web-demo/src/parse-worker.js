@@ -2,10 +2,10 @@
 // wasm (the CLI's own readers: same coordinates, same formats, same messages); with
 // `parser: 'js'` with the JS reader of parse.js (PLY and XYZ only). Points with a non-finite
 // coordinate are dropped, keeping their file positions, as the CLI does.
-import init, { readCloud } from './pkg/pitsil_wasm.js';
-import { parseCloud, finish } from './parse.js';
+import { init, readCloud } from './vendor/pitsil/index.js';
+import { parseCloud } from './parse.js';
 
-const ready = init({ module_or_path: new URL('./pkg/pitsil_wasm_bg.wasm', import.meta.url) });
+const ready = init();
 
 self.onmessage = async (ev) => {
   const { name, buffer, parser } = ev.data;
@@ -16,12 +16,9 @@ self.onmessage = async (ev) => {
     if (parser === 'js') {
       c = parseCloud(name, new Uint8Array(buffer));
     } else {
-      const loaded = readCloud(name, new Uint8Array(buffer));
-      try {
-        const xyz = new Float64Array(loaded.positions);
-        c = finish(loaded.format.toUpperCase(), xyz, loaded.length);
-        c.sensor = loaded.viewpoint ? Array.from(loaded.viewpoint) : null;
-      } finally { loaded.free(); }
+      const r = readCloud(name, new Uint8Array(buffer));
+      const dropped = r.records - r.count;
+      c = { positions: r.positions, fileIndex: dropped ? r.fileIndices : null, total: r.records, dropped, format: r.format.toUpperCase(), sensor: r.viewpoint };
     }
     const transfer = [c.positions.buffer];
     if (c.fileIndex) transfer.push(c.fileIndex.buffer);

@@ -1,17 +1,17 @@
-// Node tests of the wasm wrapper (dist/pkg, built by build.sh) and of the JS reader (parse.js).
-// Run: node --test web-demo/test/
+// Node tests of the wasm bindings and the npm package as the demo serves it (dist/vendor/pitsil,
+// built by build.sh), and of the JS reader (parse.js). Run: node --test web-demo/test/
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
-import {
-  initSync, Cloud, Options, combine, jobCount, jobName, hullVertices, readCloud,
-} from '../dist/pkg/pitsil_wasm.js';
-import { parseCloud, finish, writePly } from '../src/parse.js';
+import { init, hpr, hull, readCloud } from '../dist/vendor/pitsil/node.js';
+// The bindings under the package's API (the same wasm instance): the pieces the pool runs.
+import { Cloud, Options, combine, jobCount, jobName } from '../dist/vendor/pitsil/pitsil.js';
+import { parseCloud, writePly } from '../src/parse.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-initSync({ module: fs.readFileSync(path.join(here, '../dist/pkg/pitsil_wasm_bg.wasm')) });
+await init();
 const root = path.resolve(here, '../..');
 const shared = process.env.PITSIL_DATA || path.resolve(root, '../shared/data');
 
@@ -83,28 +83,35 @@ test('visible (HPR) and hull vertices', () => {
   const p = [];
   for (let i = 0; i < 8; i++) p.push(i & 1, (i >> 1) & 1, (i >> 2) & 1);
   for (let i = 0; i < 50; i++) p.push(0.1 + 0.8 * ((i * 0.618) % 1), 0.1 + 0.8 * ((i * 0.414) % 1), 0.1 + 0.8 * ((i * 0.732) % 1));
-  assert.deepEqual(Array.from(hullVertices(new Float64Array(p))), [0, 1, 2, 3, 4, 5, 6, 7]);
+  assert.deepEqual(Array.from(hull(new Float64Array(p))), [0, 1, 2, 3, 4, 5, 6, 7]);
   // Two points on one ray from the viewpoint: only the nearer one is visible.
-  const c = Cloud.fromF64(new Float64Array([1, 0, 0, 2, 0, 0, 1.5, 1, 0, 1.5, -1, 0.3, 1.5, 0, 1]));
-  const v = Array.from(c.visible(0, 0, 0, -0.1));
+  const xyz = new Float64Array([1, 0, 0, 2, 0, 0, 1.5, 1, 0, 1.5, -1, 0.3, 1.5, 0, 1]);
+  const v = Array.from(hpr(xyz, [0, 0, 0], { gamma: -0.1 }));
   assert.ok(v.includes(0) && !v.includes(1), `visible: ${v}`);
-  assert.throws(() => c.visible(10, 0.5, 0.5, 0.5), /HPR needs gamma < 0/);
-  assert.throws(() => hullVertices(new Float64Array([0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0])), /./);
+  assert.throws(() => hpr(xyz, [10, 0.5, 0.5], { gamma: 0.5 }), /HPR needs gamma < 0/);
+  assert.throws(() => hull(new Float64Array([0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0])), /./);
 });
 
 test('readCloud: the CLI readers, with their messages', () => {
   const ply = 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty double z\nend_header\n0.1 2 0.1\n4 nan 6\n7 8 9\n';
   const c = readCloud('t.ply', new TextEncoder().encode(ply));
-  assert.equal(c.length, 3);
+  assert.equal(c.records, 3);
+  assert.equal(c.count, 2);
   assert.equal(c.format, 'ply');
-  const xyz = c.positions;
-  assert.equal(xyz[0], Math.fround(0.1));
-  assert.equal(xyz[2], 0.1);
-  const f = finish('PLY', new Float64Array(xyz), 3);
-  assert.deepEqual(Array.from(f.fileIndex), [0, 2]);
+  assert.equal(c.positions[0], Math.fround(0.1));
+  assert.equal(c.positions[2], 0.1);
+  assert.deepEqual(Array.from(c.positions.subarray(3)), [7, 8, 9]);
+  // The record with a NaN is dropped, as the CLI and the JS reader do.
+  assert.deepEqual(Array.from(c.fileIndices), [0, 2]);
+  assert.deepEqual(Array.from(parseCloud('t.ply', new TextEncoder().encode(ply)).fileIndex), [0, 2]);
   assert.throws(() => readCloud('bad.ply', new TextEncoder().encode('ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nend_header\n1\n')), /bad\.ply/);
   assert.throws(() => readCloud('x.las', new Uint8Array([1, 2])), /las/i);
 });
+
+/** The file index of each point of a parseCloud result (null there when no record was dropped). */
+function fileIndices(c) {
+  return c.fileIndex || Uint32Array.from({ length: c.positions.length / 3 }, (_, i) => i);
+}
 
 /** A binary PLY with a face element before the vertices and mixed property types. */
 function binaryPly(le) {
@@ -140,9 +147,8 @@ test('JS reader equals the wasm (CLI) reader on binary LE/BE PLY with mixed type
     const b = binaryPly(le);
     const js = parseCloud('b.ply', b);
     const w = readCloud('b.ply', b);
-    const rs = finish('PLY', new Float64Array(w.positions), w.length);
-    assert.deepEqual(js.positions, rs.positions);
-    assert.deepEqual(js.fileIndex, rs.fileIndex);
+    assert.deepEqual(js.positions, w.positions);
+    assert.deepEqual(fileIndices(js), w.fileIndices);
     assert.deepEqual(Array.from(js.fileIndex), [0, 1, 2, 4]);
     assert.equal(js.positions[4], -100);
   }
@@ -174,9 +180,8 @@ for (const f of realFiles) {
     const bytes = fs.readFileSync(p);
     const js = parseCloud(f, bytes);
     const w = readCloud(f, bytes);
-    const rs = finish('', new Float64Array(w.positions), w.length);
-    assert.equal(js.total, rs.total);
-    assert.deepEqual(js.fileIndex, rs.fileIndex);
-    assert.ok(js.positions.every((v, i) => Object.is(v, rs.positions[i])), 'coordinates differ');
+    assert.equal(js.total, w.records);
+    assert.deepEqual(fileIndices(js), w.fileIndices);
+    assert.ok(js.positions.length === w.positions.length && js.positions.every((v, i) => Object.is(v, w.positions[i])), 'coordinates differ');
   });
 }

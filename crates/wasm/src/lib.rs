@@ -1,4 +1,4 @@
-//! WebAssembly bindings of `pitsil-core` for the browser demo (`web-demo/`).
+//! WebAssembly bindings of `pitsil-core`: the npm package `pitsil` and the browser demo (`web-demo/`).
 //!
 //! A thin wasm-bindgen layer: it converts typed arrays to and from the core's types and turns the
 //! core's errors into JS exceptions carrying the core's message. It has no logic of its own.
@@ -9,9 +9,14 @@
 //! * [`job_count`], [`job_name`] and [`combine`]: with [`Cloud::visible_mask`] and [`Cloud::run_job`],
 //!   the pieces that let the cascade's levels run in separate Web Workers. `combine` of the
 //!   jobs' sets gives exactly what [`Cloud::reduce`] gives.
-//! * [`hull_vertices`]: the exact convex hull's vertices (for the benchmark).
-//! * [`read_cloud`]: the CLI's readers (`pitsil-io` without LAS/E57), so that the page sees
-//!   exactly the coordinates that `pitsil reduce` sees.
+//! * [`Cloud::visible`] (HPR, as `pitsil visible`) and [`Cloud::hull_vertices`] (the exact
+//!   convex hull's vertices).
+//! * [`read_cloud`]: the CLI's readers (`pitsil-io` without LAS/E57), so that a page sees
+//!   exactly the coordinates that `pitsil reduce` sees, and the CLI's dropping of non-finite
+//!   records ([`LoadedCloud::finite_positions`], [`LoadedCloud::file_indices`]).
+//!
+//! The npm package `pitsil` (`crates/wasm/js/`, built by `crates/wasm/build-npm.sh`) wraps these
+//! bindings in plain functions and a worker pool.
 //!
 //! All point indices are 0-based positions in the array given to the [`Cloud`]. The core needs
 //! finite coordinates: the demo drops non-finite points first and maps indices back to the file.
@@ -350,6 +355,39 @@ impl Cloud {
         .map_err(|e| e.to_string())
     }
 
+    /// [`Cloud::visible`] with Rust errors; giving both `gamma` and `radius` is an error.
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// use pitsil_wasm::Cloud;
+    /// // Two points on one ray from the viewpoint (the origin): only the nearer one is visible.
+    /// let pts = [[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.5, 1.0, 0.0], [1.5, -1.0, 0.3], [1.5, 0.0, 1.0]];
+    /// let c = Cloud::from_points(pts.iter().map(|&p| DVec3::from(p)).collect());
+    /// let v = c.try_visible(DVec3::ZERO, Some(-0.1), None).unwrap();
+    /// assert!(v.contains(&0) && !v.contains(&1));
+    /// assert!(c.try_visible(DVec3::splat(3.0), Some(-0.1), Some(1.0)).is_err());
+    /// ```
+    pub fn try_visible(
+        &self,
+        viewpoint: DVec3,
+        gamma: Option<f64>,
+        radius: Option<f64>,
+    ) -> Result<Vec<u32>, String> {
+        let inversion = match (gamma, radius) {
+            (Some(_), Some(_)) => {
+                return Err(
+                    "give gamma (exponential inversion) or radius (spherical flipping), not both".into(),
+                )
+            }
+            (None, Some(radius)) => Inversion::SphericalFlip { radius },
+            (Some(gamma), None) => Inversion::Exponential { gamma },
+            (None, None) => Inversion::Exponential {
+                gamma: pitsil_core::gamma::auto_gamma(&self.points, viewpoint),
+            },
+        };
+        pitsil_core::hpr(&self.points, viewpoint, inversion).map_err(|e| e.to_string())
+    }
+
     /// [`Cloud::reduce`] with Rust errors.
     pub fn try_reduce(&self, viewpoint: DVec3, options: &Options) -> Result<Reduction, String> {
         pitsil_core::reduce(&self.points, viewpoint, &options.inner)
@@ -388,26 +426,34 @@ impl Cloud {
             .map_err(|m| JsError::new(&m))
     }
 
-    /// Hidden point removal from `(x, y, z)` with the exponential inversion of exponent
-    /// `gamma` (< 0): the visible points' indices, ascending.
-    pub fn visible(&self, x: f64, y: f64, z: f64, gamma: f64) -> Result<Vec<u32>, JsError> {
-        pitsil_core::hpr(
-            &self.points,
-            DVec3::new(x, y, z),
-            Inversion::Exponential { gamma },
-        )
-        .map_err(|e| JsError::new(&e.to_string()))
+    /// Hidden point removal from `(x, y, z)`, as `pitsil visible`: Katz 2007 spherical flipping
+    /// when `radius` is given, else the exponential inversion of exponent `gamma` (< 0), automatic
+    /// from the angular density when `gamma` is `undefined`. The visible points' indices, ascending.
+    pub fn visible(
+        &self,
+        x: f64,
+        y: f64,
+        z: f64,
+        gamma: Option<f64>,
+        radius: Option<f64>,
+    ) -> Result<Vec<u32>, JsError> {
+        self.try_visible(DVec3::new(x, y, z), gamma, radius)
+            .map_err(|m| JsError::new(&m))
     }
 
-    /// Hidden point removal with Katz 2007 spherical flipping of this radius.
-    #[wasm_bindgen(js_name = visibleSphericalFlip)]
-    pub fn visible_spherical_flip(&self, x: f64, y: f64, z: f64, radius: f64) -> Result<Vec<u32>, JsError> {
-        pitsil_core::hpr(
-            &self.points,
-            DVec3::new(x, y, z),
-            Inversion::SphericalFlip { radius },
-        )
-        .map_err(|e| JsError::new(&e.to_string()))
+    /// Indices of the convex hull's vertices, ascending.
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// use pitsil_wasm::Cloud;
+    /// let mut pts: Vec<DVec3> = (0..8).map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64)).collect();
+    /// pts.push(DVec3::splat(0.5));
+    /// let c = Cloud::from_points(pts);
+    /// assert_eq!(c.hull_vertices().ok().unwrap(), (0..8).collect::<Vec<u32>>());
+    /// ```
+    #[wasm_bindgen(js_name = hullVertices)]
+    pub fn hull_vertices(&self) -> Result<Vec<u32>, JsError> {
+        pitsil_core::hull_vertices(&self.points).map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// Step 1 of a split reduction: the γv that `options` asks for from `(x, y, z)`.
@@ -517,13 +563,6 @@ pub fn combine(
     try_combine(options, gamma_v, visible, set_data, set_lengths).map_err(|m| JsError::new(&m))
 }
 
-/// Indices of the convex hull's vertices of a `Float64Array` of xyz triples.
-#[wasm_bindgen(js_name = hullVertices)]
-pub fn hull_vertices(positions: &[f64]) -> Result<Vec<u32>, JsError> {
-    let pts = chunks(positions).map_err(|m| JsError::new(&m))?;
-    pitsil_core::hull_vertices(&pts).map_err(|e| JsError::new(&e.to_string()))
-}
-
 /// The preview subsample of a cloud of `n` points (`pitsil_core::progressive::preview_indices`):
 /// `⌈n / factor⌉` ascending indices, the same for every viewpoint (`seed` is a `BigInt` in JS).
 #[wasm_bindgen(js_name = previewIndices)]
@@ -549,6 +588,25 @@ impl LoadedCloud {
     pub fn length(&self) -> u32 {
         self.inner.positions.len() as u32
     }
+    /// The records with finite coordinates (the points `pitsil reduce` reduces), xyz
+    /// interleaved, in file order.
+    ///
+    /// ```
+    /// let c = pitsil_wasm::read_cloud("a.xyz", b"1 2 3\nnan 0 0\n4 5 6\n").ok().unwrap();
+    /// assert_eq!(c.length(), 3);
+    /// assert_eq!(c.finite_positions(), vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+    /// assert_eq!(c.file_indices(), vec![0, 2]);
+    /// ```
+    #[wasm_bindgen(getter, js_name = finitePositions)]
+    pub fn finite_positions(&self) -> Vec<f64> {
+        self.finite_records().flat_map(|(_, p)| *p).collect()
+    }
+    /// The file index (record number) of each point of [`LoadedCloud::finite_positions`]: what
+    /// maps a result's indices to the CLI's `--indices`.
+    #[wasm_bindgen(getter, js_name = fileIndices)]
+    pub fn file_indices(&self) -> Vec<u32> {
+        self.finite_records().map(|(i, _)| i as u32).collect()
+    }
     /// The format's short name (`ply`, `xyz`, `pcd`, ...).
     #[wasm_bindgen(getter)]
     pub fn format(&self) -> String {
@@ -558,6 +616,17 @@ impl LoadedCloud {
     #[wasm_bindgen(getter)]
     pub fn viewpoint(&self) -> Option<Vec<f64>> {
         self.inner.viewpoint.map(|v| v.to_vec())
+    }
+}
+
+impl LoadedCloud {
+    /// The records whose three coordinates are finite, with their file indices.
+    fn finite_records(&self) -> impl Iterator<Item = (usize, &[f64; 3])> {
+        self.inner
+            .positions
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| p.iter().all(|c| c.is_finite()))
     }
 }
 
@@ -650,6 +719,34 @@ mod tests {
         assert!(try_read_cloud("a.foo", b"x").unwrap_err().contains("unknown"));
     }
 
+    #[test]
+    fn visible_chooses_the_inversion_like_the_cli() {
+        let c = Cloud::from_points(bumpy_sphere(500));
+        let vp = DVec3::new(0.0, 0.0, 4.0);
+        let auto = c.try_visible(vp, None, None).unwrap();
+        let g = pitsil_core::gamma::auto_gamma(c.points(), vp);
+        assert_eq!(auto, c.try_visible(vp, Some(g), None).unwrap());
+        // The far hemisphere is hidden.
+        assert!(auto.len() > 50 && auto.len() < 400, "{}", auto.len());
+        assert!(auto.iter().all(|&i| c.points()[i as usize].z > -0.2));
+        let flip = c.try_visible(vp, None, Some(100.0)).unwrap();
+        assert!(!flip.is_empty() && flip.len() < 500);
+        let e = c.try_visible(vp, Some(g), Some(1.0)).unwrap_err();
+        assert!(e.contains("not both"), "{e}");
+        assert!(c.try_visible(vp, Some(0.5), None).is_err());
+    }
+
+    #[test]
+    fn loaded_cloud_drops_non_finite_records_like_the_cli() {
+        let xyz = b"1 2 3\n4 nan 6\n7 8 9\ninf 0 0\n";
+        let c = LoadedCloud {
+            inner: try_read_cloud("a.xyz", xyz).unwrap(),
+        };
+        assert_eq!(c.length(), 4);
+        assert_eq!(c.file_indices(), vec![0, 2]);
+        assert_eq!(c.finite_positions(), vec![1.0, 2.0, 3.0, 7.0, 8.0, 9.0]);
+    }
+
     /// The split pipeline (what the workers run) equals the one-call reduction.
     #[test]
     fn split_equals_reduce() {
@@ -658,12 +755,7 @@ mod tests {
         o.inner.seed = 11;
         let vp = DVec3::new(0.3, 0.2, 5.0);
         let mut c = Cloud::from_points(pts);
-        let whole = match c.try_reduce(vp, &o) {
-            Ok(r) => r,
-            // The core's hull is not there yet: nothing to compare.
-            Err(m) if m.contains("not yet") => return,
-            Err(m) => panic!("{m}"),
-        };
+        let whole = c.try_reduce(vp, &o).unwrap();
         let g = core_reduce::resolve_gamma(c.points(), vp, o.core());
         let v = c.try_visible_mask(vp, g, &o).unwrap();
         let mut data = Vec::new();

@@ -1,0 +1,107 @@
+// Types of the main module of the npm package `pitsil` (index.js in browsers and bundlers,
+// node.js in Node: the same API).
+
+/** Points, x, y, z interleaved (e.g. a three.js BufferGeometry's `position.array`). */
+export type Xyz = Float64Array | Float32Array;
+
+/** A viewpoint: `[x, y, z]` or an object with `x`, `y`, `z` (such as a three.js Vector3). */
+export type Viewpoint = readonly [number, number, number] | { readonly x: number; readonly y: number; readonly z: number };
+
+/** What `init` loads the WebAssembly module from. */
+export type WasmSource = URL | string | Response | BufferSource | WebAssembly.Module;
+
+/** Options of `reduce`: the CLI's `pitsil reduce` flags; the core's defaults where left out. */
+export interface ReduceOptions {
+  /** Seed of the per-point random draws (`--seed`), 0 to 2^64-1; default 0. */
+  seed?: number | bigint | string;
+  /** γv of the visible set (`--gamma-v`): a number < 0 or "auto" (default; `null` too). */
+  gammaV?: number | 'auto' | null;
+  /** Pit level divisors e_j, 0 < e <= 1 (`--pit-e`). */
+  pitE?: ArrayLike<number>;
+  /** Pit level tones, 0 to 1, one per level (`--tones`); default 1, 0.5, 0.25, ... */
+  tones?: ArrayLike<number>;
+  /** Silhouette level divisors s_j, 0 < s <= 1 (`--sil-e`). */
+  silE?: ArrayLike<number>;
+  /** Silhouette level tones (`--sil-tones`). */
+  silTones?: ArrayLike<number>;
+  /** Range data, one scan from one sensor (`--range`): V is every point. */
+  range?: boolean;
+}
+
+/** The result of a reduction; indices are positions in the `xyz` given. */
+export interface Reduction {
+  /** The selected points' indices, ascending (the CLI's `--indices`, before mapping to file records). */
+  selectedIndices: Uint32Array;
+  /** 1 where the point is in the visible set V, else 0. */
+  visible: Uint8Array;
+  /** Smallest pit level (1-based) holding the point, 0 if none. */
+  pitLevel: Uint8Array;
+  /** Smallest silhouette level (1-based) holding the point, 0 if none. */
+  silLevel: Uint8Array;
+  /** γv actually used. */
+  gammaV: number;
+  /** Packed labels per point: bit 0 visible, bit 1 in a pit level, bit 2 in a silhouette level, bit 3 selected. */
+  labels: Uint8Array;
+  /** Number of points in V. */
+  visibleCount: number;
+  /** Size of each pit level's set (before tones). */
+  pitCounts: number[];
+  /** Size of each silhouette level's set (before tones). */
+  silCounts: number[];
+  /** Kept points per pit level. */
+  pitKept: number[];
+  /** Kept points per silhouette level. */
+  silKept: number[];
+}
+
+/** Options of `hpr`: at most one of them. */
+export interface HprOptions {
+  /** Exponent of the exponential inversion, < 0; automatic when neither option is given. */
+  gamma?: number;
+  /** Radius of Katz 2007 spherical flipping, > 0. */
+  radius?: number;
+}
+
+/** A point-cloud file read by `readCloud`. */
+export interface LoadedCloud {
+  /** The finite points, x, y, z interleaved, in file order. */
+  positions: Float64Array;
+  /** Number of finite points. */
+  count: number;
+  /** Record number in the file of each point (`--indices` of the CLI are these). */
+  fileIndices: Uint32Array;
+  /** Number of records in the file, finite or not. */
+  records: number;
+  /** The format's short name: "ply", "xyz", "pcd", ... */
+  format: string;
+  /** The sensor position the file states (PCD VIEWPOINT, PTX), if any. */
+  viewpoint: [number, number, number] | null;
+}
+
+/** Loads the WebAssembly module (by default pitsil_bg.wasm next to the module). */
+export function init(source?: WasmSource): Promise<void>;
+/** Like `init`, synchronously, from the bytes or a compiled module. */
+export function initSync(bytesOrModule: BufferSource | WebAssembly.Module): void;
+/** The reduction of Katz & Tal 2013 (`pitsil reduce`). Throws an Error with the core's message on bad input. */
+export function reduce(xyz: Xyz, viewpoint: Viewpoint, options?: ReduceOptions): Reduction;
+/** Hidden point removal (`pitsil visible`): the visible points' indices, ascending. */
+export function hpr(xyz: Xyz, viewpoint: Viewpoint, options?: HprOptions): Uint32Array;
+/** Indices of the exact convex hull's vertices, ascending (`pitsil hull --indices`). */
+export function hull(xyz: Xyz): Uint32Array;
+/** Reads a point-cloud file's bytes with the CLI's readers; the format comes from the extension. */
+export function readCloud(fileName: string, bytes: Uint8Array): LoadedCloud;
+/** The preview subsample of `n` points: ceil(n / factor) ascending indices, the same for every viewpoint. */
+export function previewIndices(n: number, factor: number, seed?: number | bigint | string): Uint32Array;
+/** The core's default options (what `pitsil reduce` uses without flags). */
+export function defaultOptions(): DefaultOptions;
+
+/** The core's default options, in the shape `reduce` takes. */
+export interface DefaultOptions {
+  seed: number;
+  gammaV: number | 'auto';
+  pitE: number[];
+  tones: number[];
+  silE: number[];
+  silTones: number[];
+  range: boolean;
+}

@@ -1,0 +1,52 @@
+// Types of `pitsil/pool`.
+import type { ReduceOptions, Reduction, Viewpoint, Xyz } from './index.js';
+
+/** Options of a Pool. */
+export interface PoolOptions {
+  /** Number of workers; default `navigator.hardwareConcurrency`. */
+  size?: number;
+  /** URL of the (bundled) worker.js; default next to pool.js. */
+  workerUrl?: URL | string;
+  /** The WebAssembly module: URL, bytes or compiled module; default pitsil_bg.wasm next to pool.js. */
+  wasm?: URL | string | BufferSource | WebAssembly.Module;
+}
+
+/** Cancellation and progress of one `Pool.reduce`. */
+export interface ReduceControl {
+  /** Aborting it rejects the reduction with `signal.reason` (an AbortError by default). */
+  signal?: AbortSignal;
+  /** Called as the pieces finish: `done` of `total`, and what finished. */
+  onProgress?: (done: number, total: number, what: string) => void;
+}
+
+/** Time spent in each piece, in milliseconds. */
+export interface PoolTimings {
+  visibleMs: number;
+  jobs: { name: string; ms: number; worker: number }[];
+  combineMs: number;
+  wallMs: number;
+}
+
+/** A reduction by the pool: `reduce`'s result plus timings. */
+export interface PoolReduction extends Reduction {
+  timings: PoolTimings;
+}
+
+/** A pool of Web Workers running reductions of one loaded cloud, level jobs in parallel. */
+export class Pool {
+  constructor(options?: PoolOptions | number);
+  /** Number of workers. */
+  readonly size: number;
+  /** How many workers were replaced because their reduction was cancelled. */
+  readonly restarts: number;
+  /** Copies the points into every worker. */
+  load(xyz: Xyz): Promise<{ count: number }>;
+  /** The reduction of the loaded points; equals `reduce(xyz, viewpoint, options)`. */
+  reduce(
+    viewpoint: Viewpoint,
+    options?: ReduceOptions,
+    control?: ReduceControl | ((done: number, total: number, what: string) => void),
+  ): Promise<PoolReduction>;
+  /** Terminates the workers; pending and later operations reject. */
+  terminate(): void;
+}

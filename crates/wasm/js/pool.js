@@ -1,0 +1,219 @@
+// pitsil/pool: the reduction spread over a pool of Web Workers (worker.js). Worker 0 computes the
+// visible set V, the cascade's jobs (one per pit and silhouette level) run on all workers at
+// once, then worker 0 combines their sets: the result equals `reduce` of the main module.
+//
+// Operations (load, reduce) run one after another, in call order. A reduction cancelled through
+// its AbortSignal rejects at once; the workers still busy with it are terminated and replaced
+// (with the wasm module compiled once and the cloud reloaded), so that stale work never delays
+// the next reduction and a cancelled one never resolves.
+import { checkKeys, checkXyz, viewpointOf } from './internal.js';
+
+/** The compiled wasm module from a URL, string, bytes or an already compiled module. */
+async function compileWasm(source) {
+  if (source instanceof WebAssembly.Module) return source;
+  if (source instanceof ArrayBuffer || ArrayBuffer.isView(source)) return WebAssembly.compile(source);
+  const response = await fetch(source);
+  if (!response.ok) throw new Error(`pitsil pool: could not fetch ${source}: HTTP ${response.status}`);
+  return WebAssembly.compile(await response.arrayBuffer());
+}
+
+const terminatedError = () => new DOMException('the pitsil pool was terminated', 'AbortError');
+
+export class Pool {
+  #workerUrl;
+  #module;
+  #slots;
+  #positions = null;
+  #queue = Promise.resolve();
+  #nextId = 1;
+  #terminated = false;
+  #restarts = 0;
+
+  /**
+   * `options`: `size` (number of workers, default `navigator.hardwareConcurrency`), `workerUrl`
+   * (where the bundled worker.js is, default next to this module), `wasm` (URL, bytes or
+   * WebAssembly.Module of pitsil_bg.wasm, default next to this module). A number is the size.
+   */
+  constructor(options = {}) {
+    const o = checkKeys('Pool options', typeof options === 'number' ? { size: options } : options, ['size', 'workerUrl', 'wasm']);
+    if (typeof Worker !== 'function') {
+      throw new Error('pitsil/pool needs Web Workers (a browser or Deno); in Node call reduce() of "pitsil"');
+    }
+    const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency;
+    const size = o.size === undefined ? cores || 2 : o.size;
+    if (!Number.isInteger(size) || size < 1) throw new Error(`Pool options: size must be a positive integer, not ${size}`);
+    /** Number of workers. */
+    this.size = size;
+    this.#workerUrl = o.workerUrl;
+    this.#module = compileWasm(o.wasm === undefined ? new URL('./pitsil_bg.wasm', import.meta.url) : o.wasm);
+    this.#module.catch(() => {});
+    this.#slots = Array.from({ length: size }, () => this.#spawn());
+  }
+
+  /** How many workers were terminated and replaced because their reduction was cancelled. */
+  get restarts() { return this.#restarts; }
+
+  #spawn() {
+    const worker = this.#workerUrl === undefined
+      ? new Worker(new URL('./worker.js', import.meta.url), { type: 'module' })
+      : new Worker(this.#workerUrl, { type: 'module' });
+    const slot = { worker, pending: new Map(), ready: null };
+    worker.onmessage = (ev) => {
+      const p = slot.pending.get(ev.data.id);
+      if (!p) return;
+      slot.pending.delete(ev.data.id);
+      if (ev.data.ok) p.resolve(ev.data); else p.reject(new Error(ev.data.error));
+    };
+    worker.onerror = (ev) => {
+      ev.preventDefault();
+      const e = new Error(`pitsil pool: a worker failed${ev.message ? `: ${ev.message}` : ' to load (is worker.js served next to pool.js, or workerUrl set?)'}`);
+      for (const p of slot.pending.values()) p.reject(e);
+      slot.pending.clear();
+      slot.ready = Promise.reject(e);
+      slot.ready.catch(() => {});
+    };
+    const positions = this.#positions;
+    slot.ready = this.#module
+      .then((module) => this.#post(slot, { op: 'init', module }))
+      .then(() => positions && this.#post(slot, { op: 'load', positions }));
+    slot.ready.catch(() => {});
+    return slot;
+  }
+
+  #post(slot, msg, run = null) {
+    const id = this.#nextId++;
+    return new Promise((resolve, reject) => {
+      slot.pending.set(id, { resolve, reject, run });
+      try {
+        slot.worker.postMessage({ id, ...msg });
+      } catch (e) {
+        slot.pending.delete(id);
+        reject(e);
+      }
+    });
+  }
+
+  /** Posts `msg` to worker `i` once it is ready, unless `run` was cancelled meanwhile. */
+  async #call(i, msg, run = null) {
+    await this.#slots[i].ready;
+    if (this.#terminated) throw terminatedError();
+    if (run && run.cancelled) throw run.reason;
+    return this.#post(this.#slots[i], msg, run);
+  }
+
+  #enqueue(op) {
+    const p = this.#queue.then(op);
+    this.#queue = p.catch(() => {});
+    return p;
+  }
+
+  #alive() {
+    if (this.#terminated) throw new Error('the pitsil pool was terminated');
+  }
+
+  /**
+   * Copies the points (Float64Array or Float32Array, x, y, z interleaved) into every worker;
+   * reductions after this call use them. Resolves to `{ count }`.
+   */
+  load(xyz) {
+    try {
+      this.#alive();
+      checkXyz(xyz);
+    } catch (e) {
+      return Promise.reject(e);
+    }
+    const positions = xyz.slice();
+    return this.#enqueue(async () => {
+      this.#positions = positions;
+      const r = await Promise.all(this.#slots.map((_, i) => this.#call(i, { op: 'load', positions })));
+      return { count: r[0].count };
+    });
+  }
+
+  /**
+   * The reduction of the loaded points from `viewpoint` with `options` (those of `reduce`).
+   * `control`: `signal` (an AbortSignal: the promise then rejects with `signal.reason`, an
+   * AbortError unless given another) and `onProgress(done, total, what)`; a function is taken
+   * as `onProgress`. Resolves to `reduce`'s result plus `timings`.
+   */
+  reduce(viewpoint, options = {}, control = {}) {
+    let vp, signal, onProgress;
+    try {
+      this.#alive();
+      const c = typeof control === 'function' ? { onProgress: control } : checkKeys('pool.reduce control', control, ['signal', 'onProgress']);
+      ({ signal, onProgress = () => {} } = c);
+      vp = viewpointOf(viewpoint);
+    } catch (e) {
+      return Promise.reject(e);
+    }
+    if (signal && signal.aborted) return Promise.reject(signal.reason);
+    const run = { cancelled: false, reason: null };
+    return new Promise((resolve, reject) => {
+      const onAbort = () => {
+        run.cancelled = true;
+        run.reason = signal.reason;
+        reject(signal.reason);
+        this.#cancel(run);
+      };
+      if (signal) signal.addEventListener('abort', onAbort, { once: true });
+      this.#enqueue(() => (run.cancelled ? null : this.#run(run, vp, options, onProgress)))
+        .then(resolve, reject)
+        .finally(() => { if (signal) signal.removeEventListener('abort', onAbort); });
+    });
+  }
+
+  /** Terminates and replaces the workers that hold work of the cancelled `run`. */
+  #cancel(run) {
+    for (let i = 0; i < this.#slots.length; i++) {
+      const slot = this.#slots[i];
+      if (![...slot.pending.values()].some((p) => p.run === run)) continue;
+      slot.worker.terminate();
+      for (const p of slot.pending.values()) p.reject(run.reason);
+      slot.pending.clear();
+      this.#restarts++;
+      if (!this.#terminated) this.#slots[i] = this.#spawn();
+    }
+  }
+
+  async #run(run, viewpoint, options, onProgress) {
+    if (!this.#positions) throw new Error('pitsil pool: no cloud loaded: call pool.load(xyz) first');
+    const progress = (...a) => { if (!run.cancelled) onProgress(...a); };
+    const t0 = performance.now();
+    const plan = await this.#call(0, { op: 'plan', options }, run);
+    const n = plan.names.length;
+    const total = n + 2;
+    progress(0, total, 'visible set V');
+    const vis = await this.#call(0, { op: 'visible', viewpoint, options }, run);
+    const used = Math.max(1, Math.min(this.size, n));
+    progress(1, total, `V done; ${n} levels on ${used} workers`);
+    const sets = new Array(n);
+    const jobs = new Array(n);
+    let next = 0;
+    let done = 1;
+    const runOn = async (w) => {
+      while (next < n) {
+        const k = next++;
+        const r = await this.#call(w, { op: 'job', viewpoint, gammaV: vis.gammaV, mask: vis.mask, options, job: k }, run);
+        sets[k] = r.set;
+        jobs[k] = { name: plan.names[k], ms: r.ms, worker: w };
+        progress(++done, total, `${plan.names[k]} done`);
+      }
+    };
+    await Promise.all(Array.from({ length: used }, (_, w) => runOn(w)));
+    const c = await this.#call(0, { op: 'combine', gammaV: vis.gammaV, mask: vis.mask, sets, options }, run);
+    progress(total, total, 'done');
+    const { id, ok, ms, ...result } = c;
+    result.timings = { visibleMs: vis.ms, jobs, combineMs: ms, wallMs: performance.now() - t0 };
+    return result;
+  }
+
+  /** Terminates the workers; pending and later operations reject. */
+  terminate() {
+    this.#terminated = true;
+    for (const slot of this.#slots) {
+      slot.worker.terminate();
+      for (const p of slot.pending.values()) p.reject(terminatedError());
+      slot.pending.clear();
+    }
+  }
+}
