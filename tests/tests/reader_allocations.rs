@@ -4,9 +4,10 @@
 //! With overcommit a huge reservation can succeed untouched, and where memory is limited
 //! (`ulimit -v`, wasm32, containers) it aborts the process, so each test also bounds the largest
 //! single allocation request its read makes. This binary's allocator records the largest
-//! request; [`largest_allocation_during`] runs one test's work at a time (a lock) with the
-//! record reset, so the bound measures that test alone, on every thread it uses. The other
-//! fuzz regressions are in `fuzz_regressions.rs`, outside this allocator.
+//! request on any thread; [`largest_allocation_during`] runs one test's reading at a time (a
+//! lock) with the record reset, and every test here reads only inside it, so a bound measures
+//! that test's reads alone. The other fuzz regressions are in `fuzz_regressions.rs`, outside
+//! this allocator.
 
 use pitsil_io::{Format, ReadOptions};
 use std::path::Path;
@@ -69,6 +70,21 @@ fn hex(lines: &[&str]) -> Vec<u8> {
         .collect()
 }
 
+/// Reading `bytes` in memory as `format` (the name gives the extension) must be an error, and
+/// no allocation request of the read may reach the bound.
+fn assert_rejected_in_memory(bytes: &[u8], name: &str, format: Format) {
+    let (r, big) = largest_allocation_during(|| {
+        pitsil_io::read_bytes(Path::new(name), bytes, format, &ReadOptions::default())
+            .map(|c| c.positions.len())
+    });
+    assert!(r.is_err(), "{name} as {format:?}: {r:?}");
+    assert!(
+        big < LIMIT,
+        "{name} as {format:?}: a {}-byte file made a reader request {big} bytes at once",
+        bytes.len()
+    );
+}
+
 /// A file in the temporary folder holding `bytes`, removed when dropped.
 struct ScratchFile(std::path::PathBuf);
 
@@ -114,15 +130,7 @@ fn laz_absurd_chunk_count_is_an_error() {
     let bytes = hex(&LAZ_HUGE_CHUNK_TABLE);
     assert_eq!(bytes.len(), 606);
     for format in [Format::Las, Format::Laz] {
-        let (r, big) = largest_allocation_during(|| {
-            pitsil_io::read_bytes(Path::new("x.laz"), &bytes, format, &ReadOptions::default())
-                .map(|c| c.positions.len())
-        });
-        assert!(r.is_err(), "{format:?} in memory: {r:?}");
-        assert!(
-            big < LIMIT,
-            "{format:?}: a 606-byte file made a reader request {big} bytes at once"
-        );
+        assert_rejected_in_memory(&bytes, "x.laz", format);
     }
     // From a file, as `pitsil info x.laz` reads it.
     let file = ScratchFile::new("chunk-count.laz", &bytes);
@@ -161,15 +169,7 @@ const LAS_HUGE_EVLR: [&str; 13] = [
 fn las_absurd_evlr_length_is_an_error() {
     let bytes = hex(&LAS_HUGE_EVLR);
     assert_eq!(bytes.len(), 606);
-    let (r, big) = largest_allocation_during(|| {
-        pitsil_io::read_bytes(Path::new("x.las"), &bytes, Format::Las, &ReadOptions::default())
-            .map(|c| c.positions.len())
-    });
-    assert!(r.is_err(), "{r:?}");
-    assert!(
-        big < LIMIT,
-        "a 606-byte file made a reader request {big} bytes at once"
-    );
+    assert_rejected_in_memory(&bytes, "x.las", Format::Las);
 }
 
 /// The LAZ seed of `fuzz/read_las` (7 points, point format 2, one chunk, fixed chunk size 50000).
