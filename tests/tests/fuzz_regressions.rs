@@ -367,8 +367,8 @@ fn robust_norm_of_subnormal_vector_is_finite() {
     );
 }
 
-/// Every seed of the fuzz corpora (fuzz/seeds/<target>/) goes through the readers without a
-/// panic, with the format its target uses.
+/// Every seed of the reader targets' corpora (`fuzz/seeds/<target>/`, each folder present) goes
+/// through the readers without a panic, with the format its target uses.
 #[test]
 fn fuzz_seeds_never_panic() {
     let seeds = pitsil_tests::repo_root().join("fuzz/seeds");
@@ -384,9 +384,8 @@ fn fuzz_seeds_never_panic() {
     ];
     let mut n = 0;
     for (target, formats) in targets {
-        let Ok(dir) = std::fs::read_dir(seeds.join(target)) else {
-            continue;
-        };
+        let dir = std::fs::read_dir(seeds.join(target))
+            .unwrap_or_else(|e| panic!("{}: {e}", seeds.join(target).display()));
         for entry in dir {
             let path = entry.unwrap().path();
             let bytes = std::fs::read(&path).unwrap();
@@ -407,7 +406,7 @@ fn fuzz_seeds_never_panic() {
             }
         }
     }
-    assert!(n > 0 || !seeds.is_dir(), "no seeds found in {}", seeds.display());
+    assert!(n > 0, "no seeds found in {}", seeds.display());
 }
 
 /// Finding 13 (`fuzz/hull`, artifact `crash-ada701e798024e9e7cbde5585be788339d5fef27`):
