@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Tests of the npm package `pitsil` as a user gets it: builds and packs it (build-npm.sh
 # --pack), installs the tarball into an empty temporary project (offline, from the tarball; esbuild,
-# typescript and playwright-core come from the registry), then checks against the CLI
+# Vite, typescript and playwright-core come from the registry), then checks against the CLI
 # (`pitsil reduce / visible / hull --indices` on data/bunny.ply, npm-test/expected.mjs):
 #   - the tarball's contents and package.json;
 #   - Node: the API, its results and its errors (npm-test/node-test.mjs);
 #   - TypeScript: `tsc --noEmit` of npm-test/types.ts against the package's .d.ts;
 #   - headless Chromium (Debian's, through playwright-core): the same checks plus the worker
-#     pool and its cancellation, bundled by esbuild and through an import map (browser-test.mjs).
+#     pool and its cancellation, bundled by esbuild, bundled by Vite and through an import map
+#     (browser-test.mjs).
 # Prints "N passed, M failed" last; exits non-zero on any failure. KEEP_TMP=1 keeps the project.
 set -uo pipefail
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -58,16 +59,17 @@ log "cargo build --release -p pitsil"
 if ! (cd "$ROOT" && cargo build --release -p pitsil); then fail "cargo build --release -p pitsil"; finish; fi
 PROJECT="$(mktemp -d "${TMPDIR:-/tmp}/pitsil-npm-test.XXXXXX")"
 if [ "${KEEP_TMP:-0}" = 1 ]; then log "project kept: $PROJECT"; else trap 'rm -rf "$PROJECT"' EXIT; fi
-cp "$HERE"/npm-test/* "$PROJECT/"
+cp -r "$HERE"/npm-test/* "$PROJECT/"
 cp "$ROOT/data/bunny.ply" "$PROJECT/"
 if ! node "$HERE/npm-test/expected.mjs" "$TARGET_DIR/release/pitsil" "$ROOT/data/bunny.ply" "$PROJECT/expected.json"; then
   fail "running the CLI for expected.json"; finish
 fi
 
-# 4. An empty project: the test tools from the registry, then the tarball, offline.
+# 4. An empty project: the test tools from the registry (npm-test/package-lock.json), then the
+#    tarball, offline.
 cd "$PROJECT"
-log "npm install (esbuild, typescript, playwright-core) in $PROJECT"
-if ! npm install --no-audit --no-fund --loglevel=error >npm-install.log 2>&1; then cat npm-install.log; fail "npm install of the test tools"; finish; fi
+log "npm ci (esbuild, Vite, typescript, playwright-core) in $PROJECT"
+if ! npm ci --no-audit --no-fund --loglevel=error >npm-install.log 2>&1; then cat npm-install.log; fail "npm ci of the test tools"; finish; fi
 if npm install --offline --no-audit --no-fund --loglevel=error "$TGZ" >npm-install-pitsil.log 2>&1 && [ -f node_modules/pitsil/pitsil_bg.wasm ]; then
   pass "npm install --offline of the tarball"
 else
@@ -83,7 +85,7 @@ count node-test.log "the Node test"
 log "tsc --noEmit (types.ts)"
 if npx --no-install tsc -p tsconfig.json; then pass "tsc --noEmit of types.ts against the .d.ts"; else fail "tsc --noEmit of types.ts"; fi
 
-# 7. Chromium: bundled by esbuild, and without a bundler.
+# 7. Chromium: bundled by esbuild, bundled by Vite, and without a bundler.
 if [ ! -x /usr/bin/chromium ]; then
   log "installing Debian's chromium"
   SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO=sudo
@@ -97,6 +99,9 @@ if npx --no-install esbuild app.js worker=node_modules/pitsil/worker.js --bundle
 else
   fail "esbuild"
 fi
+log "vite build (vite/ into vite-dist/)"
+cp app.js checks.js vite/
+if (cd vite && npx --no-install vite build --logLevel warn); then pass "Vite bundles the package"; else fail "vite build"; fi
 log "node browser-test.mjs"
 node browser-test.mjs | tee browser-test.log
 count browser-test.log "the Chromium test"

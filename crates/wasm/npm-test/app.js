@@ -1,5 +1,6 @@
 // The page's test: the main module's checks and the pool's, on the served bunny. The same source
-// is bundled by esbuild (dist/) and loaded through an import map (unbundled.html).
+// is bundled by esbuild (dist/) and Vite (vite-dist/) and loaded through an import map
+// (unbundled.html).
 import * as api from 'pitsil';
 import { Pool } from 'pitsil/pool';
 import { apiChecks, poolChecks, recorder } from './checks.js';

@@ -1,6 +1,6 @@
 // Serves the temporary project and runs app.js in headless Chromium (Debian's, driven by
-// playwright-core; never a downloaded browser): once bundled by esbuild (dist/), once through an
-// import map (unbundled.html). Prints one line per check and "N passed, M failed" last.
+// playwright-core; never a downloaded browser): bundled by esbuild (dist/), bundled by Vite
+// (vite-dist/), and through an import map without a bundler (unbundled.html). Prints one line per check and "N passed, M failed" last.
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -23,7 +23,7 @@ const browser = await chromium.launch({
 });
 const results = [];
 try {
-  for (const page of ['dist/bundled.html', 'unbundled.html']) {
+  for (const page of ['dist/bundled.html', 'vite-dist/index.html', 'unbundled.html']) {
     const tab = await browser.newPage();
     const errors = [];
     tab.on('pageerror', (e) => errors.push(String(e)));
