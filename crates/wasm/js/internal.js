@@ -36,17 +36,17 @@ export function viewpointOf(v) {
   return [xyz[0], xyz[1], xyz[2]];
 }
 
-/** A wasm Cloud of `xyz` (Float64Array or Float32Array, x, y, z interleaved); free it after use. */
-export function cloudOf(xyz) {
-  if (xyz instanceof Float64Array) return Cloud.fromF64(xyz);
-  if (xyz instanceof Float32Array) return Cloud.fromF32(xyz);
-  throw new Error(`xyz must be a Float64Array or Float32Array of interleaved x, y, z, not ${describe(xyz)}`);
+/** `xyz` if it is a Float64Array or Float32Array (x, y, z interleaved), else throws. */
+export function checkXyz(xyz) {
+  if (!(xyz instanceof Float64Array || xyz instanceof Float32Array)) {
+    throw new Error(`xyz must be a Float64Array or Float32Array of interleaved x, y, z, not ${describe(xyz)}`);
+  }
+  return xyz;
 }
 
-/** Checks that `xyz` is what `cloudOf` takes (for the pool, which hands it to its workers). */
-export function checkXyz(xyz) {
-  if (!(xyz instanceof Float64Array || xyz instanceof Float32Array)) cloudOf(xyz);
-  if (xyz.length % 3 !== 0) throw new Error(`xyz must be x, y, z interleaved: length ${xyz.length} is not a multiple of 3`);
+/** A wasm Cloud of `xyz` (float32 is widened exactly); free it after use. */
+export function cloudOf(xyz) {
+  return checkXyz(xyz) instanceof Float64Array ? Cloud.fromF64(xyz) : Cloud.fromF32(xyz);
 }
 
 function numbers(name, v) {

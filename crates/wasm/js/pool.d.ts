@@ -37,6 +37,8 @@ export class Pool {
   constructor(options?: PoolOptions | number);
   /** Number of workers. */
   readonly size: number;
+  /** The promise of the latest `load` (null before the first). */
+  readonly loaded: Promise<{ count: number }> | null;
   /** How many workers were replaced because their reduction was cancelled. */
   readonly restarts: number;
   /** Copies the points into every worker. */

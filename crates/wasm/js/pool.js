@@ -24,6 +24,7 @@ export class Pool {
   #module;
   #slots;
   #positions = null;
+  #loaded = null;
   #queue = Promise.resolve();
   #nextId = 1;
   #terminated = false;
@@ -49,6 +50,9 @@ export class Pool {
     this.#module.catch(() => {});
     this.#slots = Array.from({ length: size }, () => this.#spawn());
   }
+
+  /** The promise of the latest `load` (null before the first): await it to know the cloud is in. */
+  get loaded() { return this.#loaded; }
 
   /** How many workers were terminated and replaced because their reduction was cancelled. */
   get restarts() { return this.#restarts; }
@@ -123,11 +127,17 @@ export class Pool {
       return Promise.reject(e);
     }
     const positions = xyz.slice();
-    return this.#enqueue(async () => {
+    this.#loaded = this.#enqueue(async () => {
       this.#positions = positions;
-      const r = await Promise.all(this.#slots.map((_, i) => this.#call(i, { op: 'load', positions })));
-      return { count: r[0].count };
+      try {
+        const r = await Promise.all(this.#slots.map((_, i) => this.#call(i, { op: 'load', positions })));
+        return { count: r[0].count };
+      } catch (e) {
+        this.#positions = null;
+        throw e;
+      }
     });
+    return this.#loaded;
   }
 
   /**

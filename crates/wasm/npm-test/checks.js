@@ -117,7 +117,15 @@ export async function poolChecks(api, Pool, cloud, expected, { check }) {
   const pos = cloud.positions;
   const pool = new Pool({ size: 3 });
   try {
-    await pool.load(pos);
+    await check('pool.load rejects bad points with the core\'s message, then loads good ones', async () => {
+      let err;
+      try { await pool.load(new Float64Array(4)); } catch (e) { err = e; }
+      assert(err instanceof Error && /not a multiple of 3/.test(err.message), `error ${err}`);
+      await rejectsWith(pool.reduce([0, 0, 1]), 'Error', 'a reduction with no cloud loaded');
+      const loading = pool.load(pos);
+      assert(pool.loaded === loading, 'pool.loaded is the latest load');
+      assert((await loading).count === cloud.count, 'count');
+    });
     const [c0, c1] = expected.reduce;
     await check('pool.reduce equals reduce and pitsil reduce', async () => {
       const want = api.reduce(pos, c0.viewpoint, c0.options);
