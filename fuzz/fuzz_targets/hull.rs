@@ -59,7 +59,7 @@ fn check(pts: &[DVec3]) {
     let first_bad = pts.iter().position(|p| !p.is_finite());
     // Finding 4 (fixed; fuzz_regressions.rs, hull_wide_dynamic_range_index_out_of_bounds):
     // finite sets whose coordinates span more than the exact range, so that the hull cannot
-    // prescale them, could panic (index out of bounds in hull.rs add_point). They are checked
+    // prescale them, could panic (index out of bounds in quickhull's add_point). They are checked
     // like any other set: no panic, no Internal error.
     let result = ConvexHull::new(pts);
     if let Some(i) = first_bad {

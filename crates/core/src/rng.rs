@@ -40,11 +40,13 @@ pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
     /// Next 64 random bits.
+    #[inline]
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         mix64(self.0)
     }
     /// Uniform in `[0, 1)` (53 random bits).
+    #[inline]
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
@@ -72,10 +74,7 @@ mod tests {
     fn known_values_are_stable() {
         // Pinned so that the CLI, the library and the wasm build agree across releases.
         let v: Vec<u64> = (0..3).map(|i| (uniform(0, i) * 1e9) as u64).collect();
-        assert_eq!(v, pinned());
-    }
-
-    fn pinned() -> Vec<u64> {
-        (0..3).map(|i| (uniform(0, i) * 1e9) as u64).collect()
+        assert_eq!(v, [281_761_297, 652_448_486, 701_212_109]);
+        assert_eq!(SplitMix64(1).next_u64(), 10_451_216_379_200_822_465);
     }
 }

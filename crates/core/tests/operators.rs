@@ -132,19 +132,29 @@ fn symmetric_difference(a: &[u32], b: &[u32]) -> usize {
 
 #[test]
 fn extreme_coordinates_do_not_overflow() {
-    for s in [1e-300, 1e-9, 1e9, 1e300] {
-        let pts: Vec<DVec3> = [
+    // The same scene at every scale (the inversion is scale-free up to rounding): the answer
+    // at scale 1, and at the extremes of the f64 range.
+    let scene = |s: f64| -> (Vec<DVec3>, DVec3) {
+        let pts = [
             DVec3::X,
             DVec3::Y,
             DVec3::Z,
             -DVec3::X,
             DVec3::new(0.1, 0.1, -0.5),
+            // Behind Z on the ray from the viewpoint: hidden.
+            DVec3::new(0.0, 0.0, 0.5),
         ]
         .iter()
         .map(|&p| p * s)
         .collect();
-        let c = DVec3::new(0.0, 0.0, 4.0) * s;
-        let v = hpr(&pts, c, Inversion::Exponential { gamma: -1e-3 }).unwrap();
-        assert!(!v.is_empty(), "scale {s}");
+        (pts, DVec3::new(0.0, 0.0, 4.0) * s)
+    };
+    let inv = Inversion::Exponential { gamma: -1e-3 };
+    let (pts, c) = scene(1.0);
+    let expect = hpr(&pts, c, inv).unwrap();
+    assert_eq!(expect, [0, 1, 2, 3, 4]);
+    for s in [1e-300, 1e-9, 1e9, 1e300] {
+        let (pts, c) = scene(s);
+        assert_eq!(hpr(&pts, c, inv).unwrap(), expect, "scale {s}");
     }
 }

@@ -175,13 +175,8 @@ fn bin_size() {
 #[test]
 fn garbage_never_panics() {
     // Deterministic pseudo-random bytes and mutations of valid files, for every format.
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        seed
-    };
+    let mut rng = pitsil_core::rng::SplitMix64(0x2545_f491_4f6c_dd1d);
+    let mut rnd = move || rng.next_u64();
     let valid: Vec<Vec<u8>> = vec![
         binary_ply(20, 20),
         b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty list uchar int l\nend_header\n1 2 3 2 5 6\n4 5 6 0\n".to_vec(),
@@ -271,13 +266,8 @@ fn mutated_library_formats_never_panic() {
         ("laspy_simple.laz", Format::Laz),
         ("e57rs_tiny_spherical.e57", Format::E57),
     ];
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        seed
-    };
+    let mut rng = pitsil_core::rng::SplitMix64(0x9e37_79b9_7f4a_7c15);
+    let mut rnd = move || rng.next_u64();
     for (f, fmt) in files {
         let Ok(good) = std::fs::read(d.join(f)) else {
             println!("skipped: shared data missing at {}", d.display());

@@ -13,6 +13,7 @@ use super::faces::{he_edge, he_face, Face, Surface, DEAD, NONE};
 use super::{check_cancel, HullError, CANCEL_INTERVAL};
 use crate::cancel::CancelToken;
 use crate::predicates::{above, filter_bound, is_certain, Plane, PLANE_ERR};
+use crate::rng::SplitMix64;
 use glam::DVec3;
 use std::cmp::Ordering;
 
@@ -50,13 +51,14 @@ impl Incremental {
         let rounds = self.brio_order(points.len(), s, likely);
         let order = std::mem::take(&mut self.order);
         let mut last = 0u32;
-        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        // A fixed seed: every build of the same points is the same.
+        let mut coins = Coins::new(0);
         for w in rounds.windows(2) {
             for batch in order[w[0]..w[1]].chunks(CANCEL_INTERVAL) {
                 check_cancel(cancel)?;
                 for &p in batch {
                     let q = points[p as usize];
-                    let f = locate(&surface.faces, points, &walk, q, last, &mut rng)?;
+                    let f = locate(&surface.faces, points, &walk, q, last, &mut coins)?;
                     match surface.side(points, f, q) {
                         Ordering::Greater => {
                             surface.find_visible(points, f, q);
@@ -155,7 +157,7 @@ fn locate(
     walk: &Walk,
     q: DVec3,
     start: u32,
-    rng: &mut u64,
+    coins: &mut Coins,
 ) -> Result<u32, HullError> {
     const NEXT: [usize; 5] = [1, 2, 0, 1, 2];
     let centre = walk.centre;
@@ -163,17 +165,11 @@ fn locate(
     // Is `q` strictly beyond the plane through `centre`, `x` and `y` (`dx = x − c`,
     // `gy = (y − c)×w`)?
     let outside = |dx: DVec3, gy: DVec3, x: u32, y: u32| walk.outside(dx, gy, bound, points, [x, y], q);
-    let mut draw = || {
-        *rng ^= *rng << 13;
-        *rng ^= *rng >> 7;
-        *rng ^= *rng << 17;
-        *rng
-    };
     // The start face: its three edges from a random one, `x -> y` as `(i, NEXT[i])`.
     let face = &faces[start as usize];
     let v = face.v;
     let rel = |k: usize| points[v[k] as usize] - centre;
-    let i0 = (((draw() >> 32) * 3) >> 32) as usize;
+    let i0 = ((coins.take(8) * 3) >> 8) as usize;
     let (i1, i2) = (NEXT[i0], NEXT[i0 + 1]);
     let (d0, d1) = (rel(i0), rel(i1));
     let g1 = d1.cross(w);
@@ -212,7 +208,7 @@ fn locate(
         // random one of them when both would do (chosen without a branch: a coin toss
         // would be mispredicted every other time).
         let (bc, ca) = (outside(db, gc, ib, ic), outside(dc, ga, ic, ia));
-        let bc = bc & (!ca | (draw() & 1 == 0));
+        let bc = bc & (!ca | (coins.take(1) == 0));
         let t = if bc {
             // The next face enters by C -> B: A is C, B stays.
             (ia, ga) = (ic, gc);
@@ -250,6 +246,36 @@ fn locate_exhaustively(faces: &[Face], points: &[DVec3], centre: DVec3, q: DVec3
     }
     // The cones from an interior point cover space: this would be a bug.
     Err(HullError::Internal("no face's cone holds a point".into()))
+}
+
+/// The walk's random bits: 64 from each SplitMix64 draw.
+struct Coins {
+    rng: SplitMix64,
+    bits: u64,
+    left: u32,
+}
+
+impl Coins {
+    fn new(seed: u64) -> Self {
+        Coins {
+            rng: SplitMix64(seed),
+            bits: 0,
+            left: 0,
+        }
+    }
+
+    /// The next `k` random bits (`k` below 64), as the low bits of the result.
+    #[inline(always)]
+    fn take(&mut self, k: u32) -> u64 {
+        if self.left < k {
+            self.bits = self.rng.next_u64();
+            self.left = 64;
+        }
+        let out = self.bits & ((1u64 << k) - 1);
+        self.bits >>= k;
+        self.left -= k;
+        out
+    }
 }
 
 /// What the walks share: the centre, and one error scale of the edge test valid for every

@@ -146,7 +146,7 @@ impl Prescale {
         let e = max.log2().floor() as i32;
         let subnormal = min_nonzero < f64::MIN_POSITIVE;
         // Small coordinates (below 2^-200) beside large ones also lose exactness unscaled
-        // (images from 2^-222 to 2^101 gave a reflex edge; scaled by 2^199 they are exact).
+        // (images from 2^-222 to 2^101 are not exact as they are; scaled by 2^199 they are).
         if (-200..=300).contains(&e) && !subnormal && min_nonzero >= MIN_UNSCALED {
             return Ok(Self::NONE);
         }
