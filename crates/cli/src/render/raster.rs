@@ -113,8 +113,13 @@ mod tests {
 
     /// A tiny deterministic generator of sub-pixel offsets.
     fn offsets(n: usize) -> impl Iterator<Item = (f32, f32)> {
-        let mut rng = pitsil_core::rng::SplitMix64(0x1234_5678);
-        let mut next = move || (rng.next_u64() >> 40) as f32 / (1u32 << 24) as f32;
+        let mut s: u32 = 0x1234_5678;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 17;
+            s ^= s << 5;
+            (s >> 8) as f32 / (1u32 << 24) as f32
+        };
         (0..n).map(move |_| (next(), next()))
     }
 
