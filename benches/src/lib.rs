@@ -8,6 +8,7 @@
 pub mod accuracy;
 pub mod mesh;
 pub mod raycast;
+pub mod sampling;
 
 use pitsil_core::inversion::{invert_point, Inversion};
 use pitsil_core::DVec3;

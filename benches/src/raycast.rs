@@ -18,6 +18,7 @@
 //! are hidden, as they would be by one of the two triangles sharing it.
 
 use crate::mesh::Mesh;
+use crate::sampling::SurfaceSample;
 use pitsil_core::DVec3;
 use rayon::prelude::*;
 
@@ -120,6 +121,18 @@ impl Bvh {
     /// Does the segment `origin + t·dir`, `0 < t < t_max`, hit a triangle not incident to
     /// vertex `skip` (pass `u32::MAX` to skip none)?
     pub fn occluded(&self, origin: DVec3, dir: DVec3, t_max: f64, skip: u32) -> bool {
+        self.occluded_except(origin, dir, t_max, |ids| ids.contains(&skip))
+    }
+
+    /// Does the segment `origin + t·dir`, `0 < t < t_max`, hit a triangle (given by its vertex
+    /// indices) for which `skip` is false?
+    pub fn occluded_except(
+        &self,
+        origin: DVec3,
+        dir: DVec3,
+        t_max: f64,
+        skip: impl Fn(&[u32; 3]) -> bool,
+    ) -> bool {
         if self.tris.is_empty() {
             return false;
         }
@@ -135,7 +148,7 @@ impl Bvh {
             if node.count > 0 {
                 let s = node.index as usize;
                 for k in s..s + node.count as usize {
-                    if self.ids[k].contains(&skip) {
+                    if skip(&self.ids[k]) {
                         continue;
                     }
                     if let Some(t) = ray_triangle(origin, dir, &self.tris[k]) {
@@ -197,6 +210,22 @@ pub fn ground_truth(mesh: &Mesh, bvh: &Bvh, viewpoint: DVec3) -> Vec<bool> {
         .par_iter()
         .enumerate()
         .map(|(i, &v)| !bvh.occluded(viewpoint, v - viewpoint, 1.0 - T_EPS, i as u32))
+        .collect()
+}
+
+/// Ground-truth visibility of a surface sample from `viewpoint`: sample `i` is visible iff the
+/// segment from the viewpoint to its clean source point hits no triangle before
+/// `t = 1 − T_EPS`, ignoring its own triangle. For a noisy sample this is the visibility the
+/// scanned surface point would have had, whatever the noise did to it. Computed in parallel.
+pub fn sample_ground_truth(mesh: &Mesh, bvh: &Bvh, sample: &SurfaceSample, viewpoint: DVec3) -> Vec<bool> {
+    sample
+        .clean
+        .par_iter()
+        .zip(&sample.triangle)
+        .map(|(&p, &t)| {
+            let own = mesh.triangles[t as usize];
+            !bvh.occluded_except(viewpoint, p - viewpoint, 1.0 - T_EPS, |ids| *ids == own)
+        })
         .collect()
 }
 
@@ -323,6 +352,25 @@ mod tests {
         let gt = ground_truth(&m, &bvh, DVec3::splat(4.0));
         assert_eq!(gt.iter().filter(|&&g| g).count(), 7);
         assert!(!gt[0]);
+    }
+
+    #[test]
+    fn noisy_sphere_samples_take_the_clean_visibility() {
+        use crate::sampling::{sample_surface, Noise};
+        let m = icosphere(4);
+        let bvh = Bvh::new(&m);
+        let c = DVec3::new(0.3, -0.4, 2.5);
+        let s = sample_surface(&m, 5000, 1, Noise::Normal(0.01));
+        let gt = sample_ground_truth(&m, &bvh, &s, c);
+        let mut checked = 0;
+        for (p, &g) in s.clean.iter().zip(&gt) {
+            let h = p.dot(c) - 1.0;
+            if h.abs() > 0.15 {
+                assert_eq!(g, h > 0.0, "{p}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 3500, "{checked}");
     }
 
     #[test]

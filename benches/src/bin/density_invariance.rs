@@ -20,7 +20,11 @@
 
 use pitsil_benches::accuracy::{data_dir, models, replace_section, subsample, views};
 use pitsil_benches::mesh::{load, Mesh};
+use pitsil_benches::sampling::{sample_surface, Noise};
 use pitsil_core::gamma::auto_gamma;
+use pitsil_core::noise::noise_ratio;
+use pitsil_core::progressive::preview_indices;
+use pitsil_core::reduce::{job_gamma, CascadeJob};
 use pitsil_core::{reduce, DVec3, GammaChoice, ReduceOptions, Reduction};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -99,6 +103,17 @@ fn fractions(points: &[DVec3], c: DVec3, o: &ReduceOptions) -> Option<(Fractions
     Some((f, r))
 }
 
+/// `normal:S` or `iso:S` (σ as a fraction of the diagonal).
+fn parse_noise(s: &str) -> Option<Noise> {
+    let (kind, sigma) = s.split_once(':')?;
+    let sigma: f64 = sigma.parse().ok()?;
+    match kind {
+        "normal" => Some(Noise::Normal(sigma)),
+        "iso" => Some(Noise::Isotropic(sigma)),
+        _ => None,
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut only: Option<Vec<String>> = None;
@@ -107,6 +122,11 @@ fn main() {
     let mut pit: Option<Vec<f64>> = None;
     let mut gamma_scale: Option<f64> = None;
     let mut pit_gamma: Option<Vec<f64>> = None;
+    let mut pit_scale: Option<f64> = None;
+    let mut noise = Noise::None;
+    let mut points = 1_000_000usize;
+    let mut factor = 16usize;
+    let mut view_filter: Option<Vec<String>> = None;
     let list = |s: Option<&String>| -> Option<Vec<f64>> {
         s.map(|s| s.split(',').map(|x| x.parse().expect("a number")).collect())
     };
@@ -119,13 +139,23 @@ fn main() {
             "--pit" => pit = list(it.next()),
             "--pit-gamma" => pit_gamma = list(it.next()),
             "--gamma-scale" => gamma_scale = it.next().and_then(|s| s.parse().ok()),
+            "--pit-scale" => pit_scale = it.next().and_then(|s| s.parse().ok()),
+            "--noise" => {
+                noise = it
+                    .next()
+                    .and_then(|s| parse_noise(s))
+                    .expect("--noise normal:S|iso:S")
+            }
+            "--points" => points = it.next().and_then(|s| s.parse().ok()).expect("--points N"),
+            "--factor" => factor = it.next().and_then(|s| s.parse().ok()).expect("--factor F"),
+            "--views" => view_filter = it.next().map(|s| s.split(',').map(str::to_string).collect()),
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
             }
         }
     }
-    if sil.is_some() || pit.is_some() || gamma_scale.is_some() || pit_gamma.is_some() {
+    if sil.is_some() || pit.is_some() || gamma_scale.is_some() || pit_gamma.is_some() || pit_scale.is_some() {
         write = false;
     }
     let mut default = ReduceOptions::default();
@@ -137,7 +167,26 @@ fn main() {
         }
     }
     let mut md = String::new();
-    let _ = writeln!(
+    let section = if noise == Noise::None {
+        "density_invariance"
+    } else {
+        let _ = writeln!(
+            md,
+            "## Density invariance on noisy scans\n\n\
+             Command: `cargo run --release -p pitsil-benches --bin density_invariance -- --noise {}:{} --views front`\n\n\
+             Each mesh sampled at {points} points uniformly by area (seed {SEED}), moved by Gaussian noise \
+             (σ a fraction of the bounding-box diagonal, {}), against the {factor}x sparser preview \
+             subsample of the same cloud (`progressive::preview_indices`). Columns as below; ρ is \
+             `noise::noise_ratio` of each cloud; change = sparse / dense − 1. Targets: kept in 8–30% \
+             on both, |change| < 25%.\n",
+            if matches!(noise, Noise::Normal(_)) { "normal" } else { "iso" },
+            noise.sigma(),
+            noise.label()
+        );
+        "noisy_density_invariance"
+    };
+    if noise == Noise::None {
+        let _ = writeln!(
         md,
         "## Density invariance of the default reduction\n\n\
          Command: `cargo run --release -p pitsil-benches --bin density_invariance`\n\n\
@@ -153,12 +202,13 @@ fn main() {
         100.0 * KEPT_RANGE.1,
         100.0 * MAX_CHANGE
     );
+    }
     let _ = writeln!(
         md,
-        "| model | view | γv full | γv ¼ | kept full | kept ¼ | change | vis full / ¼ | pit1 full / ¼ | \
+        "| model | view | ρ full / ¼ | γv full | γv ¼ | kept full | kept ¼ | change | vis full / ¼ | pit1 full / ¼ | \
          sil1 full / ¼ | target | paper kept full | paper kept ¼ | paper change | sil1 / V median \\|n·v\\| | \
          pit1 / V concave |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|"
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|"
     );
     let (mut met, mut total, mut worst) = (0, 0, 0.0f64);
     let (mut kmin, mut kmax) = (f64::INFINITY, 0.0f64);
@@ -177,19 +227,38 @@ fn main() {
         };
         let normals = mesh.vertex_normals();
         let umbrella = mesh.umbrella();
-        let full = mesh.vertices.clone();
-        let quarter = subsample(&full, 0.25, SEED);
-        for (view, c) in views(&full) {
+        let (full, quarter) = if noise == Noise::None {
+            let full = mesh.vertices.clone();
+            let quarter = subsample(&full, 0.25, SEED);
+            (full, quarter)
+        } else {
+            let full = sample_surface(&mesh, points, SEED, noise).points;
+            let sparse = preview_indices(full.len(), factor, SEED)
+                .iter()
+                .map(|&i| full[i as usize])
+                .collect();
+            (full, sparse)
+        };
+        for (view, c) in views(&mesh.vertices) {
+            if let Some(vf) = &view_filter {
+                if !vf.iter().any(|v| v == view) {
+                    continue;
+                }
+            }
             let p = ReduceOptions::paper();
             let variant = |pts: &[DVec3]| {
                 let g = gamma_scale.unwrap_or(1.0) * auto_gamma(pts, c);
                 let mut o = default.clone();
-                if gamma_scale.is_some() {
+                if gamma_scale.is_some() || pit_gamma.is_some() || pit_scale.is_some() {
                     o.gamma_v = GammaChoice::Fixed(g);
-                }
-                if let Some(pg) = &pit_gamma {
-                    for (l, &gp) in o.pit_levels.iter_mut().zip(pg) {
-                        l.e = (g / gp).min(1.0);
+                    let auto_pits: Vec<f64> = default
+                        .pit_levels
+                        .iter()
+                        .map(|l| job_gamma(g, &default, CascadeJob::Pit(0)) * default.pit_levels[0].e / l.e)
+                        .collect();
+                    let pg = pit_gamma.clone().unwrap_or(auto_pits);
+                    for (l, &gp) in o.pit_levels.iter_mut().zip(&pg) {
+                        l.e = (g / (gp * pit_scale.unwrap_or(1.0))).min(1.0);
                     }
                 }
                 o
@@ -204,7 +273,16 @@ fn main() {
             ) else {
                 continue;
             };
-            let sh = shape(&mesh, &normals, &umbrella, c, &a.1);
+            let sh = if noise == Noise::None {
+                shape(&mesh, &normals, &umbrella, c, &a.1)
+            } else {
+                Shape {
+                    sil_facing: f64::NAN,
+                    vis_facing: f64::NAN,
+                    pit_concave: f64::NAN,
+                    vis_concave: f64::NAN,
+                }
+            };
             let (a, b, pa, pb) = (a.0, b.0, pa.0, pb.0);
             let change = b.kept / a.kept - 1.0;
             let pchange = pb.kept / pa.kept - 1.0;
@@ -217,8 +295,10 @@ fn main() {
             kmax = kmax.max(a.kept).max(b.kept);
             let pct = |x: f64| format!("{:.1}%", 100.0 * x);
             let line = format!(
-                "| {} | {view} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% | {:.2} / {:.2} | {:.0}% / {:.0}% |",
+                "| {} | {view} | {:.3} / {:.3} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% | {:.2} / {:.2} | {:.0}% / {:.0}% |",
                 model.name,
+                noise_ratio(&full),
+                noise_ratio(&quarter),
                 a.gamma,
                 b.gamma,
                 pct(a.kept),
@@ -239,7 +319,11 @@ fn main() {
                 100.0 * sh.pit_concave,
                 100.0 * sh.vis_concave
             );
-            eprintln!("{line}");
+            eprintln!(
+                "{line} rho {:.3} / {:.3}",
+                noise_ratio(&full),
+                noise_ratio(&quarter)
+            );
             let _ = writeln!(md, "{line}");
         }
     }
@@ -253,7 +337,7 @@ fn main() {
     println!("{md}");
     if write {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ACCURACY.md");
-        replace_section(&path, "density_invariance", &md).expect("write ACCURACY.md");
+        replace_section(&path, section, &md).expect("write ACCURACY.md");
         eprintln!("wrote {}", path.display());
     }
 }

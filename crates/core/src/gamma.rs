@@ -51,6 +51,37 @@
 //! The cost is O(n log n) (a few sorts of `n` cell keys); the result is deterministic and
 //! invariant to the order of the points.
 //!
+//! # Noise: the pit exponents
+//!
+//! With the automatic γv the pit levels use fixed exponents (`crate::reduce::AUTO_PIT_GAMMA`):
+//! what they remove, concavities of radius below ~`|γp|·r`, does not depend on the sampling.
+//! Scanner noise breaks this. Take front samples at spacing `s` with depth noise `σ`; a point
+//! whose depth exceeds its neighbours' by `ε` has its image pulled inside the hull of their
+//! images by `|γ|·ε/r`, while the sphere of images bulges out between neighbours by only
+//! `~(s/r)²/2`. So HPR with exponent `γ` drops every point lying more than
+//! `ε* = s² / (2·r·|γ|)` behind its neighbours: noise reads as concavity once `ε*` is a small
+//! multiple of `σ`. γv is small (`ε*` stays several `σ` on the scans here), but the pit exponents
+//! are 100–1000 times larger: on a 1M-point dragon with `σ` = 0.02% of the diagonal, `ε*/σ` is
+//! ~0.02 for the first pit level and nearly all of `V` becomes pit (kept 35%, uniform stipple),
+//! while a 16x sparser subsample of it (`s` four times larger, `ε*/σ` 16 times larger) keeps 28%.
+//!
+//! With `s ≈ δ·r` (front spacing `δ` in angle, as above) and `ρ = σ/s` the cloud's
+//! noise-to-spacing ratio ([`crate::noise`]), `ε*/σ = δ / (2·|γ|·ρ)`. Holding it at a fixed
+//! level once noise dominates makes the noise pits of any two densities of one scan alike, so
+//! the pit exponents are capped:
+//!
+//! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.15` (`ε*/σ ≥ 1/(2K) ≈ 3.3`),
+//!
+//! applied as one factor on all pit levels (set by the weakest one, so the levels keep their
+//! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`). `ρ` is measured by local quadric
+//! fits of 16 nearest neighbours (a plane fit reads the curvature of coarse clean meshes as
+//! noise). On the 10 clean benchmark meshes and their random quarters `K·δ/ρ` stays above the
+//! first pit level's 3e−3 (smallest: armadillo-15k, ~3.5e−3), so clean clouds are unchanged; on
+//! the noisy 1M-point dragon (`ρ` = 0.20) the pit exponents shrink ~12-fold and its 16x subsample
+//! (`ρ` = 0.064) is not capped. γv itself is
+//! //! not changed by noise: on the noisy samples a larger `|γv|` lowers recall (noise dips are
+//! dropped from `V`) more than it gains precision.
+//!
 //! ```
 //! use pitsil_core::{gamma::auto_gamma, DVec3};
 //! // 20,000 points on a unit sphere seen from 5 units away.
@@ -80,6 +111,8 @@
 //! assert!(auto_gamma(&[DVec3::ONE; 10], DVec3::ONE) < 0.0);
 //! ```
 
+use crate::noise::noise_ratio;
+use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
 /// The constant `K` of `γv = −K·δ^{5/3}`.
@@ -103,6 +136,61 @@ pub const POINTS_PER_CELL: f64 = 16.0;
 /// A point is in its cell's front layer when its distance is within `1 + FRONT_SLOPE·h_θ` of the
 /// cell's nearest point (`h_θ` the cell's angular size).
 pub const FRONT_SLOPE: f64 = 2.0;
+
+/// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ`: no pit level drops
+/// a point for lying less than `1/(2K) ≈ 3.3 σ` behind its neighbours.
+pub const NOISE_PIT_K: f64 = 0.15;
+
+/// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
+/// noise-to-spacing ratio `rho` whose automatic γv is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
+/// `δ = (|γv|/K_γ)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
+/// documentation).
+///
+/// ```
+/// use pitsil_core::gamma::pit_noise_scale;
+/// // A clean cloud (ρ ≈ 0.02) keeps its pit exponents.
+/// assert_eq!(pit_noise_scale(0.02, -2e-5, -3e-3), 1.0);
+/// // A dense noisy scan (ρ = 0.2) gets them an order of magnitude weaker.
+/// let s = pit_noise_scale(0.2, -1.2e-5, -3e-3);
+/// assert!(s > 0.03 && s < 0.15, "{s}");
+/// ```
+pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
+    let delta = (gamma_v.abs() / AUTO_K).powf(1.0 / AUTO_EXPONENT);
+    let cap = NOISE_PIT_K * delta / rho;
+    if cap.is_finite() && cap < weakest_pit.abs() {
+        cap / weakest_pit.abs()
+    } else {
+        1.0
+    }
+}
+
+/// `options` with noise-aware pit levels when γv is automatic (`gamma_v` the value it gave):
+/// every pit exponent is multiplied by [`pit_noise_scale`] (the divisors are divided by it),
+/// `ρ` measured on `points` by [`crate::noise::noise_ratio`]. A fixed γv (the paper's literal
+/// cascade) is left alone, and so are clean clouds.
+///
+/// ```
+/// use pitsil_core::{gamma::noise_aware_options, DVec3, ReduceOptions};
+/// let flat: Vec<DVec3> = (0..10_000).map(|i| DVec3::new((i % 100) as f64, (i / 100) as f64, 0.0)).collect();
+/// let o = ReduceOptions::default();
+/// assert_eq!(noise_aware_options(&flat, &o, -1e-4), o);
+/// ```
+pub fn noise_aware_options(points: &[DVec3], options: &ReduceOptions, gamma_v: f64) -> ReduceOptions {
+    let mut out = options.clone();
+    let Some(weakest_e) = options.pit_levels.iter().map(|l| l.e).reduce(f64::max) else {
+        return out;
+    };
+    if options.gamma_v == GammaChoice::Auto {
+        let weakest = AUTO_PIT_GAMMA * 0.01 / weakest_e;
+        let scale = pit_noise_scale(noise_ratio(points), gamma_v, weakest);
+        if scale < 1.0 {
+            for l in &mut out.pit_levels {
+                l.e /= scale;
+            }
+        }
+    }
+    out
+}
 
 /// One point in the cube-map frame: face, gnomonic coordinates and distance.
 #[derive(Clone, Copy)]
@@ -299,6 +387,62 @@ mod tests {
         assert!((g / expect - 1.0).abs() < 0.3, "{g} vs {expect}");
         pts.reverse();
         assert_eq!(g, auto_gamma(&pts, DVec3::ZERO));
+    }
+
+    /// `n` seeded random points on a bumpy sphere (radius `1 + 0.08·sin 6θ·sin 6φ`), moved along
+    /// the radius by Gaussian noise of `sigma`.
+    fn bumpy_sphere(n: usize, sigma: f64) -> Vec<DVec3> {
+        let mut r = crate::rng::SplitMix64(11);
+        (0..n)
+            .map(|_| {
+                let z = 2.0 * r.next_f64() - 1.0;
+                let t = std::f64::consts::TAU * r.next_f64();
+                let phi = z.acos();
+                let (u1, u2) = (r.next_f64(), r.next_f64());
+                let g = (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+                let rad = 1.0 + 0.08 * (6.0 * t).sin() * (6.0 * phi).sin() + sigma * g;
+                let s = (1.0 - z * z).sqrt();
+                DVec3::new(s * t.cos(), s * t.sin(), z) * rad
+            })
+            .collect()
+    }
+
+    fn kept(points: &[DVec3], c: DVec3) -> f64 {
+        let r = crate::reduce(points, c, &ReduceOptions::default()).unwrap();
+        r.selected_indices.len() as f64 / points.len() as f64
+    }
+
+    #[test]
+    fn noisy_dense_cloud_keeps_what_its_sparse_subsample_keeps() {
+        let c = DVec3::new(0.0, 0.0, 6.0);
+        // Noise of 0.6% of the radius: ~0.36 of the dense spacing, ~0.09 of the sparse one.
+        let dense = bumpy_sphere(64_000, 0.006);
+        let sparse: Vec<DVec3> = crate::progressive::preview_indices(dense.len(), 16, 3)
+            .iter()
+            .map(|&i| dense[i as usize])
+            .collect();
+        let (kd, ks) = (kept(&dense, c), kept(&sparse, c));
+        assert!((kd / ks - 1.0).abs() < 0.25, "dense {kd} sparse {ks}");
+        for k in [kd, ks] {
+            assert!((0.08..=0.30).contains(&k), "dense {kd} sparse {ks}");
+        }
+        // The noise is seen on the dense cloud only, and its pit exponents are capped.
+        let rho = noise_ratio(&dense);
+        assert!(rho > 0.1, "{rho}");
+        let o = ReduceOptions::default();
+        let capped = noise_aware_options(&dense, &o, auto_gamma(&dense, c));
+        assert!(capped.pit_levels[0].e > 2.0 * o.pit_levels[0].e);
+    }
+
+    #[test]
+    fn clean_clouds_keep_their_pit_exponents() {
+        let c = DVec3::new(0.0, 0.0, 6.0);
+        let o = ReduceOptions::default();
+        for n in [4_000, 64_000] {
+            let clean = bumpy_sphere(n, 0.0);
+            let g = auto_gamma(&clean, c);
+            assert_eq!(noise_aware_options(&clean, &o, g), o, "{n} points");
+        }
     }
 
     #[test]

@@ -25,6 +25,7 @@ pub mod cancel;
 pub mod gamma;
 pub mod hull;
 pub mod inversion;
+pub mod noise;
 pub mod operators;
 pub mod predicates;
 pub mod progressive;

@@ -564,6 +564,7 @@ pub fn reduce_with_progress(
 ) -> Result<Reduction, ReduceError> {
     options.validate()?;
     let gamma_v = resolve_gamma(points, viewpoint, options);
+    let options = &crate::gamma::noise_aware_options(points, options, gamma_v);
     // The points once in direction order about the viewpoint: every hull then reads its input
     // in sequence (a random gather of a large cloud per hull costs more than the copy).
     let order = direction_order(points, viewpoint);

@@ -1,0 +1,365 @@
+//! The cloud's noise scale relative to its sampling spacing, estimated from the cloud itself.
+//!
+//! A seeded sample of [`SAMPLE_POINTS`] points is drawn; for each, its [`NEIGHBOURS`] nearest
+//! neighbours are found on a uniform grid, and a plane is fitted to the point and its neighbours
+//! by PCA. The residual normal to that plane is `√λ₃` (`λ₃` the smallest eigenvalue of the
+//! neighbourhood's covariance): on a clean surface it is the sagitta of the curvature over the
+//! neighbourhood (a small fraction of the spacing), on a scan it is dominated by the depth noise.
+//! The local spacing is `s = √(π·d_k² / k)` (`d_k` the distance to the `k`-th neighbour: the
+//! neighbourhood is a disc of `k` points). The estimate is the ratio of the medians,
+//! `ρ = median √λ₃ / median s`.
+//!
+//! Why the ratio matters is in [`crate::gamma`] (noise-aware pit exponents).
+//!
+//! The cost is one pass over the points (a grid key and a hash look-up each) plus the sample's
+//! neighbourhoods; no allocation per point. The sample is drawn with [`crate::rng::uniform`]
+//! under a fixed seed, so the result is deterministic and the same on every platform.
+//!
+//! ```
+//! use pitsil_core::{noise::noise_ratio, DVec3};
+//! use pitsil_core::rng::SplitMix64;
+//! // A 300 x 300 grid on the unit square (spacing 1/300), flat, then with depth noise of
+//! // half a spacing.
+//! let mut r = SplitMix64(5);
+//! let flat: Vec<DVec3> = (0..90_000)
+//!     .map(|i| DVec3::new((i % 300) as f64 / 300.0, (i / 300) as f64 / 300.0, 0.0))
+//!     .collect();
+//! assert!(noise_ratio(&flat) < 0.02);
+//! let noisy: Vec<DVec3> = flat
+//!     .iter()
+//!     .map(|p| {
+//!         // Uniform in [-a, a] has standard deviation a/√3.
+//!         let a = 0.5 / 300.0 * 3f64.sqrt();
+//!         *p + DVec3::Z * a * (2.0 * r.next_f64() - 1.0)
+//!     })
+//!     .collect();
+//! let rho = noise_ratio(&noisy);
+//! assert!(rho > 0.35 && rho < 0.6, "{rho}");
+//! ```
+
+use crate::rng::uniform;
+use glam::DVec3;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// Number of sampled points whose neighbourhoods are fitted.
+pub const SAMPLE_POINTS: usize = 1024;
+
+/// Neighbours per fitted neighbourhood (the point itself not counted).
+pub const NEIGHBOURS: usize = 16;
+
+/// Seed of the sample.
+const SAMPLE_SEED: u64 = 0x6e6f_6973_6531;
+
+/// Target mean number of points per occupied grid cell.
+const POINTS_PER_CELL: f64 = 6.0;
+
+/// A multiplicative hash for grid keys (the keys are already well mixed by the cell packing).
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    fn write_u64(&mut self, k: u64) {
+        self.0 = crate::rng::mix64(k);
+    }
+}
+
+type KeyMap<V> = HashMap<u64, V, BuildHasherDefault<KeyHasher>>;
+
+/// Grid cell of `p` (origin `lo`, cell size `g`): 21 bits per axis.
+#[inline]
+fn cell(p: DVec3, lo: DVec3, g: f64) -> [i64; 3] {
+    let q = (p - lo) / g;
+    [q.x.floor() as i64, q.y.floor() as i64, q.z.floor() as i64]
+}
+
+#[inline]
+fn key(c: [i64; 3]) -> u64 {
+    let m = |x: i64| (x.clamp(0, (1 << 21) - 1)) as u64;
+    (m(c[0]) << 42) | (m(c[1]) << 21) | m(c[2])
+}
+
+/// Eigenvalues (ascending) of a symmetric 3×3 matrix `[xx, yy, zz, xy, xz, yz]`.
+fn symmetric_eigenvalues(a: [f64; 6]) -> [f64; 3] {
+    let [xx, yy, zz, xy, xz, yz] = a;
+    let p1 = xy * xy + xz * xz + yz * yz;
+    let q = (xx + yy + zz) / 3.0;
+    if p1 <= 1e-30 * (q * q).max(1e-300) {
+        let mut e = [xx, yy, zz];
+        e.sort_by(f64::total_cmp);
+        return e;
+    }
+    let p2 = (xx - q).powi(2) + (yy - q).powi(2) + (zz - q).powi(2) + 2.0 * p1;
+    let p = (p2 / 6.0).sqrt();
+    let (bxx, byy, bzz) = ((xx - q) / p, (yy - q) / p, (zz - q) / p);
+    let (bxy, bxz, byz) = (xy / p, xz / p, yz / p);
+    let det = bxx * (byy * bzz - byz * byz) - bxy * (bxy * bzz - byz * bxz) + bxz * (bxy * byz - byy * bxz);
+    let r = (det / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    let e1 = q + 2.0 * p * phi.cos();
+    let e3 = q + 2.0 * p * (phi + 2.0 * std::f64::consts::PI / 3.0).cos();
+    let e2 = 3.0 * q - e1 - e3;
+    [e3, e2, e1]
+}
+
+/// Unit eigenvector of the smallest eigenvalue of a symmetric 3×3 matrix `[xx, yy, zz, xy, xz, yz]`.
+fn smallest_eigenvector(a: [f64; 6]) -> DVec3 {
+    let l = symmetric_eigenvalues(a)[0];
+    let [xx, yy, zz, xy, xz, yz] = a;
+    let r0 = DVec3::new(xx - l, xy, xz);
+    let r1 = DVec3::new(xy, yy - l, yz);
+    let r2 = DVec3::new(xz, yz, zz - l);
+    // The eigenvector is orthogonal to every row of A − λI: the largest cross product of two rows.
+    [r0.cross(r1), r0.cross(r2), r1.cross(r2)]
+        .into_iter()
+        .max_by(|a, b| a.length_squared().total_cmp(&b.length_squared()))
+        .map_or(DVec3::Z, |v| v.normalize_or(DVec3::Z))
+}
+
+/// Standard deviation of the residual of the least-squares quadric height field
+/// `h = a·x² + b·xy + c·y² + d·x + e·y + f` over the plane through `mean` normal to `normal`,
+/// fitted to `hood` and `p` (coordinates divided by `scale`); `None` when the system is singular.
+fn quadric_residual(
+    hood: impl Iterator<Item = DVec3> + Clone,
+    p: DVec3,
+    mean: DVec3,
+    normal: DVec3,
+    scale: f64,
+) -> Option<f64> {
+    let helper = if normal.x.abs() < 0.6 { DVec3::X } else { DVec3::Y };
+    let u = normal.cross(helper).normalize();
+    let v = normal.cross(u);
+    let all = hood.chain(std::iter::once(p));
+    let row = |q: DVec3| {
+        let d = (q - mean) / scale;
+        let (x, y) = (d.dot(u), d.dot(v));
+        ([x * x, x * y, y * y, x, y, 1.0], d.dot(normal))
+    };
+    // Normal equations [AᵀA | Aᵀh], solved by Gaussian elimination with partial pivoting.
+    let mut m = [[0.0f64; 7]; 6];
+    let mut count = 0usize;
+    for q in all.clone() {
+        let (a, h) = row(q);
+        for i in 0..6 {
+            for j in 0..6 {
+                m[i][j] += a[i] * a[j];
+            }
+            m[i][6] += a[i] * h;
+        }
+        count += 1;
+    }
+    for c in 0..6 {
+        let piv = (c..6).max_by(|&a, &b| m[a][c].abs().total_cmp(&m[b][c].abs()))?;
+        if m[piv][c].abs() < 1e-12 {
+            return None;
+        }
+        m.swap(c, piv);
+        for r in 0..6 {
+            if r != c {
+                let f = m[r][c] / m[c][c];
+                for k in c..7 {
+                    m[r][k] -= f * m[c][k];
+                }
+            }
+        }
+    }
+    let beta: [f64; 6] = std::array::from_fn(|i| m[i][6] / m[i][i]);
+    let rss: f64 = all
+        .map(|q| {
+            let (a, h) = row(q);
+            let fit: f64 = a.iter().zip(&beta).map(|(x, b)| x * b).sum();
+            (h - fit).powi(2)
+        })
+        .sum();
+    (count > 6).then(|| (rss / (count - 6) as f64).sqrt() * scale)
+}
+
+/// The noise-to-spacing ratio `ρ` of `points` (see the module documentation); 0 when there
+/// are too few finite points to tell.
+///
+/// ```
+/// use pitsil_core::{noise::noise_ratio, DVec3};
+/// assert_eq!(noise_ratio(&[DVec3::ZERO; 10]), 0.0);
+/// ```
+pub fn noise_ratio(points: &[DVec3]) -> f64 {
+    let n = points.len();
+    if n < 4 * NEIGHBOURS {
+        return 0.0;
+    }
+    let mut lo = DVec3::splat(f64::INFINITY);
+    let mut hi = DVec3::splat(f64::NEG_INFINITY);
+    for p in points.iter().filter(|p| p.is_finite()) {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    let diag = (hi - lo).length();
+    if !(diag > 0.0 && diag.is_finite()) {
+        return 0.0;
+    }
+    // The sample: each point with probability SAMPLE_POINTS / n (seeded, by index).
+    let p_sample = (SAMPLE_POINTS as f64 / n as f64).min(1.0);
+    let sample: Vec<u32> = (0..n as u32)
+        .filter(|&i| uniform(SAMPLE_SEED, u64::from(i)) < p_sample && points[i as usize].is_finite())
+        .collect();
+    if sample.len() < 8 {
+        return 0.0;
+    }
+    // Cell size: assume a surface (points per cell ∝ g²) and correct once by the occupancy of the
+    // sample's cells at a coarse size.
+    let mut g = diag * (POINTS_PER_CELL / n as f64).sqrt();
+    for _ in 0..3 {
+        let coarse = g * (n as f64 / sample.len() as f64).sqrt();
+        let mut occupied: KeyMap<()> = KeyMap::default();
+        for &i in &sample {
+            occupied.insert(key(cell(points[i as usize], lo, coarse)), ());
+        }
+        let per_cell = sample.len() as f64 / occupied.len() as f64;
+        let ratio = POINTS_PER_CELL / per_cell;
+        if (ratio - 1.0).abs() < 0.15 {
+            break;
+        }
+        g *= ratio.sqrt().clamp(0.25, 4.0);
+    }
+    g = g.max(diag * 1e-6);
+    // Cells of the sample's 3×3×3 neighbourhoods, each with a slot.
+    let mut slots: KeyMap<u32> = KeyMap::default();
+    for &i in &sample {
+        let c = cell(points[i as usize], lo, g);
+        for d in 0..27 {
+            let k = key([c[0] + d % 3 - 1, c[1] + (d / 3) % 3 - 1, c[2] + d / 9 - 1]);
+            let next = slots.len() as u32;
+            slots.entry(k).or_insert(next);
+        }
+    }
+    // One pass over the points: (slot, index) of every point in a wanted cell, bucketed by slot.
+    let mut hits: Vec<(u32, u32)> = Vec::with_capacity(sample.len() * 27 * POINTS_PER_CELL as usize * 2);
+    for (i, &p) in points.iter().enumerate() {
+        if !p.is_finite() {
+            continue;
+        }
+        if let Some(&s) = slots.get(&key(cell(p, lo, g))) {
+            hits.push((s, i as u32));
+        }
+    }
+    hits.sort_unstable();
+    let mut start = vec![0usize; slots.len() + 1];
+    for &(s, _) in &hits {
+        start[s as usize + 1] += 1;
+    }
+    for k in 0..slots.len() {
+        start[k + 1] += start[k];
+    }
+    // Per sampled point: k nearest neighbours among its 27 cells, PCA residual and spacing.
+    let mut residuals = Vec::with_capacity(sample.len());
+    let mut spacings = Vec::with_capacity(sample.len());
+    let mut near: Vec<(f64, u32)> = Vec::new();
+    for &i in &sample {
+        let p = points[i as usize];
+        let c = cell(p, lo, g);
+        near.clear();
+        for d in 0..27 {
+            let k = key([c[0] + d % 3 - 1, c[1] + (d / 3) % 3 - 1, c[2] + d / 9 - 1]);
+            if let Some(&s) = slots.get(&k) {
+                for &(_, j) in &hits[start[s as usize]..start[s as usize + 1]] {
+                    if j != i {
+                        near.push((points[j as usize].distance_squared(p), j));
+                    }
+                }
+            }
+        }
+        if near.len() < NEIGHBOURS {
+            continue;
+        }
+        near.select_nth_unstable_by(NEIGHBOURS - 1, |a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let dk2 = near[NEIGHBOURS - 1].0;
+        // The k-th neighbour must lie within the searched cube for the neighbourhood to be exact.
+        if dk2 > g * g {
+            continue;
+        }
+        let hood = &near[..NEIGHBOURS];
+        let m = (NEIGHBOURS + 1) as f64;
+        let mean = (hood.iter().map(|&(_, j)| points[j as usize]).sum::<DVec3>() + p) / m;
+        let mut cov = [0.0; 6];
+        for q in hood
+            .iter()
+            .map(|&(_, j)| points[j as usize])
+            .chain(std::iter::once(p))
+        {
+            let v = q - mean;
+            cov[0] += v.x * v.x;
+            cov[1] += v.y * v.y;
+            cov[2] += v.z * v.z;
+            cov[3] += v.x * v.y;
+            cov[4] += v.x * v.z;
+            cov[5] += v.y * v.z;
+        }
+        let cov = cov.map(|x| x / m);
+        let normal = smallest_eigenvector(cov);
+        let Some(sigma) = quadric_residual(
+            hood.iter().map(|&(_, j)| points[j as usize]),
+            p,
+            mean,
+            normal,
+            dk2.sqrt(),
+        ) else {
+            continue;
+        };
+        residuals.push(sigma);
+        spacings.push((std::f64::consts::PI * dk2 / NEIGHBOURS as f64).sqrt());
+    }
+    if residuals.len() < 8 {
+        return 0.0;
+    }
+    let median = |v: &mut Vec<f64>| {
+        let mid = v.len() / 2;
+        *v.select_nth_unstable_by(mid, f64::total_cmp).1
+    };
+    let s = median(&mut spacings);
+    if s > 0.0 {
+        median(&mut residuals) / s
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eigenvalues_of_known_matrices() {
+        let e = symmetric_eigenvalues([2.0, 3.0, 1.0, 0.0, 0.0, 0.0]);
+        assert_eq!(e, [1.0, 2.0, 3.0]);
+        // [[2,1,0],[1,2,0],[0,0,5]]: eigenvalues 1, 3, 5.
+        let e = symmetric_eigenvalues([2.0, 2.0, 5.0, 1.0, 0.0, 0.0]);
+        for (a, b) in e.iter().zip([1.0, 3.0, 5.0]) {
+            assert!((a - b).abs() < 1e-12, "{e:?}");
+        }
+    }
+
+    #[test]
+    fn scale_invariant_and_deterministic() {
+        let mut r = crate::rng::SplitMix64(1);
+        let pts: Vec<DVec3> = (0..20_000)
+            .map(|_| {
+                let (u, v) = (r.next_f64(), r.next_f64());
+                DVec3::new(u, v, 0.002 * (r.next_f64() - 0.5))
+            })
+            .collect();
+        let a = noise_ratio(&pts);
+        let scaled: Vec<DVec3> = pts.iter().map(|&p| p * 16.0 + DVec3::splat(3.0)).collect();
+        let b = noise_ratio(&scaled);
+        assert!((a / b - 1.0).abs() < 0.05, "{a} {b}");
+        assert_eq!(a, noise_ratio(&pts));
+        assert!(a > 0.05, "{a}");
+        assert_eq!(noise_ratio(&[DVec3::NAN; 100]), 0.0);
+    }
+}
