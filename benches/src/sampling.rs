@@ -61,6 +61,34 @@ impl Noise {
     }
 }
 
+/// Parses `normal:S` or `iso:S` (σ as a fraction of the diagonal) for the benchmarks' `--noise`.
+///
+/// ```
+/// use pitsil_benches::sampling::{parse_noise, Noise};
+/// assert_eq!(parse_noise("iso:0.001"), Some(Noise::Isotropic(0.001)));
+/// assert_eq!(parse_noise("gauss:1"), None);
+/// ```
+pub fn parse_noise(s: &str) -> Option<Noise> {
+    let (kind, sigma) = s.split_once(':')?;
+    let sigma: f64 = sigma.parse().ok()?;
+    match kind {
+        "normal" => Some(Noise::Normal(sigma)),
+        "iso" => Some(Noise::Isotropic(sigma)),
+        _ => None,
+    }
+}
+
+/// The value of the benchmarks' `--noise` option (exits with status 2 when it is malformed).
+pub fn noise_arg(arg: Option<&String>) -> Noise {
+    match arg.and_then(|s| parse_noise(s)) {
+        Some(n) => n,
+        None => {
+            eprintln!("--noise wants normal:SIGMA or iso:SIGMA, got {arg:?}");
+            std::process::exit(2);
+        }
+    }
+}
+
 /// A surface sample: the (possibly noisy) points, their clean source points and triangles.
 #[derive(Clone, Debug, Default)]
 pub struct SurfaceSample {
@@ -95,7 +123,7 @@ pub fn sample_surface(mesh: &Mesh, n: usize, seed: u64, noise: Noise) -> Surface
         cumulative.push(total);
     }
     let mut out = SurfaceSample::default();
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         return out;
     }
     let (lo, hi) = mesh.bbox();

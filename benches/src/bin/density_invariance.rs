@@ -20,7 +20,7 @@
 
 use pitsil_benches::accuracy::{data_dir, models, replace_section, subsample, views};
 use pitsil_benches::mesh::{load, Mesh};
-use pitsil_benches::sampling::{sample_surface, Noise};
+use pitsil_benches::sampling::{noise_arg, sample_surface, Noise};
 use pitsil_core::gamma::auto_gamma;
 use pitsil_core::noise::noise_ratio;
 use pitsil_core::progressive::preview_indices;
@@ -28,6 +28,7 @@ use pitsil_core::reduce::{job_gamma, CascadeJob};
 use pitsil_core::{reduce, DVec3, GammaChoice, ReduceOptions, Reduction};
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use std::time::Instant;
 
 /// Seed of the quarter subsample.
 const SEED: u64 = 2;
@@ -103,17 +104,6 @@ fn fractions(points: &[DVec3], c: DVec3, o: &ReduceOptions) -> Option<(Fractions
     Some((f, r))
 }
 
-/// `normal:S` or `iso:S` (σ as a fraction of the diagonal).
-fn parse_noise(s: &str) -> Option<Noise> {
-    let (kind, sigma) = s.split_once(':')?;
-    let sigma: f64 = sigma.parse().ok()?;
-    match kind {
-        "normal" => Some(Noise::Normal(sigma)),
-        "iso" => Some(Noise::Isotropic(sigma)),
-        _ => None,
-    }
-}
-
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut only: Option<Vec<String>> = None;
@@ -140,12 +130,7 @@ fn main() {
             "--pit-gamma" => pit_gamma = list(it.next()),
             "--gamma-scale" => gamma_scale = it.next().and_then(|s| s.parse().ok()),
             "--pit-scale" => pit_scale = it.next().and_then(|s| s.parse().ok()),
-            "--noise" => {
-                noise = it
-                    .next()
-                    .and_then(|s| parse_noise(s))
-                    .expect("--noise normal:S|iso:S")
-            }
+            "--noise" => noise = noise_arg(it.next()),
             "--points" => points = it.next().and_then(|s| s.parse().ok()).expect("--points N"),
             "--factor" => factor = it.next().and_then(|s| s.parse().ok()).expect("--factor F"),
             "--views" => view_filter = it.next().map(|s| s.split(',').map(str::to_string).collect()),
@@ -265,8 +250,22 @@ fn main() {
             };
             let d = variant(&full);
             let dq = variant(&quarter);
+            let t = Instant::now();
+            let a = fractions(&full, c, &d);
+            let t_reduce = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let g = auto_gamma(&full, c);
+            let t_gamma = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let rho = noise_ratio(&full);
+            eprintln!(
+                "  {} {view}: {} points, reduce {t_reduce:.3}s, auto_gamma {t_gamma:.3}s ({g:.2e}), noise_ratio {:.3}s ({rho:.3})",
+                model.name,
+                full.len(),
+                t.elapsed().as_secs_f64()
+            );
             let (Some(a), Some(b), Some(pa), Some(pb)) = (
-                fractions(&full, c, &d),
+                a,
                 fractions(&quarter, c, &dq),
                 fractions(&full, c, &p),
                 fractions(&quarter, c, &p),
@@ -297,7 +296,7 @@ fn main() {
             let line = format!(
                 "| {} | {view} | {:.3} / {:.3} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% | {:.2} / {:.2} | {:.0}% / {:.0}% |",
                 model.name,
-                noise_ratio(&full),
+                rho,
                 noise_ratio(&quarter),
                 a.gamma,
                 b.gamma,
@@ -319,11 +318,7 @@ fn main() {
                 100.0 * sh.pit_concave,
                 100.0 * sh.vis_concave
             );
-            eprintln!(
-                "{line} rho {:.3} / {:.3}",
-                noise_ratio(&full),
-                noise_ratio(&quarter)
-            );
+            eprintln!("{line}");
             let _ = writeln!(md, "{line}");
         }
     }

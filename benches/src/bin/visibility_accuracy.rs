@@ -2,7 +2,14 @@
 //!
 //! ```text
 //! cargo run --release -p pitsil-benches --bin visibility_accuracy -- [--models a,b] [--no-write] [--dump DIR]
+//!     [--noise normal:S|iso:S --points N]
 //! ```
+//!
+//! `--noise` replaces each mesh's vertices by `N` (default 1,000,000) points sampled by area
+//! with Gaussian noise of σ = `S` × diagonal ([`pitsil_benches::sampling`]); the ground truth
+//! is then the visibility of each sample's clean source point
+//! ([`pitsil_benches::raycast::sample_ground_truth`]), and the tables go to the
+//! `noisy_visibility_accuracy` section.
 //!
 //! For each mesh of [`pitsil_benches::accuracy::models`] (vertices welded and cleaned, see
 //! [`pitsil_benches::mesh`]) and each view of [`pitsil_benches::accuracy::views`], the ground truth comes
@@ -16,7 +23,8 @@ use pitsil_benches::accuracy::{
     centre_and_diagonal, data_dir, models, replace_section, views, Scores, VIEW_DISTANCE,
 };
 use pitsil_benches::mesh::{load, CleanStats};
-use pitsil_benches::raycast::{ground_truth, Bvh};
+use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
+use pitsil_benches::sampling::{noise_arg, sample_surface, Noise};
 use pitsil_core::gamma::auto_gamma;
 use pitsil_core::{hpr, Inversion};
 use std::fmt::Write as _;
@@ -44,12 +52,16 @@ fn main() {
     let mut only: Option<Vec<String>> = None;
     let mut write = true;
     let mut dump: Option<PathBuf> = None;
+    let mut noise = Noise::None;
+    let mut points = 1_000_000usize;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
             "--models" => only = it.next().map(|s| s.split(',').map(str::to_string).collect()),
             "--no-write" => write = false,
             "--dump" => dump = it.next().map(PathBuf::from),
+            "--noise" => noise = noise_arg(it.next()),
+            "--points" => points = it.next().and_then(|s| s.parse().ok()).expect("--points N"),
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -97,7 +109,8 @@ fn main() {
             mesh.triangles.len(),
             t0.elapsed().as_secs_f64()
         );
-        let points = &mesh.vertices;
+        let sample = (noise != Noise::None).then(|| sample_surface(&mesh, points, 2, noise));
+        let points = sample.as_ref().map_or(&mesh.vertices, |s| &s.points);
         let (_, diag) = centre_and_diagonal(points);
         if let Some(d) = &dump {
             let bytes: Vec<u8> = points
@@ -107,9 +120,12 @@ fn main() {
                 .collect();
             std::fs::write(d.join(format!("{}.xyz.f64", model.name)), bytes).expect("dump");
         }
-        for (view, c) in views(points) {
+        for (view, c) in views(&mesh.vertices) {
             let t1 = Instant::now();
-            let gt = ground_truth(&mesh, &bvh, c);
+            let gt = match &sample {
+                Some(s) => sample_ground_truth(&mesh, &bvh, s, c),
+                None => ground_truth(&mesh, &bvh, c),
+            };
             let t_gt = t1.elapsed().as_secs_f64();
             if let Some(d) = &dump {
                 let bytes: Vec<u8> = gt.iter().map(|&g| g as u8).collect();
@@ -152,11 +168,28 @@ fn main() {
             rows.push(row);
         }
     }
-    let md = render(&rows, &notes);
+    let mut md = render(&rows, &notes);
+    let section = if noise == Noise::None {
+        "visibility_accuracy"
+    } else {
+        md = md.replacen(
+            "## Visibility accuracy (HPR vs ray-cast ground truth)",
+            &format!(
+                "## Visibility accuracy on noisy samples\n\nEach mesh sampled at {points} points by area (seed 2) with {} noise \
+                 (σ as a fraction of the diagonal); a sample is visible iff its clean source point is. Command: \
+                 `cargo run --release -p pitsil-benches --bin visibility_accuracy -- --noise {}:{} --points {points}`.",
+                noise.label(),
+                if matches!(noise, Noise::Normal(_)) { "normal" } else { "iso" },
+                noise.sigma()
+            ),
+            1,
+        );
+        "noisy_visibility_accuracy"
+    };
     println!("{md}");
     if write {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ACCURACY.md");
-        replace_section(&path, "visibility_accuracy", &md).expect("write ACCURACY.md");
+        replace_section(&path, section, &md).expect("write ACCURACY.md");
         eprintln!("wrote {}", path.display());
     }
 }

@@ -148,11 +148,11 @@ fn quadric_residual(
     let mut count = 0usize;
     for q in all.clone() {
         let (a, h) = row(q);
-        for i in 0..6 {
-            for j in 0..6 {
-                m[i][j] += a[i] * a[j];
+        for (mi, &ai) in m.iter_mut().zip(&a) {
+            for (mij, &aj) in mi.iter_mut().zip(&a) {
+                *mij += ai * aj;
             }
-            m[i][6] += a[i] * h;
+            mi[6] += ai * h;
         }
         count += 1;
     }
@@ -162,11 +162,12 @@ fn quadric_residual(
             return None;
         }
         m.swap(c, piv);
-        for r in 0..6 {
+        let pivot_row = m[c];
+        for (r, row) in m.iter_mut().enumerate() {
             if r != c {
-                let f = m[r][c] / m[c][c];
-                for k in c..7 {
-                    m[r][k] -= f * m[c][k];
+                let f = row[c] / pivot_row[c];
+                for (x, &p) in row[c..].iter_mut().zip(&pivot_row[c..]) {
+                    *x -= f * p;
                 }
             }
         }
