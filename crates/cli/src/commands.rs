@@ -95,6 +95,7 @@ fn reduce_error(input: &Path, e: ReduceError, points: &[DVec3]) -> CliError {
     match e {
         ReduceError::BadOption(m) => CliError::Bad(m),
         ReduceError::Operator(o) => operator_error(input, o, points),
+        ReduceError::Cancelled => CliError::Internal("the reduction was cancelled".into()),
     }
 }
 

@@ -62,24 +62,67 @@ pub fn robust_norm(v: DVec3) -> f64 {
 /// ```
 #[inline]
 pub fn invert_point(p: DVec3, center: DVec3, inversion: Inversion) -> DVec3 {
-    let d = p - center;
-    let r = robust_norm(d);
-    if r == 0.0 {
-        return DVec3::ZERO;
+    match inversion {
+        Inversion::Exponential { gamma } => LogPolar::of(p, center).image(gamma),
+        Inversion::SphericalFlip { radius } => {
+            let d = p - center;
+            let r = robust_norm(d);
+            if r == 0.0 {
+                return DVec3::ZERO;
+            }
+            // Unit direction, computed from the rescaled vector so that tiny or huge d stay accurate.
+            (d / r) * (2.0 * radius - r)
+        }
     }
-    // Unit direction, computed from the rescaled vector so that tiny or huge d stay accurate.
-    let u = d / r;
-    let new_r = match inversion {
-        Inversion::Exponential { gamma } => radial_power(r, gamma),
-        Inversion::SphericalFlip { radius } => 2.0 * radius - r,
-    };
-    u * new_r
 }
 
-/// `r^gamma` for `r > 0`, via `exp(γ ln r)` (no intermediate overflow for any finite `r`).
-#[inline]
-fn radial_power(r: f64, gamma: f64) -> f64 {
-    (gamma * r.ln()).exp()
+/// A point as seen from a centre: the unit direction of `p − C` and the logarithm of its
+/// length, the parts of the exponential inversion that do not depend on γ. Computed once, they
+/// give the image for every γ ([`LogPolar::image`]) exactly as [`invert_point`] does.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LogPolar {
+    /// Unit direction from the centre (zero for the centre itself).
+    pub dir: DVec3,
+    /// `ln ‖p − C‖` (zero for the centre itself).
+    pub ln_r: f64,
+}
+
+impl LogPolar {
+    /// `p` seen from `center`.
+    ///
+    /// ```
+    /// use pitsil_core::{inversion::{invert_point, LogPolar}, DVec3, Inversion};
+    /// let (p, c) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(0.5, 0.0, -1.0));
+    /// let inv = Inversion::Exponential { gamma: -1e-3 };
+    /// assert_eq!(LogPolar::of(p, c).image(-1e-3), invert_point(p, c, inv));
+    /// assert_eq!(LogPolar::of(c, c).image(-1e-3), DVec3::ZERO);
+    /// ```
+    #[inline]
+    pub fn of(p: DVec3, center: DVec3) -> Self {
+        let d = p - center;
+        let r = robust_norm(d);
+        if r == 0.0 {
+            return LogPolar::default();
+        }
+        // Unit direction, computed from the rescaled vector so that tiny or huge d stay accurate.
+        LogPolar {
+            dir: d / r,
+            ln_r: r.ln(),
+        }
+    }
+
+    /// The image `u·r^γ` under the exponential inversion with exponent `gamma`, with `r^γ`
+    /// computed as `exp(γ ln r)` (no intermediate overflow for any finite `r`).
+    ///
+    /// ```
+    /// use pitsil_core::{inversion::LogPolar, DVec3};
+    /// let q = LogPolar::of(DVec3::new(0.0, 4.0, 0.0), DVec3::ZERO).image(0.5);
+    /// assert!((q.y - 2.0).abs() < 1e-15);
+    /// ```
+    #[inline]
+    pub fn image(self, gamma: f64) -> DVec3 {
+        self.dir * (gamma * self.ln_r).exp()
+    }
 }
 
 /// Maps every point of `points` about `center`, writing the images to `out` (cleared first).

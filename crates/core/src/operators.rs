@@ -8,7 +8,7 @@
 //! A point equal to `C` is never selected. Results are indices in input order, ascending.
 
 use crate::hull::{direction_order, HullBuilder, HullError};
-use crate::inversion::{invert_point, Inversion};
+use crate::inversion::{invert_point, Inversion, LogPolar};
 use glam::DVec3;
 use std::fmt;
 
@@ -187,6 +187,55 @@ impl OperatorContext {
             out.sort_unstable();
         }
         Ok(out)
+    }
+
+    /// The exponential-inversion hull of points given by their directions and log-distances
+    /// from the centre ([`LogPolar`]): the positions (into `subset`, or into `rays` when `None`,
+    /// in no particular order) of the points whose images `u·r^γ` are vertices of
+    /// `conv(F(P) ∪ {C})`, the centre itself never among them. The same set as
+    /// [`OperatorContext::hull_of_images_ordered`] on the points (the images are the same
+    /// bits), without recomputing `ln r` for every γ. No parameter checks.
+    ///
+    /// ```
+    /// use pitsil_core::{inversion::LogPolar, operators::OperatorContext, DVec3, Inversion};
+    /// let pts: Vec<DVec3> = (0..200)
+    ///     .map(|i| { let t = i as f64 * 0.7; DVec3::new(t.cos(), t.sin(), (i % 7) as f64 * 0.1) })
+    ///     .collect();
+    /// let c = DVec3::new(0.0, 0.0, 3.0);
+    /// let rays: Vec<LogPolar> = pts.iter().map(|&p| LogPolar::of(p, c)).collect();
+    /// let mut ctx = OperatorContext::new();
+    /// let mut set = ctx.hull_of_log_polar(&rays, -0.01, None).unwrap();
+    /// set.sort_unstable();
+    /// assert_eq!(set, ctx.hull_of_images(&pts, c, Inversion::Exponential { gamma: -0.01 }).unwrap());
+    /// ```
+    pub fn hull_of_log_polar(
+        &mut self,
+        rays: &[LogPolar],
+        gamma: f64,
+        subset: Option<&[u32]>,
+    ) -> Result<Vec<u32>, OperatorError> {
+        let len = subset.map_or(rays.len(), <[u32]>::len);
+        self.images.clear();
+        self.images.reserve(len + 1);
+        // The viewpoint itself, at the origin, goes first.
+        self.images.push(DVec3::ZERO);
+        match subset {
+            Some(s) => self
+                .images
+                .extend(s.iter().map(|&k| rays[k as usize].image(gamma))),
+            None => self.images.extend(rays.iter().map(|r| r.image(gamma))),
+        }
+        if let Some(k) = self.images[1..].iter().position(|q| !q.is_finite()) {
+            return Err(OperatorError::ImageOutOfRange { index: k });
+        }
+        let hull = self.builder.build_presorted(&self.images, 0, false)?;
+        let ray = |k: u32| subset.map_or(k, |s| s[k as usize]) as usize;
+        Ok(hull
+            .vertices
+            .into_iter()
+            .filter(|&k| k > 0 && rays[ray(k - 1)].dir != DVec3::ZERO)
+            .map(|k| k - 1)
+            .collect())
     }
 }
 

@@ -11,11 +11,19 @@
 //! some level j it is in pit level j with `t_i ≤ pit_tone_j`, or in silhouette level j with
 //! `t_i ≤ sil_tone_j`. Levels need not be nested: every level is tested.
 
+mod cascade;
+mod distinct;
+mod session;
+
+pub use session::ViewSession;
+
+use crate::cancel::CancelToken;
 use crate::gamma::auto_gamma;
 use crate::hull::direction_order;
 use crate::inversion::Inversion;
 use crate::operators::{OperatorContext, OperatorError};
 use crate::rng::uniform;
+use crate::HullError;
 use glam::DVec3;
 use std::fmt;
 
@@ -200,6 +208,8 @@ pub enum ReduceError {
     BadOption(String),
     /// An operator failed (degenerate or non-finite input, or an internal hull failure).
     Operator(OperatorError),
+    /// The [`CancelToken`] of the [`Control`] was cancelled: the view is no longer wanted.
+    Cancelled,
 }
 
 impl fmt::Display for ReduceError {
@@ -207,6 +217,7 @@ impl fmt::Display for ReduceError {
         match self {
             ReduceError::BadOption(m) => write!(f, "{m}"),
             ReduceError::Operator(e) => write!(f, "{e}"),
+            ReduceError::Cancelled => write!(f, "cancelled"),
         }
     }
 }
@@ -340,22 +351,8 @@ pub fn visible_mask(
         return Ok(vec![true; points.len()]);
     }
     let order = direction_order(points, viewpoint);
-    visible_mask_in_order(ctx, points, viewpoint, gamma_v, Some(&order))
-}
-
-fn visible_mask_in_order(
-    ctx: &mut OperatorContext,
-    points: &[DVec3],
-    viewpoint: DVec3,
-    gamma_v: f64,
-    order: Option<&[u32]>,
-) -> Result<Vec<bool>, OperatorError> {
-    let v = ctx.hull_of_images_ordered(
-        points,
-        viewpoint,
-        Inversion::Exponential { gamma: gamma_v },
-        order,
-    )?;
+    let inversion = Inversion::Exponential { gamma: gamma_v };
+    let v = ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order))?;
     let mut mask = vec![false; points.len()];
     for i in v {
         mask[i as usize] = true;
@@ -383,56 +380,11 @@ pub fn run_job(
     options: &ReduceOptions,
     job: CascadeJob,
 ) -> Result<Vec<u32>, OperatorError> {
-    let order = direction_order(points, viewpoint);
-    let v = order
-        .iter()
-        .copied()
-        .filter(|&i| visible.get(i as usize) == Some(&true))
-        .collect();
-    let orders = JobOrders {
-        pits: Some(order),
-        v: Some(v),
-    };
-    run_job_in_order(ctx, points, viewpoint, gamma_v, &orders, options, job)
-}
-
-/// Which points the level hulls read, in which order: all of `P` for the pit hulls, `V` for
-/// the silhouette hulls (all of `P` in range mode). `None` stands for every point in the order
-/// given. The order should be coherent in space; [`direction_order`] about the viewpoint serves
-/// every hull of the cascade, since all images about the viewpoint keep the points' directions.
-struct JobOrders {
-    pits: Option<Vec<u32>>,
-    v: Option<Vec<u32>>,
-}
-
-impl JobOrders {
-    /// Points already in direction order: the pit hulls read all, the silhouette hulls `V`.
-    fn v_of(visible: &[bool]) -> Self {
-        let v = (0..visible.len() as u32)
-            .filter(|&k| visible[k as usize])
-            .collect();
-        JobOrders {
-            pits: None,
-            v: Some(v),
-        }
-    }
-}
-
-fn run_job_in_order(
-    ctx: &mut OperatorContext,
-    points: &[DVec3],
-    viewpoint: DVec3,
-    gamma_v: f64,
-    orders: &JobOrders,
-    options: &ReduceOptions,
-    job: CascadeJob,
-) -> Result<Vec<u32>, OperatorError> {
     let g = job_gamma(gamma_v, options, job);
     let inversion = Inversion::Exponential { gamma: g };
+    let mut order = direction_order(points, viewpoint);
     match job {
-        CascadeJob::Pit(_) => {
-            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.pits.as_deref())
-        }
+        CascadeJob::Pit(_) => ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order)),
         CascadeJob::Sil(j) => {
             if !(g > 0.0 && g < 1.0) {
                 return Err(OperatorError::BadParameter(format!(
@@ -440,8 +392,9 @@ fn run_job_in_order(
                     j + 1
                 )));
             }
-            // In range mode V is every point, so this is TPO of P.
-            ctx.hull_of_images_ordered(points, viewpoint, inversion, orders.v.as_deref())
+            // The silhouette hulls read V only (every point in range mode).
+            order.retain(|&i| visible.get(i as usize) == Some(&true));
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order))
         }
     }
 }
@@ -457,6 +410,24 @@ fn run_job_in_order(
 /// assert_eq!(r.selected_indices, vec![1, 2]);
 /// ```
 pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: &[Vec<u32>]) -> Reduction {
+    combine_with(options, gamma_v, visible, |j, member| {
+        member.iter_mut().for_each(|m| *m = false);
+        for &i in &sets[j] {
+            if let Some(m) = member.get_mut(i as usize) {
+                *m = true;
+            }
+        }
+    })
+}
+
+/// [`combine`] with the sets given by `fill_member(j, member)`, which writes into `member`
+/// whether each point is in the hull set of job `j` (in [`cascade_jobs`] order).
+fn combine_with(
+    options: &ReduceOptions,
+    gamma_v: f64,
+    visible: Vec<bool>,
+    mut fill_member: impl FnMut(usize, &mut [bool]),
+) -> Reduction {
     let n = visible.len();
     let jobs = cascade_jobs(options);
     let mut out = Reduction {
@@ -472,13 +443,8 @@ pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: 
     };
     let draws: Vec<f64> = (0..n as u64).map(|i| uniform(options.seed, i)).collect();
     let mut member = vec![false; n];
-    for (job, set) in jobs.iter().zip(sets) {
-        member.iter_mut().for_each(|m| *m = false);
-        for &i in set {
-            if let Some(m) = member.get_mut(i as usize) {
-                *m = true;
-            }
-        }
+    for (k, job) in jobs.iter().enumerate() {
+        fill_member(k, &mut member);
         let (levels, labels, counts, kept, j) = match *job {
             CascadeJob::Pit(j) => (
                 &options.pit_levels,
@@ -562,124 +528,84 @@ pub fn reduce_with_progress(
     options: &ReduceOptions,
     on_hull: &(dyn Fn() + Sync),
 ) -> Result<Reduction, ReduceError> {
-    options.validate()?;
-    let gamma_v = resolve_gamma(points, viewpoint, options);
-    // The points once in direction order about the viewpoint: every hull then reads its input
-    // in sequence (a random gather of a large cloud per hull costs more than the copy).
-    let order = direction_order(points, viewpoint);
-    let sorted: Vec<DVec3> = order.iter().map(|&i| points[i as usize]).collect();
-    let jobs = cascade_jobs(options);
-    // Each hull has its own workspace, dropped when it is done (keeping them for the next job
-    // was measured: about 3% faster at 15M points, for a quarter more peak memory).
-    let run = |orders: &JobOrders, job: CascadeJob| {
-        let mut ctx = OperatorContext::new();
-        let r = run_job_in_order(&mut ctx, &sorted, viewpoint, gamma_v, orders, options, job);
-        on_hull();
-        r
-    };
-    let (visible_sorted, results) = if options.range {
-        on_hull();
-        let orders = JobOrders { pits: None, v: None };
-        let results = run_jobs(&jobs, options.parallel, &orders, &run);
-        (vec![true; sorted.len()], results)
-    } else {
-        let v_hull = || -> Result<Vec<bool>, OperatorError> {
-            let mut ctx = OperatorContext::new();
-            let v = visible_mask_in_order(&mut ctx, &sorted, viewpoint, gamma_v, None)?;
-            on_hull();
-            Ok(v)
-        };
-        cascade_after_v(options, &jobs, &v_hull, &run)
-            .map_err(|e| ReduceError::from(unsort_error(e, &order)))?
-    };
-    drop(sorted);
-    // Back to input indices.
-    let mut visible = vec![false; points.len()];
-    for (k, &v) in visible_sorted.iter().enumerate() {
-        visible[order[k] as usize] = v;
-    }
-    // `combine` only marks members, so the sets need not be sorted again.
-    let sets = results
-        .into_iter()
-        .map(|r| {
-            r.map(|set| set.into_iter().map(|k| order[k as usize]).collect())
-                .map_err(|e| unsort_error(e, &order))
-        })
-        .collect::<Result<Vec<Vec<u32>>, _>>()?;
-    Ok(combine(options, gamma_v, visible, &sets))
-}
-
-/// An error about sorted point `k` names input point `order[k]`.
-fn unsort_error(e: OperatorError, order: &[u32]) -> OperatorError {
-    match e {
-        OperatorError::ImageOutOfRange { index } if index < order.len() => OperatorError::ImageOutOfRange {
-            index: order[index] as usize,
+    reduce_with(
+        points,
+        viewpoint,
+        options,
+        &Control {
+            on_hull,
+            cancel: None,
         },
-        OperatorError::Hull(crate::HullError::NonFinite { index }) if index < order.len() => {
-            OperatorError::Hull(crate::HullError::NonFinite {
-                index: order[index] as usize,
-            })
+    )
+}
+
+/// What a caller of [`reduce_with`] can do while it runs: follow its progress and cancel it.
+///
+/// ```
+/// use pitsil_core::{cancel::CancelToken, reduce::Control};
+/// let token = CancelToken::new();
+/// let control = Control { cancel: Some(&token), ..Control::default() };
+/// assert!(control.cancel.is_some());
+/// ```
+#[derive(Clone, Copy)]
+pub struct Control<'a> {
+    /// Called after each hull (V, then every cascade level; from the worker thread that
+    /// finished it), e.g. to advance a progress bar.
+    pub on_hull: &'a (dyn Fn() + Sync),
+    /// When this token is cancelled the reduction stops before its next hull and returns
+    /// [`ReduceError::Cancelled`].
+    pub cancel: Option<&'a CancelToken>,
+}
+
+impl Default for Control<'_> {
+    fn default() -> Self {
+        Control {
+            on_hull: &|| {},
+            cancel: None,
         }
-        e => e,
     }
 }
 
-type JobResults = Vec<Result<Vec<u32>, OperatorError>>;
+impl fmt::Debug for Control<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Control")
+            .field("cancel", &self.cancel)
+            .finish_non_exhaustive()
+    }
+}
 
-/// `V` (from `v_hull`), then the level hulls (in [`cascade_jobs`] order). The pit hulls do not
-/// need `V`, so in parallel they start at once, beside `V`'s hull; the silhouette hulls follow.
-fn cascade_after_v<V, F>(
+/// [`reduce`] under a [`Control`]: progress after each hull, and cancellation, checked before
+/// each hull, which ends the work with [`ReduceError::Cancelled`]. Unless cancelled, the same
+/// result as [`reduce`].
+///
+/// ```
+/// use pitsil_core::{cancel::CancelToken, reduce::{reduce_with, Control}, DVec3, ReduceError, ReduceOptions};
+/// let pts: Vec<DVec3> = (0..500).map(|i| {
+///     let t = i as f64 * 2.399963;
+///     let z = 1.0 - 2.0 * (i as f64 + 0.5) / 500.0;
+///     let r = (1.0 - z * z).sqrt();
+///     DVec3::new(r * t.cos(), r * t.sin(), z)
+/// }).collect();
+/// let (c, o) = (DVec3::new(0.0, 0.0, 5.0), ReduceOptions::default());
+/// let token = CancelToken::new();
+/// let control = Control { cancel: Some(&token), ..Control::default() };
+/// assert_eq!(reduce_with(&pts, c, &o, &control).unwrap(), pitsil_core::reduce(&pts, c, &o).unwrap());
+/// token.cancel(); // the camera moved on
+/// assert_eq!(reduce_with(&pts, c, &o, &control), Err(ReduceError::Cancelled));
+/// ```
+pub fn reduce_with(
+    points: &[DVec3],
+    viewpoint: DVec3,
     options: &ReduceOptions,
-    jobs: &[CascadeJob],
-    v_hull: &V,
-    run: &F,
-) -> Result<(Vec<bool>, JobResults), OperatorError>
-where
-    V: Fn() -> Result<Vec<bool>, OperatorError> + Sync,
-    F: Fn(&JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
-{
-    #[cfg(feature = "parallel")]
-    if options.parallel && rayon::current_num_threads() > 1 {
-        let (pits, sils): (Vec<CascadeJob>, Vec<CascadeJob>) =
-            jobs.iter().partition(|j| matches!(j, CascadeJob::Pit(_)));
-        let all = JobOrders { pits: None, v: None };
-        let (pit_results, rest) = rayon::join(
-            || run_jobs(&pits, true, &all, run),
-            || -> Result<(Vec<bool>, JobResults), OperatorError> {
-                let visible = v_hull()?;
-                let orders = JobOrders::v_of(&visible);
-                let sil_results = run_jobs(&sils, true, &orders, run);
-                Ok((visible, sil_results))
-            },
-        );
-        let (visible, sil_results) = rest?;
-        let mut results = pit_results;
-        results.extend(sil_results);
-        return Ok((visible, results));
-    }
-    let visible = v_hull()?;
-    let orders = JobOrders::v_of(&visible);
-    let results = run_jobs(jobs, options.parallel, &orders, run);
-    Ok((visible, results))
+    control: &Control,
+) -> Result<Reduction, ReduceError> {
+    ViewSession::new(points).reduce_with(viewpoint, options, control)
 }
 
-#[cfg(feature = "parallel")]
-fn run_jobs<F>(jobs: &[CascadeJob], parallel: bool, orders: &JobOrders, run: &F) -> JobResults
-where
-    F: Fn(&JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError> + Sync,
-{
-    use rayon::prelude::*;
-    if parallel && rayon::current_num_threads() > 1 {
-        jobs.par_iter().map(|&job| run(orders, job)).collect()
-    } else {
-        jobs.iter().map(|&job| run(orders, job)).collect()
+/// The first point with a NaN or infinite coordinate, as the error the hulls give for it.
+fn check_finite(points: &[DVec3]) -> Result<(), ReduceError> {
+    match points.iter().position(|p| !p.is_finite()) {
+        Some(index) => Err(OperatorError::Hull(HullError::NonFinite { index }).into()),
+        None => Ok(()),
     }
-}
-
-#[cfg(not(feature = "parallel"))]
-fn run_jobs<F>(jobs: &[CascadeJob], _parallel: bool, orders: &JobOrders, run: &F) -> JobResults
-where
-    F: Fn(&JobOrders, CascadeJob) -> Result<Vec<u32>, OperatorError>,
-{
-    jobs.iter().map(|&job| run(orders, job)).collect()
 }

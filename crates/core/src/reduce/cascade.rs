@@ -1,0 +1,223 @@
+//! The hulls of one view: the distinct points in direction order about the viewpoint, as
+//! directions and log-distances ([`LogPolar`]), read by every hull of the cascade; the hulls
+//! scheduled on the workers, each taking a reused workspace; the sets combined per input point.
+//!
+//! Every inversion about the viewpoint keeps directions, so one direction order serves all
+//! seven hulls (each reads its input in sequence), and `ln r` is computed once per point
+//! instead of once per hull. Each worker keeps its workspace (images, faces, insertion order)
+//! from one hull to the next, and a [`super::ViewSession`] keeps them from one view to the next:
+//! their pages stay mapped, so later hulls do not fault in fresh memory.
+
+use super::distinct::Distinct;
+use super::{
+    cascade_jobs, combine_with, job_gamma, CascadeJob, Control, ReduceError, ReduceOptions, Reduction,
+};
+use crate::hull::direction_order;
+use crate::inversion::LogPolar;
+use crate::operators::{OperatorContext, OperatorError};
+use crate::HullError;
+use glam::DVec3;
+use std::sync::Mutex;
+
+/// Operator workspaces shared by the workers: a hull takes one (a new one if none is free) and
+/// gives it back, so there are never more than the number of hulls running at once.
+#[derive(Default)]
+pub(crate) struct Workspaces(Mutex<Vec<OperatorContext>>);
+
+impl Workspaces {
+    fn with<R>(&self, f: impl FnOnce(&mut OperatorContext) -> R) -> R {
+        let taken = self.0.lock().unwrap_or_else(|e| e.into_inner()).pop();
+        let mut ctx = taken.unwrap_or_default();
+        let r = f(&mut ctx);
+        self.0.lock().unwrap_or_else(|e| e.into_inner()).push(ctx);
+        r
+    }
+}
+
+/// The distinct points seen from one viewpoint, in direction order.
+#[derive(Default)]
+pub(crate) struct ViewRays {
+    /// Direction and log-distance of the distinct point at each position.
+    rays: Vec<LogPolar>,
+    /// The distinct point at each position.
+    order: Vec<u32>,
+    /// Position of each input point (of its distinct point).
+    position: Vec<u32>,
+    /// Scratch: position of each distinct point.
+    position_of_distinct: Vec<u32>,
+}
+
+impl ViewRays {
+    /// Refills `self` for `viewpoint` (the buffers are reused).
+    pub fn fill(&mut self, points: &[DVec3], distinct: &Distinct, viewpoint: DVec3) {
+        let pts = distinct.points(points);
+        self.order = direction_order(pts, viewpoint);
+        self.rays.clear();
+        self.rays.extend(
+            self.order
+                .iter()
+                .map(|&d| LogPolar::of(pts[d as usize], viewpoint)),
+        );
+        self.position_of_distinct.clear();
+        self.position_of_distinct.resize(pts.len(), 0);
+        for (k, &d) in self.order.iter().enumerate() {
+            self.position_of_distinct[d as usize] = k as u32;
+        }
+        self.position.clear();
+        self.position
+            .extend((0..points.len()).map(|i| self.position_of_distinct[distinct.of_input(i) as usize]));
+    }
+
+    /// An error about position `k` names the first input point there.
+    fn input_error(&self, e: OperatorError, distinct: &Distinct) -> ReduceError {
+        match e {
+            OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
+                index: distinct.first_input(self.order[index]),
+            }
+            .into(),
+            OperatorError::Hull(HullError::Cancelled) => ReduceError::Cancelled,
+            e => e.into(),
+        }
+    }
+}
+
+/// A hull's set as positions (into the rays), in no particular order.
+type HullSet = Result<Vec<u32>, OperatorError>;
+
+/// The cascade of `options` on `rays` (made by [`ViewRays::fill`] for these points and
+/// `viewpoint`), with γv already resolved.
+pub(crate) fn run(
+    points_len: usize,
+    distinct: &Distinct,
+    rays: &ViewRays,
+    gamma_v: f64,
+    options: &ReduceOptions,
+    workspaces: &Workspaces,
+    control: &Control,
+) -> Result<Reduction, ReduceError> {
+    let jobs = cascade_jobs(options);
+    let n = rays.rays.len();
+    // One hull: the cancellation check before it, the progress tick after it.
+    let hull = |gamma: f64, subset: Option<&[u32]>| -> HullSet {
+        if control.cancel.is_some_and(|c| c.is_cancelled()) {
+            return Err(OperatorError::Hull(HullError::Cancelled));
+        }
+        let set = workspaces.with(|ctx| ctx.hull_of_log_polar(&rays.rays, gamma, subset))?;
+        (control.on_hull)();
+        Ok(match subset {
+            Some(s) => set.into_iter().map(|k| s[k as usize]).collect(),
+            None => set,
+        })
+    };
+    let job = |v: Option<&[u32]>, job: CascadeJob| -> HullSet {
+        let g = job_gamma(gamma_v, options, job);
+        match job {
+            CascadeJob::Pit(_) => hull(g, None),
+            CascadeJob::Sil(j) => {
+                if !(g > 0.0 && g < 1.0) {
+                    return Err(OperatorError::BadParameter(format!(
+                        "silhouette level {} gives TPO gamma {g}, outside (0, 1)",
+                        j + 1
+                    )));
+                }
+                // In range mode V is every point, so this is TPO of P.
+                hull(g, v)
+            }
+        }
+    };
+    let v_then_sils = |sils: &[CascadeJob]| -> Result<(Option<Vec<u32>>, Vec<HullSet>), OperatorError> {
+        if options.range {
+            if let Some(c) = control.cancel {
+                if c.is_cancelled() {
+                    return Err(OperatorError::Hull(HullError::Cancelled));
+                }
+            }
+            (control.on_hull)();
+            return Ok((None, run_jobs(sils, options.parallel, &|j| job(None, j))));
+        }
+        let mut v = hull(gamma_v, None)?;
+        // The silhouette hulls read V in direction order.
+        v.sort_unstable();
+        let sets = run_jobs(sils, options.parallel, &|j| job(Some(&v), j));
+        Ok((Some(v), sets))
+    };
+    let (pits, sils): (Vec<CascadeJob>, Vec<CascadeJob>) =
+        jobs.iter().partition(|j| matches!(j, CascadeJob::Pit(_)));
+    // The pit hulls do not need V: in parallel they start at once, beside V's hull.
+    let (pit_sets, rest) = if options.parallel && workers() > 1 {
+        join(|| run_jobs(&pits, true, &|j| job(None, j)), || v_then_sils(&sils))
+    } else {
+        let rest = v_then_sils(&sils);
+        let pit_sets = match rest {
+            Ok(_) => run_jobs(&pits, false, &|j| job(None, j)),
+            Err(_) => Vec::new(),
+        };
+        (pit_sets, rest)
+    };
+    let (v, sil_sets) = rest.map_err(|e| rays.input_error(e, distinct))?;
+    let mut in_v = vec![v.is_none(); n];
+    for &k in v.iter().flatten() {
+        in_v[k as usize] = true;
+    }
+    let visible: Vec<bool> = rays.position.iter().map(|&k| in_v[k as usize]).collect();
+    drop(in_v);
+    let sets = pit_sets
+        .into_iter()
+        .chain(sil_sets)
+        .collect::<Result<Vec<Vec<u32>>, _>>()
+        .map_err(|e| rays.input_error(e, distinct))?;
+    debug_assert_eq!(visible.len(), points_len);
+    let mut in_set = vec![false; n];
+    Ok(combine_with(options, gamma_v, visible, |j, member| {
+        in_set.iter_mut().for_each(|m| *m = false);
+        for &k in &sets[j] {
+            in_set[k as usize] = true;
+        }
+        for (m, &k) in member.iter_mut().zip(&rays.position) {
+            *m = in_set[k as usize];
+        }
+    }))
+}
+
+#[cfg(feature = "parallel")]
+fn workers() -> usize {
+    rayon::current_num_threads()
+}
+
+#[cfg(not(feature = "parallel"))]
+fn workers() -> usize {
+    1
+}
+
+#[cfg(feature = "parallel")]
+fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
+    rayon::join(a, b)
+}
+
+#[cfg(not(feature = "parallel"))]
+fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+    (a(), b())
+}
+
+#[cfg(feature = "parallel")]
+fn run_jobs(
+    jobs: &[CascadeJob],
+    parallel: bool,
+    run: &(dyn Fn(CascadeJob) -> HullSet + Sync),
+) -> Vec<HullSet> {
+    use rayon::prelude::*;
+    if parallel && workers() > 1 {
+        jobs.par_iter().map(|&job| run(job)).collect()
+    } else {
+        jobs.iter().map(|&job| run(job)).collect()
+    }
+}
+
+#[cfg(not(feature = "parallel"))]
+fn run_jobs(
+    jobs: &[CascadeJob],
+    _parallel: bool,
+    run: &(dyn Fn(CascadeJob) -> HullSet + Sync),
+) -> Vec<HullSet> {
+    jobs.iter().map(|&job| run(job)).collect()
+}

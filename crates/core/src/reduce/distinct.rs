@@ -1,0 +1,122 @@
+//! The distinct points of a cloud: exact duplicates merged before the hulls.
+//!
+//! A hull reports every exact duplicate of an extreme point as a vertex, which it finds by
+//! looking up each vertex among the points it dropped with an exact zero sign; on scans with
+//! duplicates that lookup is a noticeable part of every hull. The images of equal points are
+//! equal under every inversion, so the cascade runs its hulls once per distinct point and gives
+//! each duplicate its representative's answer: the same sets, bit for bit. Coordinates are
+//! compared as the hull compares them, `+0.0` and `−0.0` alike.
+
+use crate::rng::mix64;
+use glam::DVec3;
+
+/// The distinct points of a cloud and which one each input point is.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Distinct {
+    /// The distinct points, in the order of their first occurrence (empty for the identity).
+    points: Vec<DVec3>,
+    /// Distinct point of each input point (empty when all points are distinct: the identity).
+    of_input: Vec<u32>,
+    /// Input index of each distinct point's first occurrence (empty for the identity).
+    first: Vec<u32>,
+}
+
+/// The bits the hull compares: `+0.0` for both zeros.
+fn key(p: DVec3) -> [u64; 3] {
+    [
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    ]
+}
+
+impl Distinct {
+    /// Merges the exact duplicates of `points` (one pass over a hash table of twice their
+    /// number of slots).
+    pub fn of(points: &[DVec3]) -> Self {
+        let n = points.len();
+        let slots = (2 * n).next_power_of_two().max(16);
+        let mask = slots - 1;
+        let mut table = vec![u32::MAX; slots];
+        let mut first: Vec<u32> = Vec::with_capacity(n);
+        let mut of_input: Vec<u32> = Vec::with_capacity(n);
+        for (i, &p) in points.iter().enumerate() {
+            let k = key(p);
+            let mut h = mix64(k[0] ^ mix64(k[1] ^ mix64(k[2]))) as usize & mask;
+            let d = loop {
+                let d = table[h];
+                if d == u32::MAX {
+                    table[h] = first.len() as u32;
+                    first.push(i as u32);
+                    break first.len() as u32 - 1;
+                }
+                if key(points[first[d as usize] as usize]) == k {
+                    break d;
+                }
+                h = (h + 1) & mask;
+            };
+            of_input.push(d);
+        }
+        drop(table);
+        if first.len() == n {
+            return Distinct::default();
+        }
+        Distinct {
+            points: first.iter().map(|&i| points[i as usize]).collect(),
+            of_input,
+            first,
+        }
+    }
+
+    /// The distinct points of `input` (the cloud this was made of).
+    pub fn points<'a>(&'a self, input: &'a [DVec3]) -> &'a [DVec3] {
+        if self.first.is_empty() {
+            input
+        } else {
+            &self.points
+        }
+    }
+
+    /// The distinct point of input point `i`.
+    #[inline]
+    pub fn of_input(&self, i: usize) -> u32 {
+        if self.of_input.is_empty() {
+            i as u32
+        } else {
+            self.of_input[i]
+        }
+    }
+
+    /// The first input point equal to distinct point `d`.
+    pub fn first_input(&self, d: u32) -> usize {
+        if self.first.is_empty() {
+            d as usize
+        } else {
+            self.first[d as usize] as usize
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn duplicates_and_signed_zeros_merge() {
+        let pts = [
+            DVec3::new(1.0, 0.0, 2.0),
+            DVec3::new(3.0, 4.0, 5.0),
+            DVec3::new(1.0, -0.0, 2.0),
+            DVec3::new(3.0, 4.0, 5.0),
+            DVec3::new(3.0, 4.0, 5.000001),
+        ];
+        let d = Distinct::of(&pts);
+        assert_eq!(d.points(&pts), &[pts[0], pts[1], pts[4]]);
+        let of: Vec<u32> = (0..5).map(|i| d.of_input(i)).collect();
+        assert_eq!(of, vec![0, 1, 0, 1, 2]);
+        assert_eq!(d.first_input(2), 4);
+        let all = Distinct::of(&pts[..2]);
+        assert_eq!((all.of_input(1), all.first_input(1)), (1, 1));
+        assert_eq!(all.points(&pts[..2]).len(), 2);
+    }
+}

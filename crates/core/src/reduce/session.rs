@@ -1,0 +1,104 @@
+//! Reductions of one cloud from successive viewpoints (a camera orbiting it).
+
+use super::cascade::{self, ViewRays, Workspaces};
+use super::distinct::Distinct;
+use super::{check_finite, resolve_gamma, Control, ReduceError, ReduceOptions, Reduction};
+use crate::operators::OperatorError;
+use glam::DVec3;
+
+/// A cloud held for reductions from successive viewpoints, each result identical to
+/// [`crate::reduce`]'s from that viewpoint.
+///
+/// What does not depend on the view is done once: the finiteness check and the merging of
+/// exact duplicates. What does is done in memory kept from the previous view: the direction
+/// order and log-distances of the points, and every worker's hull workspace (images, faces,
+/// insertion order), whose pages then stay mapped. The session holds about as much memory
+/// between views as one reduction needs at its peak; drop it to free that.
+///
+/// ```
+/// use pitsil_core::{reduce::ViewSession, DVec3, ReduceOptions};
+/// let pts: Vec<DVec3> = (0..3000)
+///     .map(|i| {
+///         let t = i as f64 * 2.399963;
+///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 3000.0;
+///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+///         DVec3::new(r * t.cos(), r * t.sin(), z)
+///     })
+///     .collect();
+/// let o = ReduceOptions::default();
+/// let mut session = ViewSession::new(&pts);
+/// for k in 0..3 {
+///     let a = k as f64 * 2f64.to_radians();
+///     let eye = DVec3::new(5.0 * a.sin(), 0.0, 5.0 * a.cos());
+///     assert_eq!(session.reduce(eye, &o).unwrap(), pitsil_core::reduce(&pts, eye, &o).unwrap());
+/// }
+/// ```
+pub struct ViewSession<'a> {
+    points: &'a [DVec3],
+    finite: Result<(), ReduceError>,
+    distinct: Distinct,
+    rays: ViewRays,
+    workspaces: Workspaces,
+}
+
+impl<'a> ViewSession<'a> {
+    /// A session for `points` (all finite, else every reduction returns the error for the
+    /// first bad point).
+    pub fn new(points: &'a [DVec3]) -> Self {
+        let finite = check_finite(points);
+        ViewSession {
+            points,
+            distinct: if finite.is_ok() {
+                Distinct::of(points)
+            } else {
+                Distinct::default()
+            },
+            finite,
+            rays: ViewRays::default(),
+            workspaces: Workspaces::default(),
+        }
+    }
+
+    /// The points of the session.
+    ///
+    /// ```
+    /// let pts = [pitsil_core::DVec3::X];
+    /// assert_eq!(pitsil_core::reduce::ViewSession::new(&pts).points().len(), 1);
+    /// ```
+    pub fn points(&self) -> &'a [DVec3] {
+        self.points
+    }
+
+    /// [`crate::reduce`] of the session's points from `viewpoint`.
+    pub fn reduce(&mut self, viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
+        self.reduce_with(viewpoint, options, &Control::default())
+    }
+
+    /// [`super::reduce_with`] of the session's points from `viewpoint`.
+    pub fn reduce_with(
+        &mut self,
+        viewpoint: DVec3,
+        options: &ReduceOptions,
+        control: &Control,
+    ) -> Result<Reduction, ReduceError> {
+        options.validate()?;
+        if !viewpoint.is_finite() {
+            return Err(OperatorError::NonFiniteViewpoint.into());
+        }
+        self.finite.clone()?;
+        if control.cancel.is_some_and(|c| c.is_cancelled()) {
+            return Err(ReduceError::Cancelled);
+        }
+        let gamma_v = resolve_gamma(self.points, viewpoint, options);
+        self.rays.fill(self.points, &self.distinct, viewpoint);
+        cascade::run(
+            self.points.len(),
+            &self.distinct,
+            &self.rays,
+            gamma_v,
+            options,
+            &self.workspaces,
+            control,
+        )
+    }
+}
