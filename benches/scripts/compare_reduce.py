@@ -2,14 +2,17 @@
 """The paper's default cascade (7 hulls) with pitsil vs the same cascade in numpy + scipy (qhull).
 
 Usage: python3 benches/scripts/compare_reduce.py [--pitsil target/release/pitsil] [--repeat 3]
-       [--model ../shared/data/extra/stanford_dragon_vrip.ply.gz]
+       [--model ../shared/data/extra/stanford_dragon_vrip.ply.gz] [--other OTHER_PITSIL]
 
 The model is converted once to a binary little-endian PLY (float64 x,y,z) so that parsers are not
-what is timed. Both sides use the paper's parameters: gamma_v = -1e-5, pit e = (0.01, 0.002, 0.001),
-silhouette s = pitsil's defaults, tones (1, 0.5, 0.25). pitsil is timed as a whole process
+what is timed. Both sides use the paper's parameters: gamma_v = -1e-5, pit e = (0.01, 0.002, 0.001), the same
+three values for the silhouettes (TPO gamma = -gamma_v / s), tones (1, 0.5, 0.25). pitsil is timed as a whole process
 (`pitsil reduce ... --indices`; one untimed run writes `--labels` for the agreement check), with the default thread pool and with RAYON_NUM_THREADS=1; the
 reference is timed in-process (the hulls and set logic). It prints medians, the ratio, and how
 well the two label sets agree (qhull is not exact, so a few near-degenerate points may differ).
+`--other` times a second pitsil binary (e.g. an older build) in the same interleaved runs, on 2
+threads, and checks that its `--indices` output is byte for byte the same. The ratio printed is
+the median over the runs of (reference time / pitsil time) of the same round.
 """
 import argparse, gzip, os, shutil, statistics, subprocess, sys, tempfile, time
 import numpy as np
@@ -17,7 +20,7 @@ from scipy.spatial import ConvexHull
 
 GAMMA_V = -1e-5
 PIT_E = (0.01, 0.002, 0.001)
-SIL_E = (0.5, 0.25, 0.125)
+SIL_E = PIT_E
 TONES = (1.0, 0.5, 0.25)
 
 
@@ -83,6 +86,7 @@ def main():
     ap.add_argument("--pitsil", default=os.path.join(here, "../../target/release/pitsil"))
     ap.add_argument("--model", default=os.path.join(here, "../../../shared/data/extra/stanford_dragon_vrip.ply.gz"))
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--other", help="a second pitsil binary to time and compare")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="pitsil-reduce-")
     pts = read_ascii_ply(a.model)
@@ -99,13 +103,18 @@ def main():
     p = subprocess.run(cmd + ["--labels", os.path.join(tmp, "labels.csv")], capture_output=True, text=True)
     if p.returncode:
         sys.exit(p.stderr)
-    times = {"2 threads": [], "1 thread": []}
+    runs = [("2 threads", a.pitsil, {}), ("1 thread", a.pitsil, {"RAYON_NUM_THREADS": "1"})]
+    if a.other:
+        runs.append(("other, 2 threads", a.other, {}))
+    times = {key: [] for key, _, _ in runs}
     ref = []
     # Interleaved, so that both sides see the same load.
     for _ in range(a.repeat):
-        for key, env in (("2 threads", {}), ("1 thread", {"RAYON_NUM_THREADS": "1"})):
+        for key, binary, env in runs:
+            out = os.path.join(tmp, "sel-other.txt" if binary != a.pitsil else "sel.txt")
+            run = [binary] + cmd[1:-2] + [out, "-q"]
             t = time.perf_counter()
-            p = subprocess.run(cmd, env={**os.environ, **env}, capture_output=True, text=True)
+            p = subprocess.run(run, env={**os.environ, **env}, capture_output=True, text=True)
             times[key].append(time.perf_counter() - t)
             if p.returncode:
                 sys.exit(p.stderr)
@@ -116,13 +125,21 @@ def main():
     agree_v = np.mean(lab[:, 1].astype(bool) == vis)
     agree_p = np.mean(lab[:, 2] == pit)
     agree_s = np.mean(lab[:, 3] == sil)
+    if a.other:
+        with open(os.path.join(tmp, "sel.txt"), "rb") as f1, open(os.path.join(tmp, "sel-other.txt"), "rb") as f2:
+            same = f1.read() == f2.read()
     m2, m1, mr = (statistics.median(times["2 threads"]), statistics.median(times["1 thread"]), statistics.median(ref))
+    ratio = {key: statistics.median(r / t for r, t in zip(ref, times[key])) for key in times}
     print(f"model: {os.path.basename(a.model)} ({len(pts):,} points), viewpoint {vp}")
     print("| run | median wall | vs numpy+scipy |")
     print("|---|---|---|")
     print(f"| numpy + scipy.spatial.ConvexHull, 7 hulls (in-process) | {mr:.3f} s | 1.0x |")
-    print(f"| pitsil reduce, whole process, 2 threads | {m2:.3f} s | {mr / m2:.1f}x |")
-    print(f"| pitsil reduce, whole process, RAYON_NUM_THREADS=1 | {m1:.3f} s | {mr / m1:.1f}x |")
+    print(f"| pitsil reduce, whole process, 2 threads | {m2:.3f} s | {ratio['2 threads']:.1f}x |")
+    print(f"| pitsil reduce, whole process, RAYON_NUM_THREADS=1 | {m1:.3f} s | {ratio['1 thread']:.1f}x |")
+    if a.other:
+        mo = statistics.median(times["other, 2 threads"])
+        print(f"| {a.other}, whole process, 2 threads | {mo:.3f} s | {ratio['other, 2 threads']:.1f}x |")
+        print(f"--indices of {a.other}: {'identical' if same else 'DIFFERENT'}")
     print(f"parallel speed-up of the levels (1 thread / 2 threads): {m1 / m2:.2f}x")
     print(f"label agreement with the qhull reference: visible {agree_v:.5f}, pit_level {agree_p:.5f}, sil_level {agree_s:.5f}")
     shutil.rmtree(tmp, ignore_errors=True)
