@@ -365,11 +365,18 @@ pub fn visible_mask(
 ///
 /// ```
 /// use pitsil_core::{reduce::*, operators::OperatorContext, DVec3, ReduceOptions};
-/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let pts: Vec<DVec3> = (0..300)
+///     .map(|i| { let t = i as f64 * 2.4; let z = 1.0 - i as f64 / 150.0; let r = (1.0 - z * z).sqrt();
+///                DVec3::new(r * t.cos(), r * t.sin(), z) * (1.0 + 0.1 * (5.0 * t).sin()) })
+///     .collect();
 /// let o = ReduceOptions::default();
 /// let mut ctx = OperatorContext::new();
-/// let set = run_job(&mut ctx, &pts, DVec3::splat(3.0), -0.1, &[true; 4], &o, CascadeJob::Pit(0)).unwrap();
-/// assert!(set.len() <= 4);
+/// let (c, g) = (DVec3::splat(3.0), -1e-3);
+/// let set = run_job(&mut ctx, &pts, c, g, &[true; 4], &o, CascadeJob::Pit(0)).unwrap();
+/// // Pit level 1's hull is HPR with its own γ.
+/// let gamma = job_gamma(g, &o, CascadeJob::Pit(0));
+/// assert_eq!(set, pitsil_core::hpr(&pts, c, pitsil_core::Inversion::Exponential { gamma }).unwrap());
+/// assert!(!set.is_empty() && set.len() < pts.len());
 /// ```
 pub fn run_job(
     ctx: &mut OperatorContext,
@@ -552,8 +559,8 @@ pub struct Control<'a> {
     /// Called after each hull (V, then every cascade level; from the worker thread that
     /// finished it), e.g. to advance a progress bar.
     pub on_hull: &'a (dyn Fn() + Sync),
-    /// When this token is cancelled the reduction stops before its next hull and returns
-    /// [`ReduceError::Cancelled`].
+    /// When this token is cancelled the reduction stops (before its next hull, and inside a
+    /// hull within a few thousand insertions) and returns [`ReduceError::Cancelled`].
     pub cancel: Option<&'a CancelToken>,
 }
 
@@ -575,7 +582,8 @@ impl fmt::Debug for Control<'_> {
 }
 
 /// [`reduce`] under a [`Control`]: progress after each hull, and cancellation, checked before
-/// each hull, which ends the work with [`ReduceError::Cancelled`]. Unless cancelled, the same
+/// each hull and every few thousand insertions inside one, which ends the work with
+/// [`ReduceError::Cancelled`]. Unless cancelled, the same
 /// result as [`reduce`].
 ///
 /// ```

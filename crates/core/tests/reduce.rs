@@ -3,10 +3,12 @@
 mod common;
 
 use common::Rng;
-use pitsil_core::reduce::{cascade_jobs, combine, run_job, visible_mask};
+use pitsil_core::cancel::CancelToken;
+use pitsil_core::reduce::{cascade_jobs, combine, reduce_with, run_job, visible_mask, Control, ViewSession};
 use pitsil_core::{
     hpr, operators::OperatorContext, rng::uniform, tpo, DVec3, GammaChoice, Inversion, Level, ReduceOptions,
 };
+use std::time::{Duration, Instant};
 
 fn bumpy_sphere(n: usize, seed: u64) -> Vec<DVec3> {
     let mut r = Rng(seed);
@@ -39,9 +41,18 @@ fn reference(points: &[DVec3], c: DVec3, o: &ReduceOptions, g: f64) -> Expected 
     let mut sil = vec![0u8; n];
     let mut sel = vec![false; n];
     for (j, l) in o.pit_levels.iter().enumerate() {
+        // Paper Eq. 5 for a fixed γv; with the automatic γv, −3e−3 at e = 0.01 scaled by
+        // 0.01/e, or γv where γv is the stronger (more negative).
         let gp = match o.gamma_v {
             GammaChoice::Fixed(_) => g / l.e,
-            GammaChoice::Auto => (pitsil_core::reduce::AUTO_PIT_GAMMA * 0.01 / l.e).min(g),
+            GammaChoice::Auto => {
+                let fixed = -3e-3 * (0.01 / l.e);
+                if g < fixed {
+                    g
+                } else {
+                    fixed
+                }
+            }
         };
         let keep = hpr(points, c, Inversion::Exponential { gamma: gp }).unwrap();
         for &i in &vi {
@@ -190,5 +201,76 @@ fn options_are_validated() {
             pitsil_core::reduce(&[DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE], DVec3::splat(3.0), &o),
             Err(pitsil_core::ReduceError::BadOption(_))
         ));
+    }
+}
+
+#[test]
+fn a_cancelled_reduction_stops_promptly_and_an_uncancelled_one_is_unchanged() {
+    let pts = bumpy_sphere(400_000, 11);
+    let (c, o) = (DVec3::new(0.3, 0.2, 4.0), ReduceOptions::paper());
+    let t = Instant::now();
+    let full = pitsil_core::reduce(&pts, c, &o).unwrap();
+    let full_time = t.elapsed();
+    // Not cancelled: the same result.
+    let token = CancelToken::new();
+    let control = Control {
+        cancel: Some(&token),
+        ..Control::default()
+    };
+    assert_eq!(reduce_with(&pts, c, &o, &control).unwrap(), full);
+    // Cancelled while the hulls run: it returns Cancelled well before a full run would end.
+    let wait = full_time / 10;
+    let (r, stopped_after) = std::thread::scope(|s| {
+        let canceller = s.spawn(|| {
+            std::thread::sleep(wait);
+            token.cancel();
+            Instant::now()
+        });
+        let r = reduce_with(&pts, c, &o, &control);
+        let end = Instant::now();
+        (r, end.saturating_duration_since(canceller.join().unwrap()))
+    });
+    assert_eq!(r, Err(pitsil_core::ReduceError::Cancelled));
+    println!("full run {full_time:?}; cancelled after {wait:?}, stopped {stopped_after:?} later");
+    assert!(
+        stopped_after < full_time / 3 + Duration::from_millis(20),
+        "stopped {stopped_after:?} after the cancel; a full run takes {full_time:?}"
+    );
+    // Already cancelled: no hull runs at all.
+    let hulls = std::sync::atomic::AtomicUsize::new(0);
+    let counted = Control {
+        on_hull: &|| {
+            hulls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        },
+        cancel: Some(&token),
+    };
+    assert_eq!(
+        reduce_with(&pts, c, &o, &counted),
+        Err(pitsil_core::ReduceError::Cancelled)
+    );
+    assert_eq!(hulls.load(std::sync::atomic::Ordering::Relaxed), 0);
+}
+
+#[test]
+fn a_session_gives_reduce_from_every_viewpoint() {
+    // With exact duplicates and a point at one of the viewpoints.
+    let mut pts = bumpy_sphere(6000, 12);
+    pts.extend_from_within(100..400);
+    let eye = DVec3::new(0.0, 0.5, 4.0);
+    pts.push(eye);
+    let o = ReduceOptions::default().with_seed(2);
+    let mut session = ViewSession::new(&pts);
+    for k in 0..4 {
+        let a = (k as f64 * 2.0).to_radians();
+        let c = DVec3::new(4.0 * a.sin(), 0.5, 4.0 * a.cos());
+        let r = session.reduce(c, &o).unwrap();
+        assert_eq!(r, pitsil_core::reduce(&pts, c, &o).unwrap());
+        assert!(!r.selected[pts.len() - 1] || k > 0);
+        // Duplicates share their representative's labels.
+        for i in 100..400 {
+            assert_eq!(r.pit_level[i], r.pit_level[6000 + i - 100]);
+            assert_eq!(r.sil_level[i], r.sil_level[6000 + i - 100]);
+        }
+        check(&pts, c, &o.clone().with_gamma_v(GammaChoice::Fixed(r.gamma_v)));
     }
 }

@@ -102,7 +102,11 @@ pub(crate) fn run(
         if control.cancel.is_some_and(|c| c.is_cancelled()) {
             return Err(OperatorError::Hull(HullError::Cancelled));
         }
-        let set = workspaces.with(|ctx| ctx.hull_of_log_polar(&rays.rays, gamma, subset))?;
+        let set = workspaces.with(|ctx| {
+            // Checked inside the hull too, every few thousand insertions.
+            ctx.set_cancel(control.cancel.cloned());
+            ctx.hull_of_log_polar(&rays.rays, gamma, subset)
+        })?;
         (control.on_hull)();
         Ok(match subset {
             Some(s) => set.into_iter().map(|k| s[k as usize]).collect(),
