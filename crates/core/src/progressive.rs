@@ -5,7 +5,7 @@
 //! for every viewpoint, thread count and platform: while a user orbits, previews of consecutive
 //! views are drawn from the same points and do not flicker. [`reduce_preview`] reduces the
 //! subsample as a cloud of its own (an automatic γv is chosen for the subsample's density), and
-//! maps its selection to the full cloud's indices; the full result is [`crate::reduce`]'s.
+//! maps its selection to the full cloud's indices; the full result is [`crate::reduce()`]'s.
 //!
 //! ```
 //! use pitsil_core::progressive::preview_indices;
@@ -89,12 +89,12 @@ impl Preview {
     }
 }
 
-/// The preview of the view from `viewpoint`: [`crate::reduce`] of the subsample
+/// The preview of the view from `viewpoint`: [`crate::reduce()`] of the subsample
 /// [`preview_indices`]`(points.len(), factor, options.seed)` with `options` (so an automatic γv
 /// and the levels tied to it are those of the subsample's own density; the tone draws are the
 /// subsample's, by position in it), its selection mapped to indices into `points`.
 ///
-/// A `factor` of 0 or 1 previews the whole cloud (the same selection as [`crate::reduce`]).
+/// A `factor` of 0 or 1 previews the whole cloud (the same selection as [`crate::reduce()`]).
 ///
 /// ```
 /// use pitsil_core::{progressive::reduce_preview, DVec3, ReduceOptions};

@@ -7,7 +7,7 @@ use crate::operators::OperatorError;
 use glam::DVec3;
 
 /// A cloud held for reductions from successive viewpoints, each result identical to
-/// [`crate::reduce`]'s from that viewpoint.
+/// [`crate::reduce()`]'s from that viewpoint.
 ///
 /// What does not depend on the view is done once: the finiteness check and the merging of
 /// exact duplicates. What does is done in memory kept from the previous view: the direction
@@ -69,7 +69,7 @@ impl<'a> ViewSession<'a> {
         self.points
     }
 
-    /// [`crate::reduce`] of the session's points from `viewpoint`.
+    /// [`crate::reduce()`] of the session's points from `viewpoint`.
     pub fn reduce(&mut self, viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
         self.reduce_with(viewpoint, options, &Control::default())
     }
