@@ -4,36 +4,7 @@
 use crate::args::{Cli, Command};
 use crate::commands;
 use clap::Parser;
-use std::fmt;
 use std::process::ExitCode;
-
-/// A failure, split by whose fault it is.
-#[derive(Debug)]
-pub enum CliError {
-    /// Bad input, bad arguments or an unusable output path (exit code 2).
-    Bad(String),
-    /// A bug or an environment failure such as a full disk (exit code 1).
-    Internal(String),
-}
-
-impl fmt::Display for CliError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            CliError::Bad(m) => write!(f, "{m}"),
-            CliError::Internal(m) => write!(f, "internal error: {m}"),
-        }
-    }
-}
-
-impl From<pitsil_io::IoError> for CliError {
-    fn from(e: pitsil_io::IoError) -> Self {
-        if e.is_bad_input() {
-            CliError::Bad(e.to_string())
-        } else {
-            CliError::Internal(e.to_string())
-        }
-    }
-}
 
 /// Runs the command line in `std::env::args_os()` and returns the process exit code.
 pub fn main() -> ExitCode {
@@ -53,6 +24,7 @@ pub fn main() -> ExitCode {
         Command::Reduce(a) => commands::reduce(a),
         Command::Render(a) => commands::render(a),
         Command::Info(a) => commands::info(a),
+        Command::Turntable(a) => crate::turntable::turntable(a),
     };
     // Outputs are staged in temporaries and only moved into place once everything succeeded.
     let result = result.and_then(|()| crate::output::commit());
@@ -61,33 +33,7 @@ pub fn main() -> ExitCode {
         Err(e) => {
             crate::output::remove_temporaries();
             eprintln!("pitsil: error: {e}");
-            ExitCode::from(exit_code(&e))
+            ExitCode::from(e.exit_code())
         }
-    }
-}
-
-/// The exit code of a failure: 2 for bad input or usage, 1 for internal failures.
-fn exit_code(e: &CliError) -> u8 {
-    match e {
-        CliError::Bad(_) => 2,
-        CliError::Internal(_) => 1,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn exit_codes() {
-        assert_eq!(exit_code(&CliError::Bad("x".into())), 2);
-        assert_eq!(exit_code(&CliError::Internal("x".into())), 1);
-        assert_eq!(
-            CliError::Internal("disk full".into()).to_string(),
-            "internal error: disk full"
-        );
-        let io_bad =
-            pitsil_io::read(std::path::Path::new("/nonexistent/x.ply"), &Default::default()).unwrap_err();
-        assert!(matches!(CliError::from(io_bad), CliError::Bad(_)));
     }
 }

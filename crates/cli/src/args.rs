@@ -27,8 +27,11 @@ pub enum Command {
     Hull(HullArgs),
     /// Side-by-side panels: input / visible / every k-th visible point / result (paper Fig. 1).
     Render(RenderArgs),
-    /// Describe a point-cloud file: format, points, finite points, bounding box, grid, scans.
+    /// Describe a point-cloud file: format, points, finite points, bounding box, grid, scans, up axis.
     Info(InfoArgs),
+    /// An animated PNG turning around the cloud: frame k is the reduction from --view
+    /// 360·k/N,ELEVATION,DISTANCE, drawn like `reduce --render`.
+    Turntable(TurntableArgs),
 }
 
 /// Input file options shared by every command.
@@ -62,11 +65,17 @@ pub struct ViewArgs {
     )]
     pub viewpoint: Option<String>,
     /// Viewpoint AZIMUTH,ELEVATION[,DISTANCE] in degrees around the bounding-box centre, at
-    /// DISTANCE x the bounding-box diagonal (default 1.5). Azimuth 0, elevation 0 looks from +Z
-    /// toward -Z with +Y up; azimuth 90 looks from +X; elevation 90 from +Y above
-    /// [default: 0,0,1.5].
+    /// DISTANCE x the bounding-box diagonal (default 1.5): azimuth about the --up axis,
+    /// elevation from the plane normal to it. With up +Y, azimuth 0 looks from +Z, azimuth 90
+    /// from +X, elevation 90 from +Y above; with up +Z, azimuth 0 looks from +X, azimuth 90
+    /// from +Y (the axes cycle x, y, z) [default: 0,0,1.5].
     #[arg(long, value_name = "AZ,EL[,DIST]", allow_hyphen_values = true)]
     pub view: Option<String>,
+    /// The up axis: x, y, z, -x, -y or -z. The top of drawings, the axis --view's azimuth turns
+    /// about [default: from the file: z for LAS/LAZ, E57, PTX and BIN; for PCD the sensor's
+    /// orientation (an organized depth-camera frame is -y, else z); y for the others].
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
+    pub up: Option<pitsil_io::UpAxis>,
 }
 
 /// Output options shared by commands that write selected points.
@@ -211,12 +220,16 @@ pub struct ReduceArgs {
     /// Add visible, pit_level and sil_level properties to the -o output.
     #[arg(long)]
     pub with_labels: bool,
-    /// Draw the selected points as the viewer sees them (PNG).
-    #[arg(long, value_name = "OUT.png")]
+    /// Draw the selected points as the viewer sees them: OUT.png (raster) or OUT.svg (one
+    /// circle per drawn point), the format from the extension.
+    #[arg(long, value_name = "OUT.png|OUT.svg")]
     pub render: Option<PathBuf>,
     /// Image size in pixels for --render (1 to 16384).
     #[arg(long, default_value_t = 1024, value_name = "PX")]
     pub size: u32,
+    #[command(flatten)]
+    /// How the dots are drawn.
+    pub draw: DrawArgs,
     /// Print a JSON run summary on stdout (counts per level, parameters, viewpoint, timings).
     #[arg(long)]
     pub json: bool,
@@ -234,12 +247,79 @@ pub struct RenderArgs {
     #[command(flatten)]
     /// Parameters.
     pub params: ReduceParams,
-    /// Output PNG with the four panels.
-    #[arg(short, long, value_name = "OUT.png")]
+    /// Output with the four panels: OUT.png or OUT.svg, the format from the extension.
+    #[arg(short, long, value_name = "OUT.png|OUT.svg")]
     pub output: PathBuf,
     /// Size of each panel in pixels (1 to 16384).
     #[arg(long, default_value_t = 640, value_name = "PX")]
     pub size: u32,
+    #[command(flatten)]
+    /// How the dots are drawn.
+    pub draw: DrawArgs,
+}
+
+/// Which inks the dots get.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ColorBy {
+    /// Every dot near-black (default).
+    #[default]
+    None,
+    /// Two inks: silhouette points (silhouette level > 0) red, the other selected points (pits)
+    /// near-black.
+    Level,
+}
+
+/// How drawings place their dots.
+#[derive(Args, Debug, Clone, Default)]
+pub struct DrawArgs {
+    /// Radius of the dots in pixels, PNG and SVG alike (0 < PX <= 100) [default: automatic,
+    /// clamp(0.3·sqrt(width·height / points drawn), 0.6, 3)].
+    #[arg(long, value_name = "PX")]
+    pub dot_size: Option<f64>,
+    /// Inks of the dots: none (all near-black) or level (silhouettes red, pits near-black).
+    #[arg(long, value_enum, default_value_t = ColorBy::None)]
+    pub color_by: ColorBy,
+}
+
+/// `pitsil turntable`.
+#[derive(Args, Debug)]
+pub struct TurntableArgs {
+    #[command(flatten)]
+    /// Input.
+    pub input: InputArgs,
+    /// The up axis the turntable turns about: x, y, z, -x, -y or -z [default: from the file: z
+    /// for LAS/LAZ, E57, PTX and BIN; for PCD the sensor's orientation (an organized
+    /// depth-camera frame is -y, else z); y for the others].
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
+    pub up: Option<pitsil_io::UpAxis>,
+    #[command(flatten)]
+    /// Parameters.
+    pub params: ReduceParams,
+    /// Output animated PNG (APNG; viewers without APNG support show the first frame).
+    #[arg(short, long, value_name = "OUT.png")]
+    pub output: PathBuf,
+    /// Number of frames, evenly spaced over a full turn (1 to 3600).
+    #[arg(long, default_value_t = 36, value_name = "N")]
+    pub frames: u32,
+    /// Elevation of every frame's viewpoint in degrees, from the plane normal to the up axis.
+    #[arg(long, default_value_t = 20.0, value_name = "DEG", allow_hyphen_values = true)]
+    pub elevation: f64,
+    /// Distance of the viewpoints from the bounding-box centre, in bounding-box diagonals.
+    #[arg(long, default_value_t = 1.5, value_name = "D")]
+    pub distance: f64,
+    /// Frame size in pixels (1 to 16384).
+    #[arg(long, default_value_t = 512, value_name = "PX")]
+    pub size: u32,
+    /// Frames per second of the animation (0.1 to 100).
+    #[arg(long, default_value_t = 12.0, value_name = "F")]
+    pub fps: f64,
+    #[command(flatten)]
+    /// How the dots are drawn.
+    pub draw: DrawArgs,
+    /// Print {"frames": [{"azimuth", "elevation", "viewpoint": [x, y, z], "selected"}, ...]}
+    /// on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `pitsil info`.

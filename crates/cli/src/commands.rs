@@ -1,54 +1,22 @@
 //! The subcommands.
 
-use crate::app::CliError;
 use crate::args::{
     HullArgs, InfoArgs, InputArgs, OccludingArgs, OutputArgs, Preset, ReduceArgs, ReduceParams, RenderArgs,
     VisibleArgs,
 };
+use crate::drawing::{self, DrawingFormat};
+use crate::error::CliError;
 use crate::input::{self, load, parse_list, parse_point, Loaded, ViewSource};
-use crate::output::{check_output, write_atomic, write_cloud, write_indices, write_png};
-use crate::render::{self, Camera, RenderOptions};
+use crate::memory::memory_plan;
+use crate::output::{check_output, write_atomic, write_bytes, write_cloud, write_indices};
+use crate::progress::{note, show_progress, Stage};
+use crate::render::{self, Camera, Layer};
 use pitsil_core::hull::{HullBuilder, HullError};
 use pitsil_core::operators::OperatorError;
 use pitsil_core::{DVec3, GammaChoice, Inversion, Level, ReduceError, ReduceOptions};
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::Path;
-use std::time::{Duration, Instant};
-
-/// A spinner on stderr for one stage of a long run (hidden when quiet, small or not a terminal).
-struct Stage {
-    bar: Option<indicatif::ProgressBar>,
-}
-
-impl Stage {
-    fn start(show: bool, msg: &str) -> Stage {
-        if !show {
-            return Stage { bar: None };
-        }
-        let bar = indicatif::ProgressBar::new_spinner();
-        bar.set_message(msg.to_string());
-        bar.enable_steady_tick(Duration::from_millis(120));
-        Stage { bar: Some(bar) }
-    }
-    fn done(self) {
-        if let Some(b) = self.bar {
-            b.finish_and_clear();
-        }
-    }
-}
-
-fn show_progress(input: &InputArgs) -> bool {
-    let big = std::fs::metadata(&input.input)
-        .map(|m| m.len() > 8 << 20)
-        .unwrap_or(false);
-    !input.quiet && big && std::io::stderr().is_terminal()
-}
-
-fn note(input: &InputArgs, msg: &str) {
-    if !input.quiet {
-        eprintln!("pitsil: {msg}");
-    }
-}
+use std::time::Instant;
 
 /// A hint for hull failures on coordinates outside the range where the exact predicates work
 /// (their products of three coordinate differences overflow or underflow f64).
@@ -140,11 +108,11 @@ fn write_selection(loaded: &Loaded, out: &OutputArgs, file_indices: &[u32]) -> R
     Ok(())
 }
 
-fn json_point(p: DVec3) -> serde_json::Value {
+pub(crate) fn json_point(p: DVec3) -> serde_json::Value {
     serde_json::json!([p.x, p.y, p.z])
 }
 
-fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
+pub(crate) fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     writeln!(out, "{v}").map_err(|e| CliError::Internal(format!("cannot write to stdout: {e}")))
 }
@@ -152,7 +120,7 @@ fn print_json(v: &serde_json::Value) -> Result<(), CliError> {
 /// Largest image side `--size` accepts.
 const MAX_SIZE: u32 = 16384;
 
-fn check_size(size: u32) -> Result<(), CliError> {
+pub(crate) fn check_size(size: u32) -> Result<(), CliError> {
     if !(1..=MAX_SIZE).contains(&size) {
         return Err(CliError::Bad(format!(
             "--size {size}: the image size must be 1 to {MAX_SIZE} pixels"
@@ -223,7 +191,8 @@ pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
     }
     let loaded = load(&a.input)?;
     let pts = loaded.points();
-    let (vp, src) = input::viewpoint(&a.view, pts)?;
+    let up = drawing::view_up(&a.input, &a.view, &loaded.cloud, false);
+    let (vp, src) = input::viewpoint(&a.view, pts, up)?;
     if src == ViewSource::Default {
         note(
             &a.input,
@@ -334,7 +303,7 @@ fn levels(
 }
 
 /// Builds the core options from the command line.
-fn reduce_options(p: &ReduceParams) -> Result<ReduceOptions, CliError> {
+pub(crate) fn reduce_options(p: &ReduceParams) -> Result<ReduceOptions, CliError> {
     let mut o = match p.preset {
         Preset::Paper => ReduceOptions::paper(),
         Preset::Auto => ReduceOptions::default(),
@@ -392,89 +361,37 @@ fn reduce_with_progress(
     r
 }
 
-/// Bytes per point one cascade needs with one hull at a time (measured ~185 on the 437k dragon,
-/// with margin), and per extra hull running in parallel.
-const BYTES_PER_POINT_SEQUENTIAL: u64 = 240;
-const BYTES_PER_POINT_PER_EXTRA_HULL: u64 = 200;
-
-/// `MemAvailable` from /proc/meminfo, in bytes (None where unknown).
-fn available_memory() -> Option<u64> {
-    let s = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = s.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-/// Refuses a cloud that cannot fit before any hull starts, and runs the levels one at a time
-/// when running them in parallel would not fit (the result is the same either way).
-fn memory_plan(input: &InputArgs, n: usize, mut options: ReduceOptions) -> Result<ReduceOptions, CliError> {
-    let Some(avail) = available_memory() else {
-        return Ok(options);
-    };
-    let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
-    let need = n as u64 * BYTES_PER_POINT_SEQUENTIAL;
-    if need > avail {
-        return Err(CliError::Bad(format!(
-            "{}: {n} points need about {:.1} GiB for the reduction but only {:.1} GiB of memory is available",
-            input.input.display(),
-            gib(need),
-            gib(avail)
-        )));
-    }
-    let threads = std::env::var("RAYON_NUM_THREADS")
-        .ok()
-        .and_then(|v| v.parse::<u64>().ok())
-        .filter(|&t| t > 0)
-        .unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|t| t.get() as u64)
-                .unwrap_or(1)
-        });
-    let parallel_need = need + n as u64 * BYTES_PER_POINT_PER_EXTRA_HULL * threads.saturating_sub(1);
-    if options.parallel && threads > 1 && parallel_need > avail / 10 * 8 {
-        note(
-            input,
-            &format!(
-                "running the levels one at a time: in parallel they would need {:.1} GiB of the {:.1} GiB available",
-                gib(parallel_need),
-                gib(avail)
-            ),
-        );
-        options.parallel = false;
-    }
-    Ok(options)
-}
-
 /// One independent reduction: a set of points (finite-point indices of the file) seen from one place.
-struct Group {
+pub(crate) struct Group {
     /// Finite-point indices (into `Loaded::points`), ascending.
-    members: Option<Vec<u32>>,
-    viewpoint: DVec3,
-    range: bool,
-    seed_offset: u64,
+    pub members: Option<Vec<u32>>,
+    pub viewpoint: DVec3,
+    pub range: bool,
+    pub seed_offset: u64,
 }
 
 /// Labels per file record.
-struct FileLabels {
-    visible: Vec<u8>,
-    pit_level: Vec<u8>,
-    sil_level: Vec<u8>,
-    selected: Vec<u8>,
-    gamma_v: Vec<f64>,
-    pit_counts: Vec<usize>,
-    sil_counts: Vec<usize>,
+pub(crate) struct FileLabels {
+    pub visible: Vec<u8>,
+    pub pit_level: Vec<u8>,
+    pub sil_level: Vec<u8>,
+    pub selected: Vec<u8>,
+    pub gamma_v: Vec<f64>,
+    pub pit_counts: Vec<usize>,
+    pub sil_counts: Vec<usize>,
 }
 
-fn plan_groups(
+pub(crate) fn plan_groups(
     loaded: &Loaded,
     view: &crate::args::ViewArgs,
+    up: pitsil_io::UpAxis,
     p: &ReduceParams,
     quiet: &InputArgs,
 ) -> Result<Vec<Group>, CliError> {
     let pts = loaded.points();
     let sensors: Vec<&pitsil_io::Scan> = loaded.cloud.scans.iter().filter(|s| s.sensor.is_some()).collect();
     let explicit = view.viewpoint.is_some() || view.view.is_some();
-    if !explicit && !p.no_range && !sensors.is_empty() {
+    if !explicit && !p.no_range && loaded.cloud.is_range_data() {
         // Range data: each scan from its own sensor.
         if sensors.len() == 1 && loaded.cloud.scans.len() == 1 {
             let s = sensors[0].sensor.unwrap_or_default();
@@ -531,7 +448,7 @@ fn plan_groups(
             quiet.input.display()
         )));
     }
-    let (vp, src) = input::viewpoint(view, pts)?;
+    let (vp, src) = input::viewpoint(view, pts, up)?;
     if src == ViewSource::Default {
         note(
             quiet,
@@ -549,7 +466,7 @@ fn plan_groups(
     }])
 }
 
-fn run_groups(
+pub(crate) fn run_groups(
     loaded: &Loaded,
     groups: &[Group],
     options: &ReduceOptions,
@@ -619,16 +536,22 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
         a.json,
     )?;
     check_cloud_format(&a.out)?;
-    if a.render.is_some() {
-        check_size(a.size)?;
-    }
+    let drawing_format = match &a.render {
+        Some(p) => {
+            check_size(a.size)?;
+            drawing::check_draw_args(&a.draw)?;
+            Some(drawing::drawing_format("--render", p)?)
+        }
+        None => None,
+    };
     let options = reduce_options(&a.params)?;
     let t0 = Instant::now();
     let stage = Stage::start(show_progress(&a.input), "reading");
     let loaded = load(&a.input)?;
     stage.done();
     let t_read = t0.elapsed();
-    let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
+    let up = drawing::view_up(&a.input, &a.view, &loaded.cloud, a.render.is_some());
+    let groups = plan_groups(&loaded, &a.view, up, &a.params, &a.input)?;
     let options = memory_plan(&a.input, loaded.points().len(), options)?;
     let t1 = Instant::now();
     let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input))?;
@@ -676,20 +599,18 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
             Ok(())
         })?;
     }
-    if let Some(p) = &a.render {
-        let sel_pts: Vec<DVec3> = selected
-            .iter()
-            .map(|&i| DVec3::from_array(loaded.cloud.positions[i as usize]))
-            .collect();
-        let ro = RenderOptions {
-            width: a.size,
-            height: a.size,
-            ..Default::default()
-        };
-        let eye = groups[0].viewpoint;
-        let cam = Camera::frame_cloud(eye, loaded.points(), &ro);
-        let img = render::render_points(&sel_pts, &cam, &ro);
-        write_png(p, &img)?;
+    if let (Some(p), Some(format)) = (&a.render, drawing_format) {
+        let sets = drawing::selected_layers(
+            &loaded.cloud.positions,
+            &labels.selected,
+            &labels.sil_level,
+            a.draw.color_by,
+        );
+        let layers = drawing::as_layers(&sets);
+        let ro = drawing::render_options(a.size, up, &a.draw);
+        let cam = Camera::frame_cloud(groups[0].viewpoint, loaded.points(), &ro);
+        drawing::note_behind(&a.input, &layers, &cam);
+        drawing::write_drawing(p, format, &layers, &cam, &ro)?;
     }
     stage.done();
     let t_write = t2.elapsed();
@@ -725,9 +646,12 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
     check_output(&a.output, inp)?;
     check_size(a.size)?;
+    drawing::check_draw_args(&a.draw)?;
+    let format = drawing::drawing_format("-o", &a.output)?;
     let options = reduce_options(&a.params)?;
     let loaded = load(&a.input)?;
-    let groups = plan_groups(&loaded, &a.view, &a.params, &a.input)?;
+    let up = drawing::view_up(&a.input, &a.view, &loaded.cloud, true);
+    let groups = plan_groups(&loaded, &a.view, up, &a.params, &a.input)?;
     let options = memory_plan(&a.input, loaded.points().len(), options)?;
     let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input))?;
     let pos = |i: usize| DVec3::from_array(loaded.cloud.positions[i]);
@@ -736,11 +660,14 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
         .filter(|&i| labels.visible[i] != 0)
         .map(pos)
         .collect();
-    let res: Vec<DVec3> = (0..labels.selected.len())
-        .filter(|&i| labels.selected[i] != 0)
-        .map(pos)
-        .collect();
-    let m = res.len().min(vis.len());
+    let result = drawing::selected_layers(
+        &loaded.cloud.positions,
+        &labels.selected,
+        &labels.sil_level,
+        a.draw.color_by,
+    );
+    let res_count: usize = result.iter().map(|(p, _)| p.len()).sum();
+    let m = res_count.min(vis.len());
     let sub: Vec<DVec3> = (0..m).map(|i| vis[i * vis.len() / m.max(1)]).collect();
     let fmt = |n: usize| {
         let s = n.to_string();
@@ -753,20 +680,27 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
         }
         out
     };
-    let panels: Vec<(String, &[DVec3])> = vec![
-        (format!("input: {} points", fmt(all.len())), &all),
-        (format!("visible: {}", fmt(vis.len())), &vis),
-        (format!("every k-th visible: {}", fmt(sub.len())), &sub),
-        (format!("result: {}", fmt(res.len())), &res),
+    let (l_all, l_vis, l_sub) = ([Layer::new(&all)], [Layer::new(&vis)], [Layer::new(&sub)]);
+    let l_res = drawing::as_layers(&result);
+    let panels: Vec<(String, &[Layer<'_>])> = vec![
+        (format!("input: {} points", fmt(all.len())), &l_all),
+        (format!("visible: {}", fmt(vis.len())), &l_vis),
+        (format!("every k-th visible: {}", fmt(sub.len())), &l_sub),
+        (format!("result: {}", fmt(res_count)), &l_res),
     ];
-    let ro = RenderOptions {
-        width: a.size,
-        height: a.size,
-        ..Default::default()
-    };
+    let ro = drawing::render_options(a.size, up, &a.draw);
     let cam = Camera::frame_cloud(groups[0].viewpoint, &all, &ro);
-    let img = render::render_panels(&panels, &cam, &ro);
-    write_png(&a.output, &img)
+    drawing::note_behind(&a.input, &l_all, &cam);
+    match format {
+        DrawingFormat::Png => write_bytes(
+            &a.output,
+            &render::encode_png(&render::render_layered_panels(&panels, &cam, &ro)),
+        ),
+        DrawingFormat::Svg => write_bytes(
+            &a.output,
+            render::render_svg_panels(&panels, &cam, &ro).as_bytes(),
+        ),
+    }
 }
 
 /// `pitsil info`.

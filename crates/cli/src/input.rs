@@ -1,10 +1,10 @@
 //! Loading the input: format choice, dropping non-finite records (keeping file indices),
 //! and resolving the viewpoint.
 
-use crate::app::CliError;
 use crate::args::{InputArgs, ViewArgs};
+use crate::error::CliError;
 use pitsil_core::DVec3;
-use pitsil_io::{Cloud, Format, ReadOptions};
+use pitsil_io::{Cloud, Format, ReadOptions, UpAxis};
 
 /// A cloud read from a file, with its finite points ready for the core.
 pub struct Loaded {
@@ -147,9 +147,9 @@ pub enum ViewSource {
     Default,
 }
 
-/// The viewpoint from `--viewpoint` or `--view`, or the default view (azimuth 0, elevation 0,
-/// distance 1.5 diagonals: looking from +Z).
-pub fn viewpoint(view: &ViewArgs, points: &[DVec3]) -> Result<(DVec3, ViewSource), CliError> {
+/// The viewpoint from `--viewpoint` or `--view` (azimuth about `up`), or the default view
+/// (azimuth 0, elevation 0, distance 1.5 diagonals: looking from [`UpAxis::front`]).
+pub fn viewpoint(view: &ViewArgs, points: &[DVec3], up: UpAxis) -> Result<(DVec3, ViewSource), CliError> {
     if let Some(s) = &view.viewpoint {
         return Ok((parse_point("--viewpoint", s)?, ViewSource::Given));
     }
@@ -179,8 +179,7 @@ pub fn viewpoint(view: &ViewArgs, points: &[DVec3]) -> Result<(DVec3, ViewSource
     } else {
         f64::MIN_POSITIVE
     };
-    let (a, e) = (az.to_radians(), el.to_radians());
-    let dir = DVec3::new(a.sin() * e.cos(), e.sin(), a.cos() * e.cos());
+    let dir = DVec3::from_array(up.view_direction(az, el));
     let vp = centre + dir * dist * diag;
     if !vp.is_finite() {
         return Err(CliError::Bad(format!(

@@ -3,6 +3,11 @@
 pub mod app;
 mod args;
 mod commands;
+mod drawing;
+mod error;
 mod input;
+mod memory;
 mod output;
+mod progress;
 pub mod render;
+mod turntable;

@@ -1,19 +1,20 @@
 //! Output files: checked before any work starts, written to temporary files beside their final
-//! names and renamed into place only when the whole command succeeded ([`commit`]), never over an
-//! input file. Temporaries are removed on errors and on Ctrl-C, so an interrupted or failed run
-//! leaves no output behind (and an existing output file keeps its old content).
+//! names ([`pitsil_io::StagedFile`]) and renamed into place only when the whole command
+//! succeeded ([`commit`]), never over an input file. Temporaries are removed on errors and on
+//! Ctrl-C, so an interrupted or failed run leaves no output behind (and an existing output file
+//! keeps its old content).
 
-use crate::app::CliError;
+use crate::error::CliError;
+use pitsil_io::StagedFile;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Mutex, MutexGuard};
 
 /// What this run is writing.
 struct State {
-    /// Temporary files, each with the output path it becomes on [`commit`].
-    staged: Vec<(PathBuf, PathBuf)>,
+    /// Temporary files, each becoming its output path on [`commit`].
+    staged: Vec<StagedFile>,
     /// Every output path announced by [`check_output`].
     outputs: Vec<PathBuf>,
 }
@@ -23,19 +24,17 @@ static STATE: Mutex<State> = Mutex::new(State {
     outputs: Vec::new(),
 });
 
-static COUNTER: AtomicUsize = AtomicUsize::new(0);
-
 fn state() -> MutexGuard<'static, State> {
     STATE.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// Ctrl-C removes every temporary file of this run (ours and the ones `pitsil-io` and the PNG
-/// writer create beside them), then exits with 130. It waits for a [`commit`] in progress.
+/// Ctrl-C removes every temporary file of this run, then exits with 130. It waits for a
+/// [`commit`] in progress.
 pub fn install_interrupt_handler() {
     let _ = ctrlc::set_handler(|| {
         // Hold the lock until the process exits: nothing can stage or commit meanwhile.
-        let st = state();
-        remove_staged(&st);
+        let mut st = state();
+        st.staged.clear();
         eprintln!("pitsil: interrupted; no output written");
         std::process::exit(130);
     });
@@ -43,51 +42,22 @@ pub fn install_interrupt_handler() {
 
 /// Removes the temporary files of unfinished writes (called on errors).
 pub fn remove_temporaries() {
-    let mut st = state();
-    remove_staged(&st);
-    st.staged.clear();
-}
-
-/// Removes every staged temporary and the files other writers derive from its name
-/// (`pitsil-io` writes `.{name}.tmp-PID-N` beside the path it is given, the PNG writer
-/// `.{name}.PID.tmp`).
-fn remove_staged(st: &State) {
-    for (tmp, _) in &st.staged {
-        let _ = std::fs::remove_file(tmp);
-        let (Some(dir), Some(name)) = (tmp.parent(), tmp.file_name()) else {
-            continue;
-        };
-        let prefix = format!(".{}.", name.to_string_lossy());
-        let dir = if dir.as_os_str().is_empty() {
-            Path::new(".")
-        } else {
-            dir
-        };
-        if let Ok(rd) = std::fs::read_dir(dir) {
-            for e in rd.flatten() {
-                if e.file_name().to_string_lossy().starts_with(&prefix) {
-                    let _ = std::fs::remove_file(e.path());
-                }
-            }
-        }
-    }
+    state().staged.clear();
 }
 
 /// Renames every staged temporary into place, in the order they were written. Called once the
 /// command succeeded.
 pub fn commit() -> Result<(), CliError> {
-    let mut st = state();
-    let staged = std::mem::take(&mut st.staged);
-    for (k, (tmp, out)) in staged.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, out) {
-            for (t, _) in &staged[k..] {
-                let _ = std::fs::remove_file(t);
-            }
-            return Err(CliError::Internal(format!(
+    let staged = std::mem::take(&mut state().staged);
+    for file in staged {
+        let out = file.destination().to_path_buf();
+        // On failure the remaining temporaries are removed when dropped.
+        file.commit().map_err(|e| {
+            CliError::Internal(format!(
                 "{}: cannot move the finished file into place: {e}",
                 out.display()
-            )));
-        }
+            ))
+        })?;
     }
     Ok(())
 }
@@ -146,33 +116,19 @@ pub fn check_output(out: &Path, input: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Creates and registers the temporary file that becomes `out` on [`commit`]: it sits beside
-/// `out` and keeps its extension (so writers that pick the format from the name still do).
+/// Creates and registers the temporary file that becomes `out` on [`commit`].
 fn create_staged(out: &Path) -> std::io::Result<(PathBuf, File)> {
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let ext = out
-        .extension()
-        .map(|e| format!(".{}", e.to_string_lossy()))
-        .unwrap_or_default();
-    let tmp = out.with_file_name(format!(
-        ".{name}.pitsil-tmp-{}-{}{ext}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
     // Register and create under the lock, so Ctrl-C either sees the file or stops us first.
     let mut st = state();
-    let f = File::create(&tmp)?;
-    st.staged.push((tmp.clone(), out.to_path_buf()));
-    Ok((tmp, f))
+    let (staged, file) = StagedFile::create(out)?;
+    let tmp = staged.temporary().to_path_buf();
+    st.staged.push(staged);
+    Ok((tmp, file))
 }
 
+/// Drops (and so removes) the staged temporary `tmp`.
 fn forget_staged(tmp: &Path) {
-    let mut st = state();
-    st.staged.retain(|(t, _)| t != tmp);
-    let _ = std::fs::remove_file(tmp);
+    state().staged.retain(|f| f.temporary() != tmp);
 }
 
 fn write_error(path: &Path, e: std::io::Error) -> CliError {
@@ -203,21 +159,8 @@ pub fn write_atomic(
     Ok(())
 }
 
-/// Lets another writer (`pitsil-io`, the PNG encoder) produce `path` through a staged
-/// temporary: `write` gets the temporary's path (same folder and extension as `path`) and must
-/// write the whole file there; it becomes `path` on [`commit`].
-pub fn write_with(path: &Path, write: impl FnOnce(&Path) -> Result<(), CliError>) -> Result<(), CliError> {
-    let (tmp, f) = create_staged(path).map_err(|e| write_error(path, e))?;
-    drop(f);
-    if let Err(e) = write(&tmp) {
-        forget_staged(&tmp);
-        return Err(e);
-    }
-    Ok(())
-}
-
 /// Writes the selected records of `cloud` to `path` with `pitsil-io`, through a staged
-/// temporary; errors name `path`, not the temporary.
+/// temporary.
 pub fn write_cloud(
     path: &Path,
     cloud: &pitsil_io::Cloud,
@@ -225,28 +168,17 @@ pub fn write_cloud(
     extra: &[pitsil_io::ExtraColumn],
     opts: &pitsil_io::WriteOptions,
 ) -> Result<(), CliError> {
-    let opts = pitsil_io::WriteOptions {
-        format: opts.format.or_else(|| pitsil_io::Format::from_path(path)),
-        ..opts.clone()
-    };
-    write_with(path, |tmp| {
-        pitsil_io::write(tmp, cloud, selection, extra, &opts).map_err(|e| {
-            let m = format!("{}: {}", path.display(), e.message());
-            if e.is_bad_input() {
-                CliError::Bad(m)
-            } else {
-                CliError::Internal(m)
-            }
-        })
-    })
+    let (tmp, f) = create_staged(path).map_err(|e| write_error(path, e))?;
+    if let Err(e) = pitsil_io::write_to_file(f, path, cloud, selection, extra, opts) {
+        forget_staged(&tmp);
+        return Err(e.into());
+    }
+    Ok(())
 }
 
-/// Writes a PNG through a staged temporary.
-pub fn write_png(path: &Path, img: &crate::render::Image) -> Result<(), CliError> {
-    write_with(path, |tmp| {
-        crate::render::write_png(tmp, img)
-            .map_err(|e| CliError::Internal(format!("{}: cannot write: {e}", path.display())))
-    })
+/// Writes bytes (an encoded image or drawing) through a staged temporary.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    write_atomic(path, |w| w.write_all(bytes))
 }
 
 /// Writes indices, one per line.

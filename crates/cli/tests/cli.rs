@@ -6,6 +6,8 @@
 //! (`../shared/data` beside the repository) print `skipped: ...` and pass when it is missing.
 //! Regenerate the golden image with `PITSIL_BLESS=1 cargo test -p pitsil --test cli golden`.
 
+mod common;
+
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -221,21 +223,8 @@ const FIXED: [&str; 10] = [
 ];
 
 fn decode_png(bytes: &[u8]) -> (u32, u32, Vec<u8>) {
-    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
-        .read_info()
-        .expect("not a PNG");
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).expect("bad PNG frame");
-    assert_eq!(info.bit_depth, png::BitDepth::Eight);
-    let rgb = match info.color_type {
-        png::ColorType::Rgb => buf[..info.buffer_size()].to_vec(),
-        png::ColorType::Rgba => buf[..info.buffer_size()]
-            .chunks(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect(),
-        c => panic!("unexpected PNG colour type {c:?}"),
-    };
-    (info.width, info.height, rgb)
+    let img = pitsil::render::decode_png(bytes).expect("not an 8-bit RGB(A) PNG");
+    (img.width, img.height, img.rgb)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1266,37 +1255,18 @@ fn golden_bunny_reduce() {
     .collect();
     args.extend(FIXED.iter().map(|x| x.to_string()));
     assert_ok(&pitsil(&args));
-    let got = fs::read(&out).unwrap();
-    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/bunny_reduce.png");
-    if std::env::var_os("PITSIL_BLESS").is_some_and(|v| v == "1") {
-        fs::write(&golden, &got).unwrap();
-        println!("blessed {}", golden.display());
-        return;
-    }
-    let want = fs::read(&golden).unwrap_or_else(|e| {
-        panic!(
-            "{}: {e}; create it with PITSIL_BLESS=1 cargo test -p pitsil --test cli golden",
-            golden.display()
-        )
-    });
-    let (gw, gh, g) = decode_png(&got);
-    let (ww, wh, w) = decode_png(&want);
-    assert_eq!((gw, gh), (256, 256));
-    assert_eq!((gw, gh), (ww, wh));
-    let diff: Vec<u32> = g.iter().zip(&w).map(|(&a, &b)| a.abs_diff(b) as u32).collect();
-    let mean = diff.iter().sum::<u32>() as f64 / diff.len() as f64;
-    let big = diff.chunks(3).filter(|p| p.iter().any(|&c| c > 64)).count();
-    let dark = g.chunks(3).filter(|p| p[0] < 128).count();
+    let got = pitsil::render::decode_png(&fs::read(&out).unwrap()).unwrap();
+    assert_eq!((got.width, got.height), (256, 256));
+    let dark = got.rgb.chunks(3).filter(|p| p[0] < 128).count();
     assert!(
         dark > 2000,
         "the image should show the bunny ({dark} dark pixels)"
     );
-    assert!(
-        mean < 2.0 && big <= 256 * 256 / 200,
-        "differs from {}: mean |diff| {mean:.3}, {big} pixels differ by more than 64 \
-         (regenerate with PITSIL_BLESS=1 after checking the picture)",
-        golden.display()
-    );
+    // Exact: with a fixed γv the reduction, the seeded draws and the drawing are a
+    // deterministic function of the file (no timing or thread dependence, exact predicates),
+    // so any changed pixel is a changed result.
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/bunny_reduce.png");
+    common::check_golden(&golden, &got, common::Tolerance::Exact);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1316,6 +1286,14 @@ fn expected_flags(sub: &str) -> Vec<(&'static str, Option<&'static str>)> {
     let view = vec![
         ("--viewpoint", Some("default: the --view default, 0,0,1.5")),
         ("--view", Some("default: 0,0,1.5")),
+        (
+            "--up",
+            Some("default: from the file: z for LAS/LAZ, E57, PTX and BIN"),
+        ),
+    ];
+    let draw = vec![
+        ("--dot-size", Some("default: automatic")),
+        ("--color-by", Some("default: none")),
     ];
     let params = vec![
         ("--gamma-v", Some("default: auto")),
@@ -1342,6 +1320,7 @@ fn expected_flags(sub: &str) -> Vec<(&'static str, Option<&'static str>)> {
                 ("--size", Some("default: 1024")),
                 ("--json", None),
             ]);
+            v.extend(draw);
         }
         "visible" => {
             v.extend(view);
@@ -1361,8 +1340,26 @@ fn expected_flags(sub: &str) -> Vec<(&'static str, Option<&'static str>)> {
             v.extend(view);
             v.extend(params);
             v.extend([("--output", None), ("--size", Some("default: 640"))]);
+            v.extend(draw);
         }
         "info" => v.push(("--json", None)),
+        "turntable" => {
+            v.extend(params);
+            v.extend(draw);
+            v.extend([
+                (
+                    "--up",
+                    Some("default: from the file: z for LAS/LAZ, E57, PTX and BIN"),
+                ),
+                ("--output", None),
+                ("--frames", Some("default: 36")),
+                ("--elevation", Some("default: 20")),
+                ("--distance", Some("default: 1.5")),
+                ("--size", Some("default: 512")),
+                ("--fps", Some("default: 12")),
+                ("--json", None),
+            ]);
+        }
         _ => unreachable!(),
     }
     v
@@ -1404,7 +1401,15 @@ fn help_entry<'a>(help: &'a str, flag: &str) -> Option<&'a str> {
 fn help_mentions_every_flag_with_its_default() {
     let top = pitsil(&["--help"]);
     assert_ok(&top);
-    for sub in ["reduce", "visible", "occluding", "hull", "render", "info"] {
+    for sub in [
+        "reduce",
+        "visible",
+        "occluding",
+        "hull",
+        "render",
+        "info",
+        "turntable",
+    ] {
         assert!(top.stdout.contains(sub), "pitsil --help should list {sub}");
         let r = pitsil(&[sub, "--help"]);
         assert_ok(&r);
@@ -1469,4 +1474,334 @@ fn help_defaults_match_the_defaults_used() {
     assert_eq!(v["points"], 35_947);
     let sel = v["selected"].as_u64().unwrap();
     assert!(sel > 0 && sel < 35_947);
+}
+
+// ---------------------------------------------------------------------------------------------
+// 7. Up axis, vector drawings, turntable
+// ---------------------------------------------------------------------------------------------
+
+/// A Z-up "tower" as LAS: a vertical cylinder of radius 1 and height 10 on a 6 x 6 ground patch.
+fn z_up_tower(dir: &Path) -> PathBuf {
+    let mut rng = SplitMix(7);
+    let mut pts = Vec::new();
+    for _ in 0..3000 {
+        let a = std::f64::consts::TAU * rng.next_f64();
+        pts.push([a.cos(), a.sin(), 10.0 * rng.next_f64()]);
+    }
+    for _ in 0..1000 {
+        pts.push([6.0 * rng.next_f64() - 3.0, 6.0 * rng.next_f64() - 3.0, 0.0]);
+    }
+    let path = dir.join("tower.las");
+    let cloud = pitsil_io::Cloud::from_positions(pitsil_io::Format::Las, pts);
+    let all: Vec<u32> = (0..cloud.len() as u32).collect();
+    pitsil_io::write(&path, &cloud, &all, &[], &Default::default()).unwrap();
+    path
+}
+
+/// Width and height of the box holding the dark pixels of a drawing.
+fn ink_extent(png: &Path) -> (u32, u32) {
+    let img = pitsil::render::decode_png(&fs::read(png).unwrap()).unwrap();
+    let (mut x0, mut x1, mut y0, mut y1) = (u32::MAX, 0, u32::MAX, 0);
+    for y in 0..img.height {
+        for x in 0..img.width {
+            if img.pixel(x, y)[0] < 200 {
+                (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+            }
+        }
+    }
+    assert!(x0 <= x1, "nothing drawn in {}", png.display());
+    (x1 - x0 + 1, y1 - y0 + 1)
+}
+
+#[test]
+fn z_up_las_is_drawn_upright_and_up_can_be_overridden() {
+    let d = tmp();
+    let las = z_up_tower(d.path());
+    let info = pitsil(&["info", &s(&las), "--json"]);
+    assert_ok(&info);
+    let v: serde_json::Value = serde_json::from_str(info.stdout.trim()).unwrap();
+    assert_eq!(v["up"], "z");
+    let upright = d.path().join("upright.png");
+    let r = pitsil(&[
+        "reduce",
+        &s(&las),
+        "--view",
+        "30,10",
+        "--render",
+        &s(&upright),
+        "--size",
+        "200",
+    ]);
+    assert_ok(&r);
+    assert!(r.stderr.contains("up axis z"), "{}", describe(&r));
+    let (w, h) = ink_extent(&upright);
+    assert!(2 * h > 3 * w, "a Z-up tower should stand upright: {w} x {h} px");
+    let sideways = d.path().join("sideways.png");
+    let r = pitsil(&[
+        "reduce",
+        &s(&las),
+        "--view",
+        "30,10",
+        "--up",
+        "y",
+        "--render",
+        &s(&sideways),
+        "--size",
+        "200",
+    ]);
+    assert_ok(&r);
+    assert!(!r.stderr.contains("up axis"), "{}", describe(&r));
+    let (w2, h2) = ink_extent(&sideways);
+    assert!(w2 > h2, "with --up y the tower lies on its side: {w2} x {h2} px");
+    // A PLY defaults to +Y.
+    let ply = d.path().join("p.ply");
+    write_binary_ply(
+        &ply,
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(pitsil(&["info", &s(&ply), "--json"]).stdout.trim()).unwrap();
+    assert_eq!(v["up"], "y");
+}
+
+#[test]
+fn bad_up_axis_and_drawing_extension_are_usage_errors() {
+    let d = tmp();
+    let out = d.path().join("x.png");
+    for bad in ["up", "w", "--x", "zz"] {
+        let r = pitsil(&["reduce", &s(&bunny()), "--up", bad, "--render", &s(&out), "-q"]);
+        assert_bad(&r, &["--up"]);
+    }
+    for (args, flag) in [
+        (vec!["reduce", "--render"], "--render"),
+        (vec!["render", "-o"], "-o"),
+        (vec!["turntable", "-o"], "-o"),
+    ] {
+        for name in ["x.jpg", "x.pdf", "x"] {
+            let p = d.path().join(name);
+            let mut a: Vec<String> = vec![args[0].into(), s(&bunny()), args[1].into(), s(&p)];
+            a.push("-q".into());
+            let r = pitsil(&a);
+            assert_bad(&r, &[flag, "use an extension"]);
+            assert!(files_in(d.path()).is_empty(), "{name}: {:?}", files_in(d.path()));
+        }
+    }
+    let r = pitsil(&[
+        "reduce",
+        &s(&bunny()),
+        "--render",
+        &s(&out),
+        "--dot-size",
+        "0",
+        "-q",
+    ]);
+    assert_bad(&r, &["--dot-size"]);
+}
+
+#[test]
+fn svg_has_one_circle_per_selected_point_and_level_inks() {
+    let d = tmp();
+    let svg = d.path().join("bunny.svg");
+    let r = pitsil(&[
+        "reduce",
+        &s(&bunny()),
+        "--viewpoint",
+        "0,0.1,1",
+        "--render",
+        &s(&svg),
+        "--size",
+        "300",
+        "--json",
+        "-q",
+        "--color-by",
+        "level",
+    ]);
+    assert_ok(&r);
+    let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
+    let text = fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<?xml") && text.trim_end().ends_with("</svg>"));
+    let circles = text.matches("<circle").count();
+    assert_eq!(circles as u64, v["selected"].as_u64().unwrap());
+    // Two inks: pits near-black, silhouettes red.
+    assert!(text.contains("fill=\"#141414\"") && text.contains("fill=\"#be281e\""));
+    // The PNG of the same drawing has ink where the SVG has circles.
+    let png = d.path().join("bunny.png");
+    let r = pitsil(&[
+        "reduce",
+        &s(&bunny()),
+        "--viewpoint",
+        "0,0.1,1",
+        "--render",
+        &s(&png),
+        "--size",
+        "300",
+        "-q",
+        "--dot-size",
+        "1",
+    ]);
+    assert_ok(&r);
+    let img = pitsil::render::decode_png(&fs::read(&png).unwrap()).unwrap();
+    let first = text.lines().find(|l| l.starts_with("<circle")).unwrap();
+    let num = |key: &str| -> f64 {
+        let i = first.find(key).unwrap() + key.len() + 2;
+        first[i..].split('"').next().unwrap().parse().unwrap()
+    };
+    let (x, y) = (num("cx") as u32, num("cy") as u32);
+    assert!(img.pixel(x, y)[0] < 200, "no ink at the first circle ({x}, {y})");
+    // render -o OUT.svg: four panels.
+    let panels = d.path().join("panels.svg");
+    assert_ok(&pitsil(&[
+        "render",
+        &s(&bunny()),
+        "--viewpoint",
+        "0,0.1,1",
+        "-o",
+        &s(&panels),
+        "--size",
+        "200",
+        "-q",
+    ]));
+    let text = fs::read_to_string(&panels).unwrap();
+    assert_eq!(text.matches("<text").count(), 4);
+    assert!(text.contains("width=\"800\""));
+}
+
+#[test]
+fn points_behind_the_viewer_are_noted() {
+    let d = tmp();
+    let svg = d.path().join("inside.svg");
+    // From inside the bunny's bounding box, part of the selection is behind the eye.
+    let r = pitsil(&[
+        "reduce",
+        &s(&bunny()),
+        "--viewpoint",
+        "-0.02,0.1,0.0",
+        "--render",
+        &s(&svg),
+        "--size",
+        "100",
+        "--json",
+    ]);
+    assert_ok(&r);
+    assert!(
+        r.stderr.contains("behind the viewer and not drawn"),
+        "{}",
+        describe(&r)
+    );
+    let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
+    let circles = fs::read_to_string(&svg).unwrap().matches("<circle").count() as u64;
+    assert!(circles < v["selected"].as_u64().unwrap());
+}
+
+/// The chunks of a PNG file, in order: type and data.
+fn png_chunks(bytes: &[u8]) -> Vec<([u8; 4], &[u8])> {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let mut out = Vec::new();
+    let mut i = 8;
+    while i + 12 <= bytes.len() {
+        let len = u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
+        out.push((
+            bytes[i + 4..i + 8].try_into().unwrap(),
+            &bytes[i + 8..i + 8 + len],
+        ));
+        i += 12 + len;
+    }
+    out
+}
+
+#[test]
+fn turntable_frames_are_the_reductions_of_their_viewpoints() {
+    let d = tmp();
+    let out = d.path().join("spin.png");
+    let frames = 4;
+    let r = pitsil(&[
+        "turntable",
+        &s(&bunny()),
+        "-o",
+        &s(&out),
+        "--frames",
+        "4",
+        "--elevation",
+        "15",
+        "--size",
+        "96",
+        "--seed",
+        "3",
+        "--json",
+        "-q",
+    ]);
+    assert_ok(&r);
+    let bytes = fs::read(&out).unwrap();
+    let chunks = png_chunks(&bytes);
+    let actl = chunks
+        .iter()
+        .find(|(t, _)| t == b"acTL")
+        .expect("no acTL chunk")
+        .1;
+    assert_eq!(u32::from_be_bytes(actl[..4].try_into().unwrap()), frames);
+    assert_eq!(
+        chunks.iter().filter(|(t, _)| t == b"fcTL").count(),
+        frames as usize
+    );
+    let images = pitsil::render::decode_apng_frames(&bytes).unwrap();
+    assert_eq!(images.len(), frames as usize);
+    let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
+    let list = v["frames"].as_array().unwrap();
+    assert_eq!(list.len(), frames as usize);
+    for (k, f) in list.iter().enumerate() {
+        assert_eq!(f["azimuth"].as_f64().unwrap(), 90.0 * k as f64);
+        assert_eq!(f["elevation"].as_f64().unwrap(), 15.0);
+        let vp: Vec<String> = f["viewpoint"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap().to_string())
+            .collect();
+        let vp = vp.join(",");
+        let png = d.path().join(format!("frame{k}.png"));
+        let r = pitsil(&[
+            "reduce",
+            &s(&bunny()),
+            &format!("--viewpoint={vp}"),
+            "--seed",
+            "3",
+            "--json",
+            "-q",
+            "--render",
+            &s(&png),
+            "--size",
+            "96",
+        ]);
+        assert_ok(&r);
+        let want: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
+        assert_eq!(f["selected"], want["selected"], "frame {k}");
+        let img = pitsil::render::decode_png(&fs::read(&png).unwrap()).unwrap();
+        assert!(
+            img == images[k],
+            "frame {k} differs from reduce --viewpoint {vp} --render"
+        );
+    }
+    // The same bytes on one thread.
+    let one = d.path().join("one.png");
+    let r = pitsil_env(
+        &[
+            "turntable",
+            &s(&bunny()),
+            "-o",
+            &s(&one),
+            "--frames",
+            "4",
+            "--elevation",
+            "15",
+            "--size",
+            "96",
+            "--seed",
+            "3",
+            "-q",
+        ],
+        "RAYON_NUM_THREADS",
+        "1",
+    );
+    assert_ok(&r);
+    assert_eq!(fs::read(&one).unwrap(), bytes);
 }

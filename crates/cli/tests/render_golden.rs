@@ -6,7 +6,10 @@
 
 use std::path::{Path, PathBuf};
 
-use pitsil::render::{encode_png, render_panels, render_points, write_png, Camera, Image, RenderOptions};
+mod common;
+
+use common::{check_golden, Tolerance};
+use pitsil::render::{render_panels, render_points, write_png, Camera, Image, RenderOptions};
 use pitsil_core::DVec3;
 
 /// The core's SplitMix64: a tiny deterministic generator, so the cloud never changes.
@@ -60,67 +63,15 @@ fn golden_path(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn decode(bytes: &[u8]) -> Image {
-    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
-        .read_info()
-        .unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(
-        (info.color_type, info.bit_depth),
-        (png::ColorType::Rgb, png::BitDepth::Eight)
-    );
-    buf.truncate(info.buffer_size());
-    Image {
-        width: info.width,
-        height: info.height,
-        rgb: buf,
-    }
-}
-
-/// Compares `img` with the golden `name`, or rewrites the golden when `PITSIL_BLESS=1`.
-/// Passes when fewer than 0.1% of the pixels differ by more than 2 in some channel.
-fn check_golden(name: &str, img: &Image) {
-    let path = golden_path(name);
-    if std::env::var("PITSIL_BLESS").is_ok_and(|v| v == "1") {
-        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
-        write_png(&path, img).unwrap();
-        eprintln!("blessed {}", path.display());
-        return;
-    }
-    let bytes = std::fs::read(&path).unwrap_or_else(|e| {
-        panic!(
-            "cannot read the golden {}: {e}; run with PITSIL_BLESS=1 to create it",
-            path.display()
-        )
-    });
-    let golden = decode(&bytes);
-    let actual = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    assert_eq!(
-        (img.width, img.height),
-        (golden.width, golden.height),
-        "size differs from {}",
-        path.display()
-    );
-    let mut differing = 0usize;
-    let mut worst = 0u8;
-    for (a, b) in img.rgb.chunks(3).zip(golden.rgb.chunks(3)) {
-        let d = a.iter().zip(b).map(|(&x, &y)| x.abs_diff(y)).max().unwrap();
-        worst = worst.max(d);
-        if d > 2 {
-            differing += 1;
-        }
-    }
-    let pixels = img.width as usize * img.height as usize;
-    if differing * 1000 >= pixels {
-        std::fs::write(&actual, encode_png(img)).unwrap();
-        panic!(
-            "{differing} of {pixels} pixels differ by more than 2 (worst {worst}) from {}; \
-             this run's image is {}; if the change is intended, rerun with PITSIL_BLESS=1",
-            path.display(),
-            actual.display()
-        );
-    }
+/// Compares with the golden `name`. The cloud comes from `sin`, `cos` and `exp`, whose last
+/// bit may differ between platforms' maths libraries, so a handful of dots may move by a
+/// fraction of a pixel: fewer than 0.1% of the pixels may differ by more than 2.
+fn check(name: &str, img: &Image) {
+    let tolerance = Tolerance::Pixels {
+        max_diff: 2,
+        per_mille: 1,
+    };
+    check_golden(&golden_path(name), img, tolerance);
 }
 
 #[test]
@@ -138,7 +89,7 @@ fn synthetic_dented_sphere_matches_golden() {
     let dark = img.rgb.chunks(3).filter(|p| p[0] < 128).count();
     assert!(dark > 2_000 && dark < 40_000, "{dark} dark pixels");
     assert_eq!(img.pixel(0, 0), [255; 3]);
-    check_golden("render_synthetic.png", &img);
+    check("render_synthetic.png", &img);
 }
 
 #[test]
@@ -160,7 +111,7 @@ fn synthetic_panels_match_golden() {
     let img = render_panels(&panels, &camera, &opts);
     assert_eq!(img.width, 3 * 192);
     assert!(img.height > 192);
-    check_golden("render_panels_synthetic.png", &img);
+    check("render_panels_synthetic.png", &img);
 }
 
 #[test]

@@ -268,10 +268,9 @@ pub struct Cloud {
     pub positions: Vec<[f64; 3]>,
     /// Organized width x height (PCD organized, PTX, E57 structured, PLY range_grid).
     pub grid: Option<(usize, usize)>,
-    /// Scans with their sensor poses; empty when the file says nothing about sensors.
+    /// Scans with their sensor poses (the one home of a sensor the file states: E57 poses,
+    /// PTX headers, PCD `VIEWPOINT`); empty when the file says nothing about sensors.
     pub scans: Vec<Scan>,
-    /// A viewpoint given by the file (e.g. PCD VIEWPOINT translation).
-    pub viewpoint: Option<[f64; 3]>,
     /// Per-point attributes other than x, y, z.
     pub(crate) attrs: Attrs,
     /// The type x, y, z had in the file (used when writing PLY).
@@ -288,7 +287,6 @@ impl fmt::Debug for Cloud {
             .field("points", &self.positions.len())
             .field("grid", &self.grid)
             .field("scans", &self.scans)
-            .field("viewpoint", &self.viewpoint)
             .field("attributes", &self.attribute_names())
             .finish()
     }
@@ -306,7 +304,6 @@ impl Cloud {
             positions,
             grid: None,
             scans: Vec::new(),
-            viewpoint: None,
             attrs,
             pos_ty,
             #[cfg(feature = "las")]
@@ -354,6 +351,44 @@ impl Cloud {
         Some((0..self.len()).map(|i| self.attrs.value(i, f)).collect())
     }
 
+    /// The sensor position the file states for the whole cloud (PCD `VIEWPOINT`, an E57 or
+    /// PTX file with one posed scan): the sensor of its only scan, `None` otherwise.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format, Scan};
+    /// let mut c = Cloud::from_positions(Format::Pcd, vec![[0.0, 0.0, 1.0]]);
+    /// assert_eq!(c.viewpoint(), None);
+    /// c.scans.push(Scan { len: 1, sensor: Some([0.5, 0.0, 0.0]), ..Scan::default() });
+    /// assert_eq!(c.viewpoint(), Some([0.5, 0.0, 0.0]));
+    /// ```
+    pub fn viewpoint(&self) -> Option<[f64; 3]> {
+        match self.scans.as_slice() {
+            [only] => only.sensor,
+            _ => None,
+        }
+    }
+
+    /// Whether the scans are range data, every point measured from its scan's sensor (E57,
+    /// PTX, an organized PCD): what a reduction in range mode needs. An unorganized PCD's
+    /// `VIEWPOINT` only says where the cloud was acquired, so it is not range data.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format, Scan};
+    /// let scan = Scan { len: 1, sensor: Some([0.0; 3]), ..Scan::default() };
+    /// let mut pcd = Cloud::from_positions(Format::Pcd, vec![[0.0, 0.0, 1.0]]);
+    /// pcd.scans.push(scan.clone());
+    /// assert!(!pcd.is_range_data());
+    /// pcd.grid = Some((1, 1));
+    /// assert!(pcd.is_range_data());
+    /// let mut e57 = Cloud::from_positions(Format::E57, vec![[0.0, 0.0, 1.0]]);
+    /// assert!(!e57.is_range_data());
+    /// e57.scans.push(scan);
+    /// assert!(e57.is_range_data());
+    /// ```
+    pub fn is_range_data(&self) -> bool {
+        self.scans.iter().any(|s| s.sensor.is_some()) && !(self.format == Format::Pcd && self.grid.is_none())
+    }
+
     /// A summary of the cloud.
     pub fn info(&self) -> Info {
         Info {
@@ -363,7 +398,8 @@ impl Cloud {
             bbox: self.bounding_box(),
             grid: self.grid,
             scans: self.scans.clone(),
-            viewpoint: self.viewpoint,
+            viewpoint: self.viewpoint(),
+            up: self.up(),
             attributes: self.attribute_names(),
         }
     }
@@ -390,8 +426,10 @@ pub struct Info {
     pub grid: Option<(usize, usize)>,
     /// Scans with sensor poses.
     pub scans: Vec<Scan>,
-    /// Viewpoint given by the file.
+    /// Viewpoint given by the file ([`Cloud::viewpoint`]).
     pub viewpoint: Option<[f64; 3]>,
+    /// The default up axis ([`Cloud::up`]).
+    pub up: crate::UpAxis,
     /// Names of the per-point attributes other than x, y, z.
     pub attributes: Vec<String>,
 }
@@ -441,7 +479,7 @@ fn json_grid(g: Option<(usize, usize)>, out: &mut String) {
 impl Info {
     /// One JSON object with the keys `format`, `points`, `finite`, `bbox` (`{"min":[..],"max":[..]}`
     /// or null), `grid` (`{"width":..,"height":..}` or null), `scans` (list of objects with `name`,
-    /// `start`, `len`, `sensor`, `rotation`, `grid`), `viewpoint` and `attributes`.
+    /// `start`, `len`, `sensor`, `rotation`, `grid`), `viewpoint`, `up` (`"z"`, `"-y"`, ...) and `attributes`.
     pub fn to_json(&self) -> String {
         let mut o = String::new();
         o.push_str("{\"format\":");
@@ -500,6 +538,8 @@ impl Info {
             Some(v) => json_vec3(v, &mut o),
             None => o.push_str("null"),
         }
+        o.push_str(",\"up\":");
+        json_str(self.up.as_str(), &mut o);
         o.push_str(",\"attributes\":[");
         for (i, a) in self.attributes.iter().enumerate() {
             if i > 0 {
@@ -542,6 +582,7 @@ impl fmt::Display for Info {
         if let Some(v) = &self.viewpoint {
             writeln!(f, "viewpoint:  {}", fmt3(v))?;
         }
+        writeln!(f, "up:         {}", self.up)?;
         let attrs = if self.attributes.is_empty() {
             "none".to_string()
         } else {

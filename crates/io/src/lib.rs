@@ -28,9 +28,9 @@
 //!   sensor is the pose translation, or the origin for an unposed scan with spherical
 //!   coordinates or a row/column grid (its own sensor frame); `grid` is (columns, rows).
 //!   Scans are listed only when one of them has a sensor or a grid.
-//! - PCD: an organized cloud (HEIGHT > 1) gets `grid` (WIDTH, HEIGHT) and one scan whose sensor
-//!   is the VIEWPOINT translation (the origin when VIEWPOINT is absent); `viewpoint` is set
-//!   whenever the header has a VIEWPOINT line.
+//! - PCD: a file with a VIEWPOINT line or an organized cloud (HEIGHT > 1) gets one scan whose
+//!   sensor is the VIEWPOINT translation and whose rotation its quaternion (the origin and the
+//!   identity when VIEWPOINT is absent); an organized cloud also gets `grid` (WIDTH, HEIGHT).
 //! - LAS/LAZ: positions are the scaled coordinates; attributes are the standard fields plus the
 //!   extra bytes described by Extra Bytes VLRs (raw, unscaled values); the original records
 //!   are kept so LAS/LAZ output is byte-exact per record.
@@ -46,12 +46,16 @@ mod error;
 mod las_io;
 mod pcd;
 mod ply;
+mod staged;
 mod text;
+mod up;
 mod write;
 
 pub use cloud::{Cloud, Info, Scan};
 pub use error::IoError;
-pub use write::write;
+pub use staged::StagedFile;
+pub use up::{ParseUpAxisError, UpAxis};
+pub use write::{write, write_to_file};
 
 use error::Fail;
 

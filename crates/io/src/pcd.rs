@@ -478,17 +478,14 @@ pub(crate) fn read_pcd(bytes: &[u8]) -> PResult<Cloud> {
         cloud.grid = Some((w, height));
     }
     let vp = viewpoint.unwrap_or([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]);
-    if viewpoint.is_some() {
-        cloud.viewpoint = Some([vp[0], vp[1], vp[2]]);
-    }
-    if height > 1 {
+    if viewpoint.is_some() || height > 1 {
         cloud.scans.push(Scan {
             name: None,
             start: 0,
             len: n,
             sensor: Some([vp[0], vp[1], vp[2]]),
             rotation: Some(quat_to_matrix(vp[3], vp[4], vp[5], vp[6])),
-            grid: Some((w, height)),
+            grid: (height > 1).then_some((w, height)),
         });
     }
     Ok(cloud)

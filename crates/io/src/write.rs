@@ -5,9 +5,6 @@ use crate::{ExtraColumn, Format, IoError, WriteOptions};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-static COUNTER: AtomicUsize = AtomicUsize::new(0);
 
 /// Writes the selected records (indices into the cloud, written in the given order) keeping
 /// every per-point attribute of the input, plus `extra` as `u8` properties.
@@ -17,8 +14,8 @@ static COUNTER: AtomicUsize = AtomicUsize::new(0);
 /// line of column names), LAS/LAZ (the original point records when the input was LAS/LAZ,
 /// otherwise point format 0 or 2 built from x, y, z, intensity and colour, with a power-of-ten
 /// scale about 1e-7 of the extent; records with invalid coordinates are left out since LAS
-/// cannot hold them; extra columns become Extra Bytes). The file is written to a temporary file
-/// in the same folder and renamed into place, so a failed write leaves no partial file.
+/// cannot hold them; extra columns become Extra Bytes). The file is written through a
+/// [`StagedFile`](crate::StagedFile), so a failed write leaves no partial file.
 pub fn write(
     path: &Path,
     cloud: &Cloud,
@@ -26,6 +23,30 @@ pub fn write(
     extra: &[ExtraColumn],
     opts: &WriteOptions,
 ) -> Result<(), IoError> {
+    if path.is_dir() {
+        return Err(IoError::bad(path, "is a directory"));
+    }
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !parent.is_dir() {
+        return Err(IoError::bad(
+            path,
+            format!("output folder {} does not exist", parent.display()),
+        ));
+    }
+    output_format(path, opts)?;
+    let (staged, file) = crate::StagedFile::create(path)
+        .map_err(|e| IoError::internal(path, format!("cannot create file: {e}")))?;
+    write_to_file(file, path, cloud, selection, extra, opts)?;
+    staged
+        .commit()
+        .map_err(|e| IoError::internal(path, format!("cannot rename the temporary file into place: {e}")))
+}
+
+/// The format [`write`] uses for `path`: `opts.format`, or else the one of the extension.
+fn output_format(path: &Path, opts: &WriteOptions) -> Result<Format, IoError> {
     let format = opts.format.or_else(|| Format::from_path(path)).ok_or_else(|| {
         IoError::bad(
             path,
@@ -38,6 +59,32 @@ pub fn write(
             format!("cannot write {format}: output formats are ply, xyz/txt/csv, las and laz"),
         ));
     }
+    Ok(format)
+}
+
+/// Like [`write`], into an open `file` (for example a [`StagedFile`](crate::StagedFile)'s
+/// whose renaming the caller controls); `name` gives the format when `opts.format` does not
+/// (its extension, `.csv` for a header line) and the path errors name.
+///
+/// ```
+/// use pitsil_io::{Cloud, Format, WriteOptions};
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("two.xyz");
+/// let cloud = Cloud::from_positions(Format::Xyz, vec![[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
+/// let file = std::fs::File::create(&path).unwrap();
+/// pitsil_io::write_to_file(file, &path, &cloud, &[1], &[], &WriteOptions::default()).unwrap();
+/// assert_eq!(std::fs::read_to_string(&path).unwrap().split_whitespace().next(), Some("4"));
+/// ```
+pub fn write_to_file(
+    file: File,
+    name: &Path,
+    cloud: &Cloud,
+    selection: &[u32],
+    extra: &[ExtraColumn],
+    opts: &WriteOptions,
+) -> Result<(), IoError> {
+    let path = name;
+    let format = output_format(path, opts)?;
     let n = cloud.len();
     if let Some(&bad) = selection.iter().find(|&&i| i as usize >= n) {
         return Err(IoError::internal(
@@ -70,63 +117,28 @@ pub fn write(
             ));
         }
     }
-    if path.is_dir() {
-        return Err(IoError::bad(path, "is a directory"));
-    }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    if !parent.is_dir() {
-        return Err(IoError::bad(
-            path,
-            format!("output folder {} does not exist", parent.display()),
-        ));
-    }
-    let file_name = path
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = parent.join(format!(
-        ".{file_name}.tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
     let csv = path.to_string_lossy().to_ascii_lowercase().ends_with(".csv");
-    let result = (|| -> Result<(), IoError> {
-        let f =
-            File::create(&tmp).map_err(|e| IoError::internal(path, format!("cannot create file: {e}")))?;
-        let werr = |e: std::io::Error| IoError::internal(path, format!("cannot write: {e}"));
-        match format {
-            Format::Ply => {
-                let mut w = BufWriter::with_capacity(1 << 20, f);
-                write_ply(&mut w, cloud, selection, extra, opts.ascii).map_err(werr)?;
-                w.into_inner().map_err(|e| werr(e.into_error()))?;
-                Ok(())
-            }
-            Format::Xyz => {
-                let mut w = BufWriter::with_capacity(1 << 20, f);
-                write_xyz(&mut w, cloud, selection, extra, csv).map_err(werr)?;
-                w.into_inner().map_err(|e| werr(e.into_error()))?;
-                Ok(())
-            }
-            #[cfg(feature = "las")]
-            Format::Las | Format::Laz => {
-                crate::las_io::write_las(BufWriter::new(f), cloud, selection, extra, format == Format::Laz)
-                    .map_err(|e| IoError::from_fail(path, e))
-            }
-            _ => Err(IoError::bad(path, format!("cannot write {format}"))),
+    let f = file;
+    let werr = |e: std::io::Error| IoError::internal(path, format!("cannot write: {e}"));
+    match format {
+        Format::Ply => {
+            let mut w = BufWriter::with_capacity(1 << 20, f);
+            write_ply(&mut w, cloud, selection, extra, opts.ascii).map_err(werr)?;
+            w.into_inner().map_err(|e| werr(e.into_error()))?;
+            Ok(())
         }
-    })();
-    match result {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            IoError::internal(path, format!("cannot rename the temporary file into place: {e}"))
-        }),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(e)
+        Format::Xyz => {
+            let mut w = BufWriter::with_capacity(1 << 20, f);
+            write_xyz(&mut w, cloud, selection, extra, csv).map_err(werr)?;
+            w.into_inner().map_err(|e| werr(e.into_error()))?;
+            Ok(())
         }
+        #[cfg(feature = "las")]
+        Format::Las | Format::Laz => {
+            crate::las_io::write_las(BufWriter::new(f), cloud, selection, extra, format == Format::Laz)
+                .map_err(|e| IoError::from_fail(path, e))
+        }
+        _ => Err(IoError::bad(path, format!("cannot write {format}"))),
     }
 }
 

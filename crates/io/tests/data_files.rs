@@ -258,7 +258,7 @@ fn range_scans_have_sensors_and_grids() {
     let o = ReadOptions::default();
     let c = read(&dir.join("pcl_table_scene_mug_stereo_textured.pcd"), &o).unwrap();
     assert_eq!(c.grid, Some((640, 480)));
-    assert_eq!(c.viewpoint, Some([0.0; 3]));
+    assert_eq!(c.viewpoint(), Some([0.0; 3]));
     assert_eq!(c.scans.len(), 1);
     assert_eq!(c.scans[0].sensor, Some([0.0; 3]));
     assert_eq!((c.scans[0].start, c.scans[0].len), (0, 307200));

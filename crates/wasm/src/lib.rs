@@ -557,7 +557,7 @@ impl LoadedCloud {
     /// The sensor position stated by the file (PCD `VIEWPOINT`, ...), if any.
     #[wasm_bindgen(getter)]
     pub fn viewpoint(&self) -> Option<Vec<f64>> {
-        self.inner.viewpoint.map(|v| v.to_vec())
+        self.inner.viewpoint().map(|v| v.to_vec())
     }
 }
 

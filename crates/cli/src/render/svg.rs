@@ -1,0 +1,189 @@
+//! Vector drawings: the same dots as the PNG (same camera, projection, dot radius and inks), one
+//! `<circle>` per drawn point, for print.
+
+use std::fmt::Write;
+
+use super::dots::Dots;
+use super::panels::caption_band_height;
+use super::{Camera, Layer, RenderOptions, DOT_OPACITY};
+
+/// `#rrggbb`.
+fn hex(c: [u8; 3]) -> String {
+    format!("#{:02x}{:02x}{:02x}", c[0], c[1], c[2])
+}
+
+/// Text with `&`, `<`, `>` and `"` escaped for XML.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn header(out: &mut String, width: u32, height: u32) {
+    let _ = write!(
+        out,
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+         <svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\" \
+         viewBox=\"0 0 {width} {height}\">\n\
+         <rect width=\"{width}\" height=\"{height}\" fill=\"#ffffff\"/>\n"
+    );
+}
+
+/// Appends one group per layer, its dots shifted right by `dx` pixels.
+fn circles(out: &mut String, layers: &[Layer<'_>], dots: &Dots, dx: f32) {
+    for (layer, pts) in layers.iter().zip(&dots.layers) {
+        if pts.is_empty() {
+            continue;
+        }
+        let _ = writeln!(
+            out,
+            "<g fill=\"{}\" fill-opacity=\"{DOT_OPACITY}\">",
+            hex(layer.ink)
+        );
+        let r = dots.radius;
+        for &[x, y] in pts {
+            let _ = writeln!(out, "<circle cx=\"{:.2}\" cy=\"{y:.2}\" r=\"{r:.2}\"/>", x + dx);
+        }
+        out.push_str("</g>\n");
+    }
+}
+
+/// An SVG drawing of `layers` as [`render_layers`](super::render_layers) draws them: an
+/// `opts.width x opts.height` white page with one `<circle>` per drawn point (in front of the
+/// eye and on the picture), grouped per layer in its ink at opacity [`DOT_OPACITY`].
+///
+/// ```
+/// use pitsil::render::{render_svg, Camera, Layer, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let pts = [DVec3::new(-1.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0), DVec3::new(0.0, 0.0, 9.0)];
+/// let opts = RenderOptions { width: 64, height: 48, ..RenderOptions::default() };
+/// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, &pts[..2], &opts);
+/// let svg = render_svg(&[Layer::new(&pts)], &cam, &opts);
+/// assert!(svg.starts_with("<?xml"));
+/// assert_eq!(svg.matches("<circle").count(), 2); // the third point is behind the eye
+/// ```
+pub fn render_svg(layers: &[Layer<'_>], camera: &Camera, opts: &RenderOptions) -> String {
+    let (width, height) = opts.size();
+    let dots = Dots::project(layers, camera, opts, width, height);
+    let mut out = String::with_capacity(64 * dots.count() + 512);
+    header(&mut out, width, height);
+    circles(&mut out, layers, &dots, 0.0);
+    out.push_str("</svg>\n");
+    out
+}
+
+/// Side-by-side panels as SVG, laid out like
+/// [`render_layered_panels`](super::render_layered_panels): each panel's dots, its caption as
+/// `<text>` centred in the band below, thin grey lines between panels.
+///
+/// ```
+/// use pitsil::render::{render_svg_panels, Camera, Layer, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let pts = [DVec3::new(-1.0, 0.0, 0.0), DVec3::new(1.0, 0.0, 0.0)];
+/// let opts = RenderOptions { width: 64, height: 48, ..RenderOptions::default() };
+/// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, &pts, &opts);
+/// let layers = [Layer::new(&pts)];
+/// let svg = render_svg_panels(&[("a & b".to_string(), &layers[..]), ("c".to_string(), &layers[..1])], &cam, &opts);
+/// assert_eq!(svg.matches("<circle").count(), 4);
+/// assert!(svg.contains(">a &amp; b</text>"));
+/// ```
+pub fn render_svg_panels(panels: &[(String, &[Layer<'_>])], camera: &Camera, opts: &RenderOptions) -> String {
+    let (width, height) = opts.size();
+    let captions: Vec<&str> = panels.iter().map(|(c, _)| c.as_str()).collect();
+    let band = caption_band_height(width, &captions);
+    let total_w = width * panels.len().max(1) as u32;
+    let mut out = String::new();
+    header(&mut out, total_w, height + band);
+    let font_px = (f64::from(band) * 0.45).max(8.0);
+    for (i, (caption, layers)) in panels.iter().enumerate() {
+        let x0 = i as u32 * width;
+        let dots = Dots::project(layers, camera, opts, width, height);
+        circles(&mut out, layers, &dots, x0 as f32);
+        if !caption.is_empty() {
+            let _ = writeln!(
+                out,
+                "<text x=\"{}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{font_px:.1}\" \
+                 text-anchor=\"middle\" dominant-baseline=\"middle\" fill=\"#1e1e1e\">{}</text>",
+                f64::from(x0) + 0.5 * f64::from(width),
+                f64::from(height) + 0.5 * f64::from(band),
+                escape(caption)
+            );
+        }
+        if i > 0 {
+            let _ = writeln!(
+                out,
+                "<rect x=\"{x0}\" y=\"0\" width=\"1\" height=\"{}\" fill=\"#cdcdcd\"/>",
+                height + band
+            );
+        }
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::render::testing::opts;
+    use pitsil_core::DVec3;
+
+    #[test]
+    fn circles_sit_where_the_png_draws_dots() {
+        let o = RenderOptions {
+            dot_radius: Some(1.5),
+            fov_deg: 90.0,
+            ..opts(200, 100)
+        };
+        let c = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &[], &o);
+        let p = [DVec3::new(1.0, 2.0, 0.0)];
+        let svg = render_svg(
+            &[Layer {
+                points: &p,
+                ink: [200, 0, 16],
+            }],
+            &c,
+            &o,
+        );
+        assert!(
+            svg.contains("<circle cx=\"105.00\" cy=\"40.00\" r=\"1.50\"/>"),
+            "{svg}"
+        );
+        assert!(svg.contains("fill=\"#c80010\""), "{svg}");
+        assert!(svg.contains("width=\"200\" height=\"100\""));
+    }
+
+    #[test]
+    fn tiny_drawing_matches_its_golden_text() {
+        let o = RenderOptions {
+            dot_radius: Some(2.0),
+            fov_deg: 90.0,
+            ..opts(20, 10)
+        };
+        let c = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &[], &o);
+        let pits = [DVec3::new(0.0, 0.0, 0.0)];
+        let sils = [DVec3::new(-2.0, 1.0, 0.0), DVec3::new(0.0, 0.0, 20.0)];
+        let svg = render_svg(
+            &[
+                Layer::new(&pits),
+                Layer {
+                    points: &sils,
+                    ink: [180, 30, 30],
+                },
+            ],
+            &c,
+            &o,
+        );
+        let golden = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
+<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"20\" height=\"10\" viewBox=\"0 0 20 10\">\n\
+<rect width=\"20\" height=\"10\" fill=\"#ffffff\"/>\n\
+<g fill=\"#141414\" fill-opacity=\"0.85\">\n\
+<circle cx=\"10.00\" cy=\"5.00\" r=\"2.00\"/>\n\
+</g>\n\
+<g fill=\"#b41e1e\" fill-opacity=\"0.85\">\n\
+<circle cx=\"9.00\" cy=\"4.50\" r=\"2.00\"/>\n\
+</g>\n\
+</svg>\n";
+        assert_eq!(svg, golden);
+    }
+}
