@@ -600,17 +600,18 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
         })?;
     }
     if let (Some(p), Some(format)) = (&a.render, drawing_format) {
-        let sets = drawing::selected_layers(
-            &loaded.cloud.positions,
+        let ro = drawing::render_options(a.size, up, &a.draw);
+        let sel = drawing::Selection::new(
+            &loaded,
             &labels.selected,
             &labels.sil_level,
             a.draw.color_by,
+            groups[0].viewpoint,
+            &ro,
         );
-        let layers = drawing::as_layers(&sets);
-        let ro = drawing::render_options(a.size, up, &a.draw);
-        let cam = Camera::frame_cloud(groups[0].viewpoint, loaded.points(), &ro);
-        drawing::note_behind(&a.input, &layers, &cam);
-        drawing::write_drawing(p, format, &layers, &cam, &ro)?;
+        let layers = sel.layers();
+        drawing::note_behind(&a.input, &layers, &sel.camera);
+        drawing::write_drawing(p, format, &layers, &sel.camera, &ro)?;
     }
     stage.done();
     let t_write = t2.elapsed();

@@ -3,6 +3,7 @@
 
 use crate::args::{ColorBy, DrawArgs, InputArgs, ViewArgs};
 use crate::error::CliError;
+use crate::input::Loaded;
 use crate::output::write_bytes;
 use crate::progress::note;
 use crate::render::{self, Camera, Image, Layer, RenderOptions, DEFAULT_INK};
@@ -114,6 +115,37 @@ pub fn selected_layers(
             (pick(&|i| sil_level[i] == 0), DEFAULT_INK),
             (pick(&|i| sil_level[i] != 0), SILHOUETTE_INK),
         ],
+    }
+}
+
+/// The selection of a reduction ready to draw: its ink sets ([`selected_layers`]) and the camera
+/// at `eye` framed on the whole cloud, as `reduce --render` and every turntable frame draw it.
+pub struct Selection {
+    /// Point sets with their inks.
+    pub sets: Vec<(Vec<DVec3>, [u8; 3])>,
+    /// The camera.
+    pub camera: Camera,
+}
+
+impl Selection {
+    /// The selected records of `loaded` (`selected`, `sil_level` per record) seen from `eye`.
+    pub fn new(
+        loaded: &Loaded,
+        selected: &[u8],
+        sil_level: &[u8],
+        color_by: ColorBy,
+        eye: DVec3,
+        ro: &RenderOptions,
+    ) -> Selection {
+        Selection {
+            sets: selected_layers(&loaded.cloud.positions, selected, sil_level, color_by),
+            camera: Camera::frame_cloud(eye, loaded.points(), ro),
+        }
+    }
+
+    /// The layers to draw.
+    pub fn layers(&self) -> Vec<Layer<'_>> {
+        as_layers(&self.sets)
     }
 }
 

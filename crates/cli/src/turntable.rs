@@ -11,7 +11,7 @@ use crate::error::CliError;
 use crate::input::load;
 use crate::memory::memory_plan;
 use crate::output::{check_output, write_bytes};
-use crate::render::{self, Camera, Image};
+use crate::render::{self, Image};
 use rayon::prelude::*;
 
 /// Most frames a turntable may have.
@@ -92,20 +92,20 @@ pub fn turntable(a: TurntableArgs) -> Result<(), CliError> {
         .map(|view| -> Result<_, CliError> {
             let groups = plan_groups(&loaded, view, up, &a.params, &quiet)?;
             let labels: FileLabels = run_groups(&loaded, &groups, &options, inp, false)?;
-            let sets = drawing::selected_layers(
-                &loaded.cloud.positions,
+            let eye = groups[0].viewpoint;
+            let sel = drawing::Selection::new(
+                &loaded,
                 &labels.selected,
                 &labels.sil_level,
                 a.draw.color_by,
+                eye,
+                &ro,
             );
-            let layers = drawing::as_layers(&sets);
-            let eye = groups[0].viewpoint;
-            let cam = Camera::frame_cloud(eye, loaded.points(), &ro);
-            let img = render::render_layers(&layers, &cam, &ro);
+            let img = render::render_layers(&sel.layers(), &sel.camera, &ro);
             if let Some(b) = &bar {
                 b.inc(1);
             }
-            let selected = sets.iter().map(|(p, _)| p.len()).sum();
+            let selected = sel.sets.iter().map(|(p, _)| p.len()).sum();
             Ok((img, eye, selected))
         })
         .collect::<Result<_, _>>()?;

@@ -1172,7 +1172,7 @@ fn sigint_leaves_no_partial_output() {
 }
 
 #[test]
-fn sigint_while_pitsil_io_writes_removes_its_temporary() {
+fn sigint_while_pitsil_io_writes_removes_the_temporaries() {
     if !have_kill() {
         return;
     }
@@ -1204,7 +1204,7 @@ fn sigint_while_pitsil_io_writes_removes_its_temporary() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until the writer's own temporary (named after the file it was given) appears.
+    // Wait until a staged temporary (`.out.ply.tmp-PID-N.ply`, which pitsil-io fills) appears.
     let t = Instant::now();
     let mut seen = Vec::new();
     while t.elapsed() < Duration::from_secs(30) {
@@ -1216,7 +1216,7 @@ fn sigint_while_pitsil_io_writes_removes_its_temporary() {
     }
     assert!(
         seen.iter().any(|n| n.contains(".tmp-")),
-        "never saw pitsil-io's temporary file (saw {seen:?}); the test needs a slower write"
+        "never saw a staged temporary file (saw {seen:?}); the test needs a slower write"
     );
     sigint(&child);
     let out = child.wait_with_output().unwrap();

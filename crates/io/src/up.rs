@@ -128,8 +128,10 @@ impl UpAxis {
             return None;
         }
         let k = (0..3).fold(0, |best, k| if v[k].abs() > v[best].abs() { k } else { best });
+        if v[k] == 0.0 {
+            return None;
+        }
         match (k, v[k]) {
-            (_, c) if c == 0.0 => None,
             (0, c) => Some(if c > 0.0 { UpAxis::X } else { UpAxis::NegX }),
             (1, c) => Some(if c > 0.0 { UpAxis::Y } else { UpAxis::NegY }),
             (_, c) => Some(if c > 0.0 { UpAxis::Z } else { UpAxis::NegZ }),
