@@ -9,15 +9,10 @@ use std::time::Instant;
 use pitsil::render::{render_panels, render_points, write_png, Camera, RenderOptions};
 use pitsil_core::DVec3;
 
-/// A bumpy torus sampled at `n` pseudo-random points (xorshift, fixed seed).
+/// A bumpy torus sampled at `n` pseudo-random points (the core's SplitMix64, fixed seed).
 fn bumpy_torus(n: usize) -> Vec<DVec3> {
-    let mut state = 0x2545_F491_4F6C_DD1D_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = pitsil_core::rng::SplitMix64(0x2545_F491_4F6C_DD1D);
+    let mut next = move || rng.next_f64();
     (0..n)
         .map(|_| {
             let u = std::f64::consts::TAU * next();

@@ -45,7 +45,7 @@ pub fn write(
         .map_err(|e| IoError::internal(path, format!("cannot rename the temporary file into place: {e}")))
 }
 
-/// The format [`write`] uses for `path`: `opts.format`, or else the one of the extension.
+/// The format [`write()`] uses for `path`: `opts.format`, or else the one of the extension.
 fn output_format(path: &Path, opts: &WriteOptions) -> Result<Format, IoError> {
     let format = opts.format.or_else(|| Format::from_path(path)).ok_or_else(|| {
         IoError::bad(
@@ -62,7 +62,7 @@ fn output_format(path: &Path, opts: &WriteOptions) -> Result<Format, IoError> {
     Ok(format)
 }
 
-/// Like [`write`], into an open `file` (for example a [`StagedFile`](crate::StagedFile)'s
+/// Like [`write()`], into an open `file` (for example a [`StagedFile`](crate::StagedFile)'s
 /// whose renaming the caller controls); `name` gives the format when `opts.format` does not
 /// (its extension, `.csv` for a header line) and the path errors name.
 ///

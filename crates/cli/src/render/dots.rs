@@ -24,7 +24,7 @@ pub const AUTO_RADIUS_FACTOR: f64 = 0.3;
 /// How an image is rendered.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
-    /// Width of the image (of each panel, for [`render_panels`]) in pixels; at least 1 is used.
+    /// Width of the image (of each panel, for [`render_panels`](super::render_panels)) in pixels; at least 1 is used.
     pub width: u32,
     /// Height of the image (of each panel, without its caption band) in pixels; at least 1
     /// is used.
