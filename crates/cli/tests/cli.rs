@@ -1598,24 +1598,26 @@ fn bad_up_axis_and_drawing_extension_are_usage_errors() {
     assert_bad(&r, &["--dot-size"]);
 }
 
+/// `pitsil reduce` of the bunny from `viewpoint` with `--render out --size size` and `extra`.
+fn bunny_drawing(viewpoint: &str, out: &Path, size: &str, extra: &[&str]) -> Run {
+    let mut args = vec![
+        "reduce".to_string(),
+        s(&bunny()),
+        format!("--viewpoint={viewpoint}"),
+        "--render".into(),
+        s(out),
+        "--size".into(),
+        size.into(),
+    ];
+    args.extend(extra.iter().map(|x| x.to_string()));
+    pitsil(&args)
+}
+
 #[test]
 fn svg_has_one_circle_per_selected_point_and_level_inks() {
     let d = tmp();
     let svg = d.path().join("bunny.svg");
-    let r = pitsil(&[
-        "reduce",
-        &s(&bunny()),
-        "--viewpoint",
-        "0,0.1,1",
-        "--render",
-        &s(&svg),
-        "--size",
-        "300",
-        "--json",
-        "-q",
-        "--color-by",
-        "level",
-    ]);
+    let r = bunny_drawing("0,0.1,1", &svg, "300", &["--json", "-q", "--color-by", "level"]);
     assert_ok(&r);
     let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
     let text = fs::read_to_string(&svg).unwrap();
@@ -1626,19 +1628,7 @@ fn svg_has_one_circle_per_selected_point_and_level_inks() {
     assert!(text.contains("fill=\"#141414\"") && text.contains("fill=\"#be281e\""));
     // The PNG of the same drawing has ink where the SVG has circles.
     let png = d.path().join("bunny.png");
-    let r = pitsil(&[
-        "reduce",
-        &s(&bunny()),
-        "--viewpoint",
-        "0,0.1,1",
-        "--render",
-        &s(&png),
-        "--size",
-        "300",
-        "-q",
-        "--dot-size",
-        "1",
-    ]);
+    let r = bunny_drawing("0,0.1,1", &png, "300", &["-q", "--dot-size", "1"]);
     assert_ok(&r);
     let img = pitsil::render::decode_png(&fs::read(&png).unwrap()).unwrap();
     let first = text.lines().find(|l| l.starts_with("<circle")).unwrap();
@@ -1671,17 +1661,7 @@ fn points_behind_the_viewer_are_noted() {
     let d = tmp();
     let svg = d.path().join("inside.svg");
     // From inside the bunny's bounding box, part of the selection is behind the eye.
-    let r = pitsil(&[
-        "reduce",
-        &s(&bunny()),
-        "--viewpoint",
-        "-0.02,0.1,0.0",
-        "--render",
-        &s(&svg),
-        "--size",
-        "100",
-        "--json",
-    ]);
+    let r = bunny_drawing("-0.02,0.1,0.0", &svg, "100", &["--json"]);
     assert_ok(&r);
     assert!(
         r.stderr.contains("behind the viewer and not drawn"),
