@@ -1,10 +1,10 @@
 //! Loading the input: format choice, dropping non-finite records (keeping file indices),
 //! and resolving the viewpoint.
 
-use crate::app::CliError;
 use crate::args::{InputArgs, ViewArgs};
+use crate::error::CliError;
 use pitsil_core::DVec3;
-use pitsil_io::{Cloud, Format, ReadOptions};
+use pitsil_io::{Cloud, Format, ReadOptions, UpAxis};
 
 /// A cloud read from a file, with its finite points ready for the core.
 pub struct Loaded {
@@ -133,8 +133,7 @@ pub fn bbox(points: &[DVec3]) -> (DVec3, DVec3) {
     (lo, hi)
 }
 
-/// Default `--view` distance, in bounding-box diagonals from its centre.
-pub const DEFAULT_VIEW_DISTANCE: f64 = 1.5;
+pub use pitsil_io::DEFAULT_VIEW_DISTANCE;
 
 /// Where the viewpoint came from.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,9 +146,9 @@ pub enum ViewSource {
     Default,
 }
 
-/// The viewpoint from `--viewpoint` or `--view`, or the default view (azimuth 0, elevation 0,
-/// distance 1.5 diagonals: looking from +Z).
-pub fn viewpoint(view: &ViewArgs, points: &[DVec3]) -> Result<(DVec3, ViewSource), CliError> {
+/// The viewpoint from `--viewpoint` or `--view` (azimuth about `up`), or the default view
+/// (azimuth 0, elevation 0, distance 1.5 diagonals: looking from [`UpAxis::front`]).
+pub fn viewpoint(view: &ViewArgs, points: &[DVec3], up: UpAxis) -> Result<(DVec3, ViewSource), CliError> {
     if let Some(s) = &view.viewpoint {
         return Ok((parse_point("--viewpoint", s)?, ViewSource::Given));
     }
@@ -169,23 +168,12 @@ pub fn viewpoint(view: &ViewArgs, points: &[DVec3]) -> Result<(DVec3, ViewSource
         }
         None => (0.0, 0.0, DEFAULT_VIEW_DISTANCE, ViewSource::Default),
     };
-    let (lo, hi) = bbox(points);
-    let centre = (lo + hi) * 0.5;
-    // Scaled so that extents near f64::MAX do not overflow.
-    let ext = hi - lo;
-    let m = ext.max_element();
-    let diag = if m > 0.0 {
-        m * (ext / m).length()
-    } else {
-        f64::MIN_POSITIVE
-    };
-    let (a, e) = (az.to_radians(), el.to_radians());
-    let dir = DVec3::new(a.sin() * e.cos(), e.sin(), a.cos() * e.cos());
-    let vp = centre + dir * dist * diag;
-    if !vp.is_finite() {
-        return Err(CliError::Bad(format!(
-            "the viewpoint of --view {az},{el},{dist} is beyond the range of f64 for this cloud; give --viewpoint X,Y,Z"
-        )));
-    }
+    let vp = pitsil_io::view_point(points.iter().map(|p| p.to_array()), az, el, dist, up)
+        .map(DVec3::from_array)
+        .ok_or_else(|| {
+            CliError::Bad(format!(
+                "the viewpoint of --view {az},{el},{dist} is beyond the range of f64 for this cloud; give --viewpoint X,Y,Z"
+            ))
+        })?;
     Ok((vp, src))
 }

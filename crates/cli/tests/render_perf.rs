@@ -9,7 +9,7 @@ use std::time::Instant;
 use pitsil::render::{render_panels, render_points, write_png, Camera, RenderOptions};
 use pitsil_core::DVec3;
 
-/// A bumpy torus sampled at `n` pseudo-random points (SplitMix64, fixed seed).
+/// A bumpy torus sampled at `n` pseudo-random points (the core's SplitMix64, fixed seed).
 fn bumpy_torus(n: usize) -> Vec<DVec3> {
     let mut rng = pitsil_core::rng::SplitMix64(0x2545_F491_4F6C_DD1D);
     let mut next = move || rng.next_f64();

@@ -59,7 +59,7 @@ def reduce_file(path: str, seed: int = 0) -> Tuple[np.ndarray, Dict[str, object]
         raise ValueError(f"{path}: no point with finite coordinates")
     pts = cloud.points[ok]
     sensors = [s for s in cloud.scans if s.sensor is not None]
-    if sensors and len(sensors) == len(cloud.scans):
+    if cloud.range_data and len(sensors) == len(cloud.scans):
         # Range data: each scan from its own sensor (seed + scan number), results merged.
         selected: List[np.ndarray] = []
         for k, scan in enumerate(cloud.scans):
@@ -70,10 +70,10 @@ def reduce_file(path: str, seed: int = 0) -> Tuple[np.ndarray, Dict[str, object]
                 selected.append(file_index[lo:hi][r.selected])
         chosen = np.concatenate(selected) if selected else np.zeros(0, np.uint32)
         how = f"range mode, {len(selected)} sensor(s)"
-    elif sensors:
+    elif cloud.range_data:
         raise ValueError(f"{path}: some scans have no sensor position (reduce them with an explicit viewpoint)")
     else:
-        vp = pitsil.view_point(cloud.points)
+        vp = pitsil.view_point(cloud.points, up=cloud.up)
         r = pitsil.reduce(pts, vp, seed=seed)
         chosen = file_index[r.selected]
         how = "default view"

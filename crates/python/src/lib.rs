@@ -218,20 +218,25 @@ fn view_point(
     azimuth: f64,
     elevation: f64,
     distance: f64,
+    up: &str,
 ) -> PyResult<[f64; 3]> {
+    let up: pitsil_io::UpAxis = up
+        .parse()
+        .map_err(|e: pitsil_io::ParseUpAxisError| PyValueError::new_err(format!("up: {e}")))?;
     let pts = points_of(&positions)?;
-    let rows: Vec<[f64; 3]> = pts.iter().map(|p| p.to_array()).collect();
-    pitsil_io::view_point(&rows, azimuth, elevation, distance).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "no viewpoint for azimuth {azimuth}, elevation {elevation}, distance {distance}: \
+    pitsil_io::view_point(pts.iter().map(|p| p.to_array()), azimuth, elevation, distance, up).ok_or_else(
+        || {
+            PyValueError::new_err(format!(
+                "no viewpoint for azimuth {azimuth}, elevation {elevation}, distance {distance}: \
              the distance must be a finite number > 0, some point must be finite, and the \
              viewpoint must lie within the range of f64"
-        ))
-    })
+            ))
+        },
+    )
 }
 
 /// Reads a point-cloud file: a dict with `points` (N, 3), `attributes`, `scans`, `format`,
-/// `grid` and `viewpoint`.
+/// `grid`, `viewpoint`, `up` and `range_data`.
 #[pyfunction]
 fn read(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
     let cloud = py
@@ -266,7 +271,9 @@ fn read(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyDict>> {
     d.set_item("scans", scans)?;
     d.set_item("format", cloud.format.name())?;
     d.set_item("grid", cloud.grid)?;
-    d.set_item("viewpoint", cloud.viewpoint)?;
+    d.set_item("viewpoint", cloud.viewpoint())?;
+    d.set_item("up", cloud.up().as_str())?;
+    d.set_item("range_data", cloud.is_range_data())?;
     Ok(d)
 }
 

@@ -301,14 +301,17 @@ def view_point(
     azimuth: float = 0.0,
     elevation: float = 0.0,
     distance: float = DEFAULT_VIEW_DISTANCE,
+    up: str = "y",
 ) -> Tuple[float, float, float]:
-    """The viewpoint of ``pitsil reduce --view AZ,EL,DIST`` for ``points``.
+    """The viewpoint of ``pitsil reduce --view AZ,EL,DIST --up UP`` for ``points``.
 
     ``distance`` bounding-box diagonals from the centre of the bounding box of the finite rows
     (rows with NaN or inf are ignored, so ``Cloud.points`` can be passed as it is), in the
-    direction given by ``azimuth`` and ``elevation`` in degrees: (0, 0) looks from +Z toward −Z
-    with +Y up, azimuth 90 from +X, elevation 90 from +Y. ``view_point(points)`` is the default
-    view the CLI uses for a file without sensor positions when no viewpoint is given.
+    direction given by ``azimuth`` (about the ``up`` axis) and ``elevation`` (from the plane
+    normal to it) in degrees. With ``up="y"``: (0, 0) looks from +Z toward −Z, azimuth 90 from
+    +X, elevation 90 from +Y; with ``up="z"``, (0, 0) looks from +X. ``up`` is one of ``x``,
+    ``y``, ``z``, ``-x``, ``-y``, ``-z``. ``view_point(cloud.points, up=cloud.up)`` is the
+    default view the CLI uses for a file without sensor positions when no viewpoint is given.
     """
     a = _as_array(points, allow_nonfinite=True)
     return tuple(
@@ -317,6 +320,7 @@ def view_point(
             _as_number(azimuth, "azimuth"),
             _as_number(elevation, "elevation"),
             _as_number(distance, "distance"),
+            str(up),
         )
     )  # type: ignore[return-value]
 
@@ -354,7 +358,12 @@ class Cloud:
         scans: the file's scans (:class:`Scan`); empty for files without scan structure.
         format: the file's format name (``ply``, ``laz``, ``e57``, ...).
         grid: (rows, columns) of an organized cloud, or None.
-        viewpoint: the sensor position the file declares (PCD ``VIEWPOINT``), or None.
+        viewpoint: the sensor position of the file's only scan (PCD ``VIEWPOINT``, a single
+            posed E57 or PTX scan), or None.
+        up: the file's up axis (``"z"`` for LAS/LAZ, E57, PTX and KITTI ``.bin``; from the
+            sensor orientation for PCD; ``"y"`` for the others), as ``pitsil info`` reports it.
+        range_data: the file holds range scans that ``pitsil reduce FILE`` reduces from their
+            sensors when no viewpoint is given (E57 scans with poses, PTX, organized PCD).
     """
 
     points: np.ndarray
@@ -363,6 +372,8 @@ class Cloud:
     format: str = ""
     grid: Optional[Tuple[int, int]] = None
     viewpoint: Optional[Tuple[float, float, float]] = None
+    up: str = "y"
+    range_data: bool = False
 
     def __len__(self) -> int:
         """Number of records."""
@@ -418,6 +429,8 @@ def read(path: PathLike) -> Cloud:
         format=d["format"],
         grid=_tuple(d["grid"]),
         viewpoint=_tuple(d["viewpoint"]),
+        up=d["up"],
+        range_data=bool(d["range_data"]),
     )
 
 

@@ -45,7 +45,7 @@ def reduce(
     """The reduction's fields as a dict (see ``pitsil.reduce``)."""
 
 def view_point(
-    positions: npt.NDArray[np.float64], azimuth: float, elevation: float, distance: float
+    positions: npt.NDArray[np.float64], azimuth: float, elevation: float, distance: float, up: str
 ) -> Tuple[float, float, float]:
     """The viewpoint of a view around the bounding box (see ``pitsil.view_point``)."""
 
