@@ -1,31 +1,63 @@
-// The demo page: load a cloud (parse worker), show it with three.js, reduce it from the camera
-// position in a pool of wasm workers (pool.js), and show, count and download the result.
+// The demo page: load a cloud (parse worker), show it with three.js as stippling, and reduce it
+// from the camera's position in pools of wasm workers (pool.js): in live mode a preview on a
+// subsample while the camera moves and the full result once it rests (live.js), else on the
+// Reduce button. Shows, counts and downloads the result.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { Pool } from './pool.js';
 import { writePly } from './parse.js';
-import init, { Options } from './pkg/pitsil_wasm.js';
+import { LiveScheduler } from './live.js';
+import { autoDotRadius, dotMaterial, screenFootprint, setDotRadius, strideSample } from './stipple.js';
+import init, { Options, previewIndices } from './pkg/pitsil_wasm.js';
 
 const $ = (id) => document.getElementById(id);
 const statusEl = $('status');
 const params = new URLSearchParams(location.search);
+const flag = (key, dflt) => (params.has(key) ? !['0', 'false', 'no', 'off'].includes(params.get(key)) : dflt);
 
 const COLORS = {
-  input: 0x9a9a9a, visible: 0x6fa8dc, pits: 0xd9534f, sils: 0x2e9e4f, result: 0x111111,
+  input: 0x9a9a9a, visible: 0x6fa8dc, pits: 0xd9534f, sils: 0x2e9e4f, result: 0x141414,
+};
+const LAYERS = ['input', 'visible', 'pits', 'sils', 'result'];
+/** Live mode (`?live=0` turns it off). */
+const LIVE = flag('live', true);
+/** Time without camera change after which the full result is computed. */
+const REST_MS = 150;
+/** Previews reduce at most this many points: the subsample factor is 16, or more for larger clouds. */
+const PREVIEW_MAX_POINTS = 65536;
+/** The default view: like the CLI's `--view 0,0`, 1.5 bounding-box diagonals from the centre. */
+const VIEW_DISTANCE = 1.5;
+/** Points sampled to measure where the cloud lands on screen (dot sizes, framing). */
+const FOOTPRINT_SAMPLE = 8192;
+/** Front direction of the default view for each up axis (for +Y up the CLI's default, from +Z). */
+const FRONT = {
+  y: [0, 0, 1], '-y': [0, 0, -1], z: [0, -1, 0], '-z': [0, 1, 0], x: [0, 0, 1], '-x': [0, 0, 1],
+};
+const UP = {
+  x: [1, 0, 0], y: [0, 1, 0], z: [0, 0, 1], '-x': [-1, 0, 0], '-y': [0, -1, 0], '-z': [0, 0, -1],
 };
 
 // ------------------------------------------------------------------ view
 const view = $('view');
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
 renderer.setPixelRatio(window.devicePixelRatio || 1);
 renderer.setClearColor(0xffffff, 1);
 view.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
-const camera = new THREE.PerspectiveCamera(45, 1, 0.01, 1000);
+const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 1000);
 camera.position.set(0, 0, 3);
-const controls = new OrbitControls(camera, renderer.domElement);
-controls.enableDamping = false;
-controls.screenSpacePanning = true;
+let controls = null;
+
+/** (Re)creates the orbit controls: they read `camera.up` when made. */
+function makeControls() {
+  const target = controls ? controls.target.clone() : new THREE.Vector3();
+  if (controls) controls.dispose();
+  controls = new OrbitControls(camera, renderer.domElement);
+  controls.enableDamping = false;
+  controls.screenSpacePanning = true;
+  controls.target.copy(target);
+  controls.addEventListener('change', onControlsChange);
+}
 
 function resize() {
   const w = view.clientWidth, h = view.clientHeight;
@@ -36,19 +68,39 @@ function resize() {
   camera.updateProjectionMatrix();
   render();
 }
-function render() { renderer.render(scene, camera); }
-controls.addEventListener('change', render);
+
+/** Dot radii from the screen-space density of each layer, then draws. */
+function render() {
+  if (state.sample) {
+    camera.updateMatrixWorld();
+    const w = view.clientWidth, h = view.clientHeight;
+    const fp = screenFootprint(camera, state.sample, w, h);
+    const scale = Number($('point-size').value) * renderer.getPixelRatio();
+    for (const p of Object.values(state.layers)) {
+      const factor = p.userData.factor;
+      // A preview stands for `factor` times as many points: its dots are sqrt(factor) larger.
+      const r = autoDotRadius(fp.area, p.userData.count * factor * fp.inside) * Math.sqrt(factor);
+      setDotRadius(p.material, r * scale);
+    }
+  }
+  renderer.render(scene, camera);
+}
 window.addEventListener('resize', resize);
 
 // ------------------------------------------------------------------ state
 const state = {
-  cloud: null, // { name, positions (Float64Array), fileIndex, total, dropped, center: [x,y,z] }
+  cloud: null, // { name, positions (Float64Array), fileIndex, total, dropped, center, up, diag }
   geometry: null,
+  sample: null, // Float32Array: a stride sample of the scene positions (screenFootprint)
   layers: {}, // name -> THREE.Points
-  result: null,
-  pool: null,
-  preset: null, // { viewpoint: [x,y,z], cameraAt: THREE.Vector3 }: exact viewpoint from the URL
-  busy: false,
+  result: null, // the last full result drawn
+  shown: null, // { stage, viewpoint, selected, latencyMs }: what the view shows
+  pool: null, // full reductions
+  previewPool: null, // previews, on the subsample `preview`
+  preview: null, // { factor, seed, indices (Uint32Array, ascending) }
+  exact: null, // { viewpoint, cameraAt }: a viewpoint given exactly, valid while the camera stays there
+  loading: false,
+  moving: false, // true while the page itself moves the camera
 };
 
 function setStatus(text, kind = 'info') {
@@ -57,27 +109,25 @@ function setStatus(text, kind = 'info') {
   statusEl.dataset.state = kind;
   if (kind === 'error') statusEl.dataset.error = text; else delete statusEl.dataset.error;
 }
+function setActivity(text) { $('activity').textContent = text; }
 
 function fmt(n) { return Number(n).toLocaleString('en-US'); }
-function ms(t) { return `${t < 10 ? t.toFixed(1) : Math.round(t)} ms`; }
+function ms(t) { return t < 10 ? `${t.toFixed(1)} ms` : t < 10000 ? `${Math.round(t)} ms` : `${(t / 1000).toFixed(1)} s`; }
+const vpText = (v) => v.map((x) => +x.toPrecision(7)).join(', ');
 
-function material(color, size) {
-  return new THREE.PointsMaterial({ color, size, sizeAttenuation: false });
-}
-
-function clearScene() {
-  for (const p of Object.values(state.layers)) {
+function clearLayers(names) {
+  for (const name of names) {
+    const p = state.layers[name];
+    if (!p) continue;
     scene.remove(p);
     if (p.geometry !== state.geometry) p.geometry.dispose();
     p.material.dispose();
+    delete state.layers[name];
   }
-  state.layers = {};
-  if (state.geometry) state.geometry.dispose();
-  state.geometry = null;
 }
 
-function addLayer(name, indices) {
-  const size = Number($('point-size').value);
+/** Shows the points `indices` (all when null) of the cloud as layer `name`; `factor` > 1 for a preview. */
+function addLayer(name, indices, factor = 1) {
   let g = state.geometry;
   if (indices) {
     g = new THREE.BufferGeometry();
@@ -85,16 +135,22 @@ function addLayer(name, indices) {
     g.setIndex(new THREE.BufferAttribute(indices, 1));
     g.boundingSphere = state.geometry.boundingSphere;
   }
-  const pts = new THREE.Points(g, material(COLORS[name], size));
-  pts.renderOrder = { input: 0, visible: 1, pits: 2, sils: 3, result: 4 }[name];
+  const pts = new THREE.Points(g, dotMaterial(COLORS[name]));
+  pts.frustumCulled = false;
+  pts.renderOrder = LAYERS.indexOf(name);
+  pts.userData = { count: indices ? indices.length : state.cloud.positions.length / 3, factor };
   pts.visible = $(`show-${name}`).checked;
   scene.add(pts);
   state.layers[name] = pts;
 }
 
 function showCloud(c) {
-  clearScene();
+  clearLayers(LAYERS);
+  if (state.geometry) state.geometry.dispose();
   state.result = null;
+  state.shown = null;
+  state.shownOnce = false;
+  state.exact = null;
   const n = c.positions.length / 3;
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   for (let i = 0; i < n; i++) {
@@ -104,25 +160,105 @@ function showCloud(c) {
       if (v > hi[a]) hi[a] = v;
     }
   }
-  // Render relative to the box centre (float32 on the GPU); the viewpoint adds it back in float64.
+  // Render relative to the box centre (float32 on the GPU); viewpoints add it back in float64.
   c.center = [0, 1, 2].map((a) => (lo[a] + hi[a]) / 2);
+  // The CLI's diagonal (scaled so that huge extents do not overflow).
+  const ext = [0, 1, 2].map((a) => hi[a] - lo[a]);
+  const m = Math.max(...ext);
+  c.diag = m > 0 ? m * Math.hypot(ext[0] / m, ext[1] / m, ext[2] / m) : Number.MIN_VALUE;
   const rel = new Float32Array(3 * n);
   for (let i = 0; i < 3 * n; i++) rel[i] = c.positions[i] - c.center[i % 3];
   const g = new THREE.BufferGeometry();
   g.setAttribute('position', new THREE.BufferAttribute(rel, 3));
   g.computeBoundingSphere();
   state.geometry = g;
-  const r = Math.max(g.boundingSphere.radius, 1e-9);
+  state.sample = strideSample(rel, FOOTPRINT_SAMPLE);
+  const r = Math.max(g.boundingSphere.radius, 1e-300);
   camera.near = r / 1000;
   camera.far = r * 1000;
-  camera.position.set(0, 0, r * 2.6);
-  controls.target.set(0, 0, 0);
-  camera.updateProjectionMatrix();
-  controls.update();
   $('show-input').checked = true;
   addLayer('input', null);
   $('drop-hint').hidden = true;
+  $('up').value = c.up;
+  setUp(c.up);
+}
+
+// ------------------------------------------------------------------ camera
+/** Sets the camera's up axis ("x", "-z", ...) and moves to that axis' default view. */
+function setUp(axis) {
+  camera.up.set(...UP[axis]);
+  controls.target.set(0, 0, 0);
+  makeControls();
+  if (!state.cloud) return;
+  const c = state.cloud;
+  const f = FRONT[axis];
+  placeCamera([0, 1, 2].map((a) => c.center[a] + f[a] * VIEW_DISTANCE * c.diag));
+  frameView();
+}
+
+/** Puts the camera at `v` (cloud coordinates) looking at the orbit target, as an orbit would. */
+function placeCamera(v) {
+  const c = state.cloud.center;
+  state.moving = true;
+  camera.position.set(v[0] - c[0], v[1] - c[1], v[2] - c[2]);
+  controls.update();
+  state.moving = false;
+  state.exact = { viewpoint: v.slice(), cameraAt: camera.position.clone() };
   render();
+  cameraChanged();
+}
+
+/**
+ * Frames the cloud from where the camera is: the field of view in which every point in front
+ * of the camera lands on the canvas with 5% margins (the CLI's framing).
+ */
+function frameView() {
+  const rel = state.geometry.getAttribute('position').array;
+  camera.updateMatrixWorld();
+  const e = camera.matrixWorld.elements;
+  const right = [e[0], e[1], e[2]], up = [e[4], e[5], e[6]], back = [e[8], e[9], e[10]];
+  const p = camera.position;
+  let tx = 0, ty = 0;
+  for (let i = 0; i < rel.length; i += 3) {
+    const dx = rel[i] - p.x, dy = rel[i + 1] - p.y, dz = rel[i + 2] - p.z;
+    const z = -(dx * back[0] + dy * back[1] + dz * back[2]);
+    if (!(z > 0)) continue;
+    tx = Math.max(tx, Math.abs(dx * right[0] + dy * right[1] + dz * right[2]) / z);
+    ty = Math.max(ty, Math.abs(dx * up[0] + dy * up[1] + dz * up[2]) / z);
+  }
+  const w = view.clientWidth, h = Math.max(view.clientHeight, 1);
+  const focal = Math.min((0.45 * w) / tx, (0.45 * h) / ty);
+  if (Number.isFinite(focal) && focal > 0) {
+    camera.fov = Math.min(170, Math.max(1, (2 * Math.atan(h / 2 / focal) * 180) / Math.PI));
+    camera.updateProjectionMatrix();
+  }
+  render();
+}
+
+/** The viewpoint of the camera in cloud coordinates (exactly as given while it has not moved). */
+function currentViewpoint() {
+  if (state.exact && state.exact.cameraAt.equals(camera.position)) return state.exact.viewpoint;
+  const c = state.cloud.center;
+  return [camera.position.x + c[0], camera.position.y + c[1], camera.position.z + c[2]];
+}
+
+function onControlsChange() {
+  render();
+  if (!state.moving) cameraChanged();
+}
+
+/** A new viewpoint (or new options) for the reductions. */
+function cameraChanged() {
+  if (state.cloud && state.pool && !state.loading) scheduler.change(currentViewpoint().slice());
+}
+
+/** Test hook: moves the camera to `v` = [x, y, z] exactly as an orbit would. */
+function moveCamera(v) {
+  if (!state.cloud) throw new Error('moveCamera: no cloud is loaded');
+  if (!Array.isArray(v) || v.length !== 3 || !v.every((x) => typeof x === 'number' && Number.isFinite(x))) {
+    throw new Error(`moveCamera: expected [x, y, z] of finite numbers, got ${JSON.stringify(v)}`);
+  }
+  placeCamera(v);
 }
 
 // ------------------------------------------------------------------ loading
@@ -138,12 +274,56 @@ function parseInWorker(name, buffer) {
   });
 }
 
+const poolSize = () => Math.max(1, Math.min(Number(params.get('workers')) || navigator.hardwareConcurrency || 2, 8));
+
+/** A pool for full reductions, loading the current cloud (a promise for the load is `pool.loaded`). */
+function makeFullPool() {
+  const pool = new Pool(poolSize());
+  pool.load(state.cloud.positions).catch(() => {}); // errors reach the reduction that awaits it
+  return pool;
+}
+
+/** The preview subsample's factor for `n` points: `?preview=F`, else 16 or what keeps it under PREVIEW_MAX_POINTS. */
+function previewFactor(n) {
+  const f = Number(params.get('preview'));
+  if (Number.isInteger(f) && f >= 1) return f;
+  return Math.max(16, Math.ceil(n / PREVIEW_MAX_POINTS));
+}
+
+/** Loads the preview pool with the subsample of `seed` (a decimal string) unless it holds it already. */
+async function ensurePreviewSubsample(seed) {
+  const n = state.cloud.positions.length / 3;
+  if (state.preview && state.preview.seed === seed) return state.previewPool.loaded;
+  const factor = previewFactor(n);
+  const indices = previewIndices(n, factor, BigInt(seed));
+  const sub = new Float64Array(3 * indices.length);
+  const pos = state.cloud.positions;
+  for (let k = 0; k < indices.length; k++) {
+    const i = 3 * indices[k];
+    sub[3 * k] = pos[i];
+    sub[3 * k + 1] = pos[i + 1];
+    sub[3 * k + 2] = pos[i + 2];
+  }
+  if (!state.previewPool) state.previewPool = new Pool(poolSize());
+  state.preview = { factor, seed, indices };
+  return state.previewPool.load(sub);
+}
+
+function stopPools() {
+  for (const p of [state.pool, state.previewPool]) if (p) p.terminate();
+  state.pool = null;
+  state.previewPool = null;
+  state.preview = null;
+}
+
 async function loadBuffer(name, buffer) {
-  if (state.busy) return;
-  state.busy = true;
+  if (state.loading) return;
+  state.loading = true;
+  scheduler.reset();
+  stopPools();
   $('reduce').disabled = true;
   $('download-ply').disabled = true;
-  delete statusEl.dataset.selected;
+  for (const k of ['selected', 'stage', 'viewpoint', 'latencyMs']) delete statusEl.dataset[k];
   setStatus(`Reading ${name} (${fmt(buffer.byteLength)} bytes)…`, 'loading');
   try {
     const c = await parseInWorker(name, buffer);
@@ -152,23 +332,23 @@ async function loadBuffer(name, buffer) {
     c.name = name;
     state.cloud = c;
     showCloud(c);
-    if (state.pool) state.pool.terminate();
-    const wanted = Number(params.get('workers')) || navigator.hardwareConcurrency || 2;
-    const size = Math.max(1, Math.min(wanted, 8));
-    state.pool = new Pool(size);
     const t0 = performance.now();
-    await state.pool.load(c.positions);
+    state.pool = makeFullPool();
+    await Promise.all([state.pool.loaded, ensurePreviewSubsample(seedOption())]);
     const dropped = c.dropped ? `, ${fmt(c.dropped)} with non-finite coordinates dropped` : '';
-    setStatus(`${name}: ${fmt(n)} points (${c.format}${dropped}). Parsed in ${ms(c.ms)}, ` +
-      `sent to ${size} workers in ${ms(performance.now() - t0)}.`, 'loaded');
+    setStatus(`${name}: ${fmt(n)} points (${c.format}${dropped}), up ${c.up}. Parsed in ${ms(c.ms)}, ` +
+      `sent to ${poolSize()} workers in ${ms(performance.now() - t0)}.`, 'loaded');
     showCounts();
-    applyPresetViewpoint();
     $('reduce').disabled = false;
   } catch (e) {
     state.cloud = null;
+    stopPools();
     setStatus(e.message, 'error');
   } finally {
-    state.busy = false;
+    state.loading = false;
+  }
+  if (state.cloud) {
+    if (params.has('viewpoint')) applyPresetViewpoint(); else cameraChanged();
   }
 }
 
@@ -231,66 +411,107 @@ function applyParams() {
   if (params.has('range')) $('range').checked = !['0', 'false', 'no'].includes(params.get('range'));
 }
 
+/** The seed field, or 0 when it is not a valid seed (readOptions reports that). */
+function seedOption() {
+  const s = $('seed').value.trim();
+  return /^\d+$/.test(s) && BigInt(s) < 1n << 64n ? String(BigInt(s)) : '0';
+}
+
 function applyPresetViewpoint() {
-  if (!params.has('viewpoint') || !state.cloud) return;
   const v = params.get('viewpoint').split(',').map(Number);
   if (v.length !== 3 || !v.every(Number.isFinite)) {
     setStatus(`viewpoint: "${params.get('viewpoint')}" is not X,Y,Z`, 'error');
     return;
   }
-  const c = state.cloud.center;
-  camera.position.set(v[0] - c[0], v[1] - c[1], v[2] - c[2]);
-  controls.update();
-  render();
-  // Reducing before the camera moves uses these exact coordinates (no float round trip).
-  state.preset = { viewpoint: v, cameraAt: camera.position.clone() };
-}
-
-function currentViewpoint() {
-  if (state.preset && state.preset.cameraAt.equals(camera.position)) return state.preset.viewpoint;
-  const c = state.cloud.center;
-  return [camera.position.x + c[0], camera.position.y + c[1], camera.position.z + c[2]];
+  placeCamera(v);
+  frameView();
 }
 
 // ------------------------------------------------------------------ reduce
-async function runReduce() {
-  if (!state.cloud || state.busy) return;
-  let options;
-  try { options = readOptions(); } catch (e) { setStatus(e.message, 'error'); return; }
-  const viewpoint = currentViewpoint();
-  state.busy = true;
-  $('reduce').disabled = true;
-  delete statusEl.dataset.selected;
+/** The selected file indices (the CLI's --indices) of cloud indices `selected`. */
+function fileIndices(selected) {
+  const fi = state.cloud.fileIndex;
+  return fi ? Uint32Array.from(selected, (i) => fi[i]) : selected;
+}
+
+async function runFull(request) {
+  const options = readOptions();
   const bar = $('progress');
   bar.hidden = false;
   bar.value = 0;
-  const vpText = viewpoint.map((x) => +x.toPrecision(7)).join(', ');
-  setStatus(`Reducing from (${vpText})…`, 'running');
+  setActivity(`Computing the full result from (${vpText(request.viewpoint)})…`);
   try {
-    const r = await state.pool.reduce(viewpoint, options, (done, total, what) => {
+    const r = await state.pool.reduce(request.viewpoint, options, (done, total, what) => {
+      if (!scheduler.isNewest(request) && LIVE) return;
       bar.max = total;
       bar.value = done;
-      setStatus(`Reducing from (${vpText}): ${what} (${done}/${total})`, 'running');
+      setActivity(`Full result from (${vpText(request.viewpoint)}): ${what} (${done}/${total})`);
     });
-    r.viewpoint = viewpoint;
     r.options = options;
-    // Selected indices in file positions (the CLI's --indices), for downloads and tests.
-    const fi = state.cloud.fileIndex;
-    r.fileSelected = fi ? Uint32Array.from(r.selectedIndices, (i) => fi[i]) : r.selectedIndices;
-    state.result = r;
-    showResult(r);
-    setStatus(`Selected ${fmt(r.selectedIndices.length)} of ${fmt(state.cloud.positions.length / 3)} points ` +
-      `from (${vpText}) in ${ms(r.timings.wallMs)}.`, 'done');
-    statusEl.dataset.selected = String(r.selectedIndices.length);
-    $('download-ply').disabled = false;
-  } catch (e) {
-    setStatus(`Reduction failed: ${e.message}`, 'error');
+    r.fileSelected = fileIndices(r.selectedIndices);
+    return r;
   } finally {
-    bar.hidden = true;
-    state.busy = false;
-    $('reduce').disabled = false;
+    if (scheduler.fullFor === request || !scheduler.fullFor) { bar.hidden = true; setActivity(''); }
   }
 }
+
+function cancelFull() {
+  if (state.pool) state.pool.terminate();
+  state.pool = makeFullPool();
+  $('progress').hidden = true;
+}
+
+/** The reduction of the preview subsample, in the cloud's indices. */
+async function runPreview(request) {
+  const options = readOptions();
+  await ensurePreviewSubsample(String(BigInt(options.seed)));
+  const { indices, factor } = state.preview;
+  const r = await state.previewPool.reduce(request.viewpoint, options);
+  const map = (sub) => Uint32Array.from(sub, (k) => indices[k]);
+  r.layerIndices = {
+    visible: map(indicesWhere(r.labels, 1)), pits: map(indicesWhere(r.labels, 2)),
+    sils: map(indicesWhere(r.labels, 4)), result: map(r.selectedIndices),
+  };
+  r.factor = factor;
+  r.options = options;
+  r.fileSelected = fileIndices(r.layerIndices.result);
+  return r;
+}
+
+function draw(stage, request, r) {
+  if (stage === 'full') {
+    r.layerIndices = {
+      visible: indicesWhere(r.labels, 1), pits: indicesWhere(r.labels, 2),
+      sils: indicesWhere(r.labels, 4), result: r.selectedIndices.slice(),
+    };
+    r.factor = 1;
+    r.viewpoint = request.viewpoint;
+    state.result = r;
+    $('download-ply').disabled = false;
+  }
+  showResult(r);
+  const latencyMs = performance.now() - request.t0;
+  const n = r.layerIndices.result.length;
+  state.shown = { stage, viewpoint: request.viewpoint, selected: n, latencyMs, result: r };
+  const what = stage === 'full' ? 'Full result' : `Preview (1/${r.factor} of the points)`;
+  setStatus(`${what} from (${vpText(request.viewpoint)}): ${fmt(n)} selected` +
+    `${stage === 'preview' ? ` (stands for about ${fmt(n * r.factor)})` : ` of ${fmt(state.cloud.positions.length / 3)}`}` +
+    `, drawn ${ms(latencyMs)} after the camera change.`, 'done');
+  Object.assign(statusEl.dataset, {
+    stage, viewpoint: request.viewpoint.join(','), selected: String(n), latencyMs: latencyMs.toFixed(1),
+  });
+  draws.push({ stage, viewpoint: statusEl.dataset.viewpoint, selected: n, latencyMs, t: performance.now() });
+  if (draws.length > 1000) draws.splice(0, draws.length - 1000);
+}
+
+/** Every result drawn (the last 1000), for tests: { stage, viewpoint, selected, latencyMs, t }. */
+const draws = [];
+
+function fail(stage, request, e) {
+  setStatus(`${stage === 'full' ? 'Reduction' : 'Preview'} failed: ${e.message}`, 'error');
+}
+
+const scheduler = new LiveScheduler({ runPreview, runFull, cancelFull, draw, fail, restMs: REST_MS, live: LIVE });
 
 function indicesWhere(labels, bit) {
   let n = 0;
@@ -302,29 +523,26 @@ function indicesWhere(labels, bit) {
 }
 
 function showResult(r) {
-  for (const name of ['visible', 'pits', 'sils', 'result']) {
-    const p = state.layers[name];
-    if (p) { scene.remove(p); p.geometry.dispose(); p.material.dispose(); delete state.layers[name]; }
+  clearLayers(['visible', 'pits', 'sils', 'result']);
+  for (const name of ['visible', 'pits', 'sils', 'result']) addLayer(name, r.layerIndices[name], r.factor);
+  if ($('show-input').checked && !state.shownOnce) {
+    // The first result replaces the input cloud in the view; later the toggles decide.
+    $('show-input').checked = false;
+    $('show-result').checked = true;
   }
-  // Label bits (see crates/wasm): 1 visible, 2 pit, 4 silhouette, 8 selected.
-  addLayer('visible', indicesWhere(r.labels, 1));
-  addLayer('pits', indicesWhere(r.labels, 2));
-  addLayer('sils', indicesWhere(r.labels, 4));
-  addLayer('result', r.selectedIndices.slice());
-  $('show-input').checked = false;
-  $('show-result').checked = true;
+  state.shownOnce = true;
   for (const [name, p] of Object.entries(state.layers)) p.visible = $(`show-${name}`).checked;
-  showCounts();
+  showCounts(r);
   render();
 }
 
-function showCounts() {
+function showCounts(r = null) {
   const rows = [];
   const c = state.cloud;
   const sw = (name) => `<span class="swatch" style="background:#${COLORS[name].toString(16).padStart(6, '0')}"></span>`;
   if (c) rows.push([`${sw('input')}points`, fmt(c.positions.length / 3)]);
-  const r = state.result;
   if (r) {
+    if (r.factor > 1) rows.push(['preview subsample', `1/${r.factor} (${fmt(state.preview.indices.length)})`]);
     rows.push(['γv', r.gammaV.toPrecision(4)]);
     rows.push([`${sw('visible')}visible (V)`, fmt(r.visibleCount)]);
     r.pitCounts.forEach((n, j) => rows.push([`${sw('pits')}pit level ${j + 1} (kept)`, `${fmt(n)} (${fmt(r.pitKept[j])})`]));
@@ -344,18 +562,23 @@ function showCounts() {
   }
 }
 
-$('reduce').addEventListener('click', runReduce);
-for (const name of ['input', 'visible', 'pits', 'sils', 'result']) {
+$('reduce').addEventListener('click', () => {
+  if (!state.cloud || !state.pool || state.loading) return;
+  if (!LIVE) scheduler.change(currentViewpoint().slice());
+  scheduler.fullNow();
+});
+$('frame').addEventListener('click', () => { if (state.cloud) frameView(); });
+$('up').addEventListener('change', () => { if (state.cloud) setUp($('up').value); });
+for (const id of ['gamma-v', 'pit-e', 'tones', 'sil-e', 'sil-tones', 'seed', 'range']) {
+  $(id).addEventListener('change', cameraChanged);
+}
+for (const name of LAYERS) {
   $(`show-${name}`).addEventListener('change', (ev) => {
     if (state.layers[name]) state.layers[name].visible = ev.target.checked;
     render();
   });
 }
-$('point-size').addEventListener('input', () => {
-  const s = Number($('point-size').value);
-  for (const [name, p] of Object.entries(state.layers)) p.material.size = s;
-  render();
-});
+$('point-size').addEventListener('input', render);
 
 // ------------------------------------------------------------------ downloads
 function download(blob, name) {
@@ -394,8 +617,10 @@ async function applyDefaults() {
   } finally { o.free(); }
 }
 
-window.pitsil = { state, runReduce, loadBuffer };
+window.pitsil = { state, loadBuffer, moveCamera, draws, live: LIVE, runReduce: () => $('reduce').click() };
+makeControls();
 resize();
+$('live-mode').textContent = LIVE ? 'Live: the view follows the camera (preview, then the full result when it rests).' : 'Live mode off (?live=0): reduce with the button.';
 try {
   await applyDefaults();
 } catch (e) {
@@ -413,7 +638,7 @@ if (params.has('file')) {
     })
     .then(async (buf) => {
       await loadBuffer(name, buf);
-      if (params.get('run') === '1' && state.cloud) runReduce();
+      if (params.get('run') === '1' && state.cloud) $('reduce').click();
     })
     .catch((e) => setStatus(e.message, 'error'));
 }

@@ -15,12 +15,15 @@ self.onmessage = async (ev) => {
     let c;
     if (parser === 'js') {
       c = parseCloud(name, new Uint8Array(buffer));
+      c.up = 'y';
     } else {
       const loaded = readCloud(name, new Uint8Array(buffer));
       try {
         const xyz = new Float64Array(loaded.positions);
         c = finish(loaded.format.toUpperCase(), xyz, loaded.length);
         c.sensor = loaded.viewpoint ? Array.from(loaded.viewpoint) : null;
+        // The file's up axis as pitsil-io decides it ("z", "-y", ...); +Y where it says none.
+        c.up = typeof loaded.up === 'string' ? loaded.up : 'y';
       } finally { loaded.free(); }
     }
     const transfer = [c.positions.buffer];

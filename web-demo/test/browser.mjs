@@ -2,8 +2,9 @@
 // Chromium headless with playwright-core, and checks the page against `pitsil reduce`.
 //
 // Usage: node browser.mjs CASES.json
-// CASES.json: { dist, dataDir, screenshot, cases: [{ name, file, query: {...}, cliIndices }] }
-// where `file` is relative to dataDir and `cliIndices` is the CLI's --indices output.
+// CASES.json: { dist, dataDir, screenshot, cases: [{ name, file, query: {...}, cliIndices }], live }
+// where `file` is relative to dataDir and `cliIndices` is the CLI's --indices output; `live`
+// ({ file, n, seed, moves, burst, cli: { "x,y,z": indices file } }) drives live mode.
 // Prints "ok - ..." / "not ok - ..." lines and a last line "N passed, M failed"; exits 1 on
 // any failure.
 import { spawn } from 'node:child_process';
@@ -11,6 +12,7 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { drawCount, median, moveAndSettle, waitDrawn, waitLoaded } from '../bench/live_probe.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const spec = JSON.parse(fs.readFileSync(process.argv[2], 'utf8'));
@@ -132,7 +134,7 @@ try {
 
   // 3. Drag and drop loads a file; a bad option gives the core's message in #status.
   await withPage(browser, 'drop and bad option', async (page, problems) => {
-    await page.goto(base);
+    await page.goto(`${base}?live=0`);
     let xyz = 'x,y,z\n';
     for (let i = 0; i < 200; i++) xyz += `${Math.cos(i * 2.4) * (1 + i / 400)},${Math.sin(i * 2.4)},${(i * 0.618) % 1}\n`;
     const dt = await page.evaluateHandle((text) => {
@@ -170,6 +172,96 @@ try {
     if (!disabled) throw new Error('#reduce enabled after a bad file');
     if (problems.length) throw new Error(problems.join('; '));
     ok(`bad file: "${st.text.trim()}"`);
+  });
+
+  // 5. Live mode on a 1M-point cloud (default options, ?seed): previews while the camera moves,
+  // the full result when it rests, equal to the CLI's, never a result of an older viewpoint.
+  const L = spec.live;
+  await withPage(browser, 'live mode', async (page, problems) => {
+    const same = (name, got, file) => {
+      const want = readIndices(file);
+      const diff = got.length !== want.length ? `${got.length} selected, CLI ${want.length}`
+        : (() => { const i = got.findIndex((v, k) => v !== want[k]); return i === -1 ? null : `first difference at position ${i}`; })();
+      if (diff) notOk(name, diff); else ok(`${name} (${want.length} selected)`);
+    };
+    const q = new URLSearchParams({ file: `/data/${L.file}`, seed: L.seed });
+    await page.goto(`${base}?${q}`);
+    await waitLoaded(page, 300000);
+    // The load itself is a camera change: its full result arrives without any click.
+    await page.waitForFunction(() => window.pitsil.draws.some((d) => d.stage === 'full'), null, { timeout: 300000 });
+    const previews = [], fulls = [];
+    for (const v of L.moves) {
+      const r = await moveAndSettle(page, v, 300000);
+      previews.push(r.preview.latencyMs);
+      fulls.push(r.full.latencyMs);
+      same(`live: full result from ${v.join(',')} equals pitsil reduce --seed ${L.seed}`, r.indices, L.cli[v.join(',')]);
+      const st = await page.$eval('#status', (s) => ({ ...s.dataset, text: s.textContent }));
+      if (st.stage !== 'full' || st.viewpoint !== v.join(',') || Number(st.selected) !== r.indices.length ||
+          !(Number(st.latencyMs) > 0) || !/Full result/.test(st.text)) {
+        notOk('live: #status describes the full result', JSON.stringify(st));
+      } else ok(`live: #status data-stage=full data-viewpoint=${st.viewpoint} data-selected=${st.selected} data-latency-ms=${st.latencyMs}`);
+    }
+    // Ten moves 50 ms apart, timed in the page; then the full result must be the last one's.
+    const since = await drawCount(page);
+    const moves = await page.evaluate(async (vs) => {
+      const times = [];
+      for (const v of vs) {
+        times.push(performance.now());
+        window.pitsil.moveCamera(v);
+        await new Promise((r) => setTimeout(r, 50));
+      }
+      return times;
+    }, L.burst);
+    const last = L.burst[L.burst.length - 1];
+    await waitDrawn(page, last, 'full', since, 300000);
+    await page.waitForTimeout(500); // anything late would be drawn by now
+    const draws = (await page.evaluate(() => window.pitsil.draws)).slice(since);
+    const keys = L.burst.map((v) => v.join(','));
+    const stale = draws.filter((d) => {
+      const k = keys.indexOf(d.viewpoint);
+      const newest = moves.filter((t) => t <= d.t).length - 1;
+      return k !== newest;
+    });
+    if (stale.length) notOk('live: no result of an older viewpoint is drawn', JSON.stringify(stale));
+    else ok(`live: ${draws.length} draws during and after 10 moves 50 ms apart, each for the newest viewpoint`);
+    const fullDraws = draws.filter((d) => d.stage === 'full');
+    if (fullDraws.length !== 1 || fullDraws[0].viewpoint !== keys[keys.length - 1]) {
+      notOk('live: after the 10 moves the one full result drawn is the last viewpoint\'s', JSON.stringify(fullDraws));
+    } else ok(`live: after the 10 moves the only full result drawn is the last viewpoint's (${fullDraws[0].latencyMs.toFixed(0)} ms)`);
+    const burstPreviews = draws.filter((d) => d.stage === 'preview').map((d) => d.latencyMs);
+    const got = await page.evaluate(() => Array.from(window.pitsil.state.result.fileSelected));
+    same(`live: full result after the 10 moves equals pitsil reduce from ${keys[keys.length - 1]}`, got, L.cli[keys[keys.length - 1]]);
+    // Latencies: printed; failing only far beyond the targets (the machine is shared).
+    const pMed = median([...previews, ...burstPreviews]), fMed = median(fulls);
+    console.log(`# live ${L.n} points: preview latency median ${pMed.toFixed(0)} ms (${[...previews, ...burstPreviews].map((x) => x.toFixed(0)).join(', ')}; target 100 ms)`);
+    console.log(`# live ${L.n} points: full latency median ${fMed.toFixed(0)} ms after the camera change, ${(fMed - 150).toFixed(0)} ms after the 150 ms rest (${fulls.map((x) => x.toFixed(0)).join(', ')}; target 1500 ms)`);
+    const P_FAIL = Number(process.env.PITSIL_PREVIEW_FAIL_MS || 1000), F_FAIL = Number(process.env.PITSIL_FULL_FAIL_MS || 30000);
+    if (pMed > P_FAIL) notOk('live: preview latency', `median ${pMed.toFixed(0)} ms > ${P_FAIL} ms (target 100 ms)`);
+    else ok(`live: preview latency median ${pMed.toFixed(0)} ms (fails above ${P_FAIL} ms; target 100 ms)`);
+    if (fMed > F_FAIL) notOk('live: full latency', `median ${fMed.toFixed(0)} ms > ${F_FAIL} ms (target 1500 ms)`);
+    else ok(`live: full latency median ${fMed.toFixed(0)} ms (fails above ${F_FAIL} ms; target 1500 ms)`);
+    // Preview dots are sqrt(factor) larger than full ones at the same density.
+    await page.screenshot({ path: path.join(path.dirname(spec.screenshot), 'live-full.png') });
+    if (problems.length) throw new Error(problems.join('; '));
+  });
+
+  // 6. Up axis: the file's (pitsil-io's rule through LoadedCloud.up, else +Y) preselected; the
+  // selector turns the camera and moves it to that axis' default view.
+  await withPage(browser, 'up axis', async (page, problems) => {
+    await page.goto(`${base}?${new URLSearchParams({ file: `/data/${L.file}`, live: '0' })}`);
+    await waitLoaded(page, 300000);
+    const up0 = await page.$eval('#up', (s) => s.value);
+    if (up0 !== 'y') throw new Error(`a PLY file's up is "${up0}", expected "y"`);
+    await page.selectOption('#up', 'z');
+    const cam = await page.evaluate(() => {
+      const s = window.pitsil.state;
+      const c = s.cloud.center;
+      return { vp: s.exact.viewpoint, c, diag: s.cloud.diag };
+    });
+    const want = [cam.c[0], cam.c[1] - 1.5 * cam.diag, cam.c[2]];
+    if (cam.vp.some((x, i) => Math.abs(x - want[i]) > 1e-9 * cam.diag)) throw new Error(`after up z the camera is at ${cam.vp}, expected ${want}`);
+    if (problems.length) throw new Error(problems.join('; '));
+    ok(`up axis: PLY preselects +Y; choosing +Z moves the camera to the front view from −Y (${cam.vp.map((x) => x.toFixed(3)).join(', ')})`);
   });
 } finally {
   await browser.close();

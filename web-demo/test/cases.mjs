@@ -6,6 +6,8 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseCloud } from '../src/parse.js';
+import { writeNoisySurface } from '../bench/surface.mjs';
+import { orbitViewpoints } from '../bench/live_probe.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const [pitsil, sharedDir, repoData, outDir] = process.argv.slice(2);
@@ -46,23 +48,23 @@ const cases = [];
   s += '0.1 0.2 0.3\n';
   fs.writeFileSync(path.join(dataDir, 'synthetic_sphere.xyz'), s);
   cases.push({ name: 'synthetic sphere (XYZ, one NaN record, explicit options)', file: 'synthetic_sphere.xyz',
-    query: { viewpoint: '0.4,0.3,3', seed: '12345678901234567890', gamma_v: '-1e-4', pit_e: '0.02,0.005', tones: '1,0.5', sil_e: '0.4', sil_tones: '0.75' } });
+    query: { live: '0', viewpoint: '0.4,0.3,3', seed: '12345678901234567890', gamma_v: '-1e-4', pit_e: '0.02,0.005', tones: '1,0.5', sil_e: '0.4', sil_tones: '0.75' } });
 }
 
 const shared = (f) => path.join(sharedDir, f);
 if (fs.existsSync(shared('stanford_bun_zipper.ply'))) {
   serve(shared('stanford_bun_zipper.ply'), 'stanford_bun_zipper.ply');
   cases.push({ name: 'stanford_bun_zipper.ply (ASCII PLY, defaults)', file: 'stanford_bun_zipper.ply',
-    query: { viewpoint: '-0.02,0.11,0.45', seed: '7' }, toggles: true });
+    query: { live: '0', viewpoint: '-0.02,0.11,0.45', seed: '7' }, toggles: true });
   if (fs.existsSync(shared('cyberware_horse.ply'))) {
     serve(shared('cyberware_horse.ply'), 'cyberware_horse.ply');
     cases.push({ name: 'cyberware_horse.ply (binary LE PLY, JS reader, paper γv)', file: 'cyberware_horse.ply',
-      query: { viewpoint: frontViewpoint('cyberware_horse.ply'), seed: '3', gamma_v: '-1e-5', parser: 'js' } });
+      query: { live: '0', viewpoint: frontViewpoint('cyberware_horse.ply'), seed: '3', gamma_v: '-1e-5', parser: 'js' } });
   }
   if (fs.existsSync(shared('stanford_bun000_rangegrid.ply'))) {
     serve(shared('stanford_bun000_rangegrid.ply'), 'stanford_bun000_rangegrid.ply');
     cases.push({ name: 'stanford_bun000_rangegrid.ply (range data)', file: 'stanford_bun000_rangegrid.ply',
-      query: { viewpoint: '0,0.18,1.33', seed: '1', range: '1' } });
+      query: { live: '0', viewpoint: '0,0.18,1.33', seed: '1', range: '1' } });
   }
 } else {
   // No shared data: use the repository's sample, if it has one.
@@ -71,27 +73,48 @@ if (fs.existsSync(shared('stanford_bun_zipper.ply'))) {
   if (sample) {
     serve(path.join(repoData, sample), sample);
     cases.push({ name: `${sample} (repository sample)`, file: sample,
-      query: { viewpoint: frontViewpoint(sample), seed: '7' }, toggles: true });
+      query: { live: '0', viewpoint: frontViewpoint(sample), seed: '7' }, toggles: true });
   } else {
     cases[0].toggles = true;
   }
 }
 
 const FLAGS = { gamma_v: '--gamma-v', pit_e: '--pit-e', tones: '--tones', sil_e: '--sil-e', sil_tones: '--sil-tones', seed: '--seed' };
-for (const [k, c] of cases.entries()) {
-  c.cliIndices = path.join(outDir, `cli-${k}.txt`);
-  const args = ['reduce', path.join(dataDir, c.file), `--viewpoint=${c.query.viewpoint}`, '-q',
-    '-o', path.join(outDir, `cli-${k}.ply`), '--indices', c.cliIndices];
-  for (const [q, flag] of Object.entries(FLAGS)) if (c.query[q] !== undefined) args.push(`${flag}=${c.query[q]}`);
-  if (c.query.range === '1') args.push('--range');
+
+/** Runs `pitsil reduce FILE --viewpoint=V` with `extra` flags; returns the --indices file. */
+function cliIndices(file, viewpoint, extra, tag) {
+  const indices = path.join(outDir, `cli-${tag}.txt`);
+  const args = ['reduce', path.join(dataDir, file), `--viewpoint=${viewpoint}`, '-q',
+    '-o', path.join(outDir, `cli-${tag}.ply`), '--indices', indices, ...extra];
   const t0 = Date.now();
-  const r = spawnSync(pitsil, args, { encoding: 'utf8', env: { ...process.env, RAYON_NUM_THREADS: '1' } });
+  const r = spawnSync(pitsil, args, { encoding: 'utf8' });
   if (r.status !== 0) {
     console.error(`pitsil ${args.join(' ')} failed:\n${r.stderr}`);
     process.exit(1);
   }
-  console.log(`[cases] pitsil ${args.slice(0, 3).join(' ')} ...: ${fs.readFileSync(c.cliIndices, 'utf8').split('\n').filter(Boolean).length} selected (${Date.now() - t0} ms)`);
+  console.log(`[cases] pitsil ${args.slice(0, 3).join(' ')} ...: ${fs.readFileSync(indices, 'utf8').split('\n').filter(Boolean).length} selected (${Date.now() - t0} ms)`);
+  return indices;
 }
+
+for (const [k, c] of cases.entries()) {
+  const extra = [];
+  for (const [q, flag] of Object.entries(FLAGS)) if (c.query[q] !== undefined) extra.push(`${flag}=${c.query[q]}`);
+  if (c.query.range === '1') extra.push('--range');
+  c.cliIndices = cliIndices(c.file, c.query.viewpoint, extra, k);
+}
+
+// Live mode: a generated 1M-point noisy surface, default options, seed 5; two single moves and
+// a run of ten moves 50 ms apart, whose last viewpoint's full result is compared.
+const LIVE_N = Number(process.env.PITSIL_LIVE_POINTS || 1000000);
+const liveFile = `noisy_surface_${LIVE_N}.ply`;
+writeNoisySurface(path.join(dataDir, liveFile), LIVE_N, 5);
+const [moveA, moveB] = orbitViewpoints(2, 0.4);
+const burst = orbitViewpoints(10, 1.1).map(([x, y, z], i) => [x, y + 0.02 * i, z]);
+const live = { file: liveFile, n: LIVE_N, seed: '5', moves: [moveA, moveB], burst, cli: {} };
+for (const [tag, v] of [['a', moveA], ['b', moveB], ['burst', burst[burst.length - 1]]]) {
+  live.cli[v.join(',')] = cliIndices(liveFile, v.join(','), ['--seed=5'], `live-${tag}`);
+}
+
 fs.writeFileSync(path.join(outDir, 'cases.json'), JSON.stringify({
-  dist: path.resolve(here, '../dist'), dataDir, screenshot: path.join(outDir, 'screenshot.png'), cases,
+  dist: path.resolve(here, '../dist'), dataDir, screenshot: path.join(outDir, 'screenshot.png'), cases, live,
 }, null, 1));
