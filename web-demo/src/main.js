@@ -23,8 +23,12 @@ const LAYERS = ['input', 'visible', 'pits', 'sils', 'result'];
 const LIVE = flag('live', true);
 /** Time without camera change after which the full result is computed. */
 const REST_MS = 150;
-/** Previews reduce at most this many points: the subsample factor is 16, or more for larger clouds. */
-const PREVIEW_MAX_POINTS = 65536;
+/**
+ * Previews reduce at most this many points: the subsample factor is 16, doubled until the
+ * subsample fits (1M points: 32; 4M: 128). 32k points reduce in about 80 ms in wasm on two
+ * workers (SPEED.md); 62.5k (1M at factor 16) take about twice that, over the 100 ms target.
+ */
+const PREVIEW_MAX_POINTS = 32768;
 /** The default view: like the CLI's `--view 0,0`, 1.5 bounding-box diagonals from the centre. */
 const VIEW_DISTANCE = 1.5;
 /** Points sampled to measure where the cloud lands on screen (dot sizes, framing). */
@@ -283,11 +287,13 @@ function makeFullPool() {
   return pool;
 }
 
-/** The preview subsample's factor for `n` points: `?preview=F`, else 16 or what keeps it under PREVIEW_MAX_POINTS. */
+/** The preview subsample's factor for `n` points: `?preview=F`, else 16 doubled until at most PREVIEW_MAX_POINTS remain. */
 function previewFactor(n) {
   const f = Number(params.get('preview'));
   if (Number.isInteger(f) && f >= 1) return f;
-  return Math.max(16, Math.ceil(n / PREVIEW_MAX_POINTS));
+  let factor = 16;
+  while (Math.ceil(n / factor) > PREVIEW_MAX_POINTS) factor *= 2;
+  return factor;
 }
 
 /** Loads the preview pool with the subsample of `seed` (a decimal string) unless it holds it already. */
@@ -467,7 +473,11 @@ async function runPreview(request) {
   await ensurePreviewSubsample(String(BigInt(options.seed)));
   const { indices, factor } = state.preview;
   const r = await state.previewPool.reduce(request.viewpoint, options);
-  const map = (sub) => Uint32Array.from(sub, (k) => indices[k]);
+  const map = (sub) => {
+    const out = new Uint32Array(sub.length);
+    for (let k = 0; k < sub.length; k++) out[k] = indices[sub[k]];
+    return out;
+  };
   r.layerIndices = {
     visible: map(indicesWhere(r.labels, 1)), pits: map(indicesWhere(r.labels, 2)),
     sils: map(indicesWhere(r.labels, 4)), result: map(r.selectedIndices),
@@ -500,11 +510,11 @@ function draw(stage, request, r) {
   Object.assign(statusEl.dataset, {
     stage, viewpoint: request.viewpoint.join(','), selected: String(n), latencyMs: latencyMs.toFixed(1),
   });
-  draws.push({ stage, viewpoint: statusEl.dataset.viewpoint, selected: n, latencyMs, t: performance.now() });
+  draws.push({ stage, viewpoint: statusEl.dataset.viewpoint, selected: n, latencyMs, t: performance.now(), timings: r.timings });
   if (draws.length > 1000) draws.splice(0, draws.length - 1000);
 }
 
-/** Every result drawn (the last 1000), for tests: { stage, viewpoint, selected, latencyMs, t }. */
+/** Every result drawn (the last 1000), for tests: { stage, viewpoint, selected, latencyMs, t, timings }. */
 const draws = [];
 
 function fail(stage, request, e) {
