@@ -15,10 +15,13 @@ self.onmessage = async (ev) => {
     let c;
     if (parser === 'js') {
       c = parseCloud(name, new Uint8Array(buffer));
+      c.up = 'y';
     } else {
       const r = readCloud(name, new Uint8Array(buffer));
       const dropped = r.records - r.count;
       c = { positions: r.positions, fileIndex: dropped ? r.fileIndices : null, total: r.records, dropped, format: r.format.toUpperCase(), sensor: r.viewpoint };
+      // The file's up axis as pitsil-io decides it ("z", "-y", ...).
+      c.up = r.up;
     }
     const transfer = [c.positions.buffer];
     if (c.fileIndex) transfer.push(c.fileIndex.buffer);

@@ -76,6 +76,8 @@ export interface LoadedCloud {
   format: string;
   /** The sensor position the file states (PCD VIEWPOINT, PTX), if any. */
   viewpoint: [number, number, number] | null;
+  /** The file's up axis as `pitsil info` reports it: "x", "y", "z", "-x", "-y" or "-z". */
+  up: 'x' | 'y' | 'z' | '-x' | '-y' | '-z';
 }
 
 /** Loads the WebAssembly module (by default pitsil_bg.wasm next to the module). */

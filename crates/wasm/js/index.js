@@ -88,6 +88,7 @@ export function readCloud(fileName, bytes) {
       records: c.length,
       format: c.format,
       viewpoint: viewpoint ? [viewpoint[0], viewpoint[1], viewpoint[2]] : null,
+      up: c.up,
     };
   });
 }

@@ -617,6 +617,17 @@ impl LoadedCloud {
     pub fn viewpoint(&self) -> Option<Vec<f64>> {
         self.inner.viewpoint().map(|v| v.to_vec())
     }
+    /// The file's up axis as `pitsil info` reports it (`"z"` for LAS/LAZ, E57, PTX and KITTI
+    /// `.bin`; from the sensor orientation for PCD; `"y"` for the others).
+    ///
+    /// ```
+    /// let c = pitsil_wasm::read_cloud("a.xyz", b"1 2 3\n4 5 6\n").ok().unwrap();
+    /// assert_eq!(c.up(), "y");
+    /// ```
+    #[wasm_bindgen(getter)]
+    pub fn up(&self) -> String {
+        self.inner.up().as_str().to_string()
+    }
 }
 
 impl LoadedCloud {
