@@ -118,7 +118,7 @@ fn precheck_las<R: Read + Seek>(src: &mut R, file_len: u64) -> PResult<()> {
                         )));
                     };
                     let end = pos.checked_add(60).and_then(|v| v.checked_add(len));
-                    if end.map_or(true, |end| end > file_len) {
+                    if end.is_none_or(|end| end > file_len) {
                         return Err(Fail::bad(format!(
                             "extended VLR {} says {len} bytes, beyond the end of the {file_len}-byte file",
                             k + 1

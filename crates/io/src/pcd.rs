@@ -501,7 +501,7 @@ pub(crate) fn read_bin(bytes: &[u8], columns: usize) -> PResult<Cloud> {
     let rec = columns
         .checked_mul(4)
         .ok_or_else(|| Fail::bad("too many columns"))?;
-    if bytes.len() % rec != 0 {
+    if !bytes.len().is_multiple_of(rec) {
         return Err(Fail::bad(format!(
             "file size {} is not a multiple of {rec} bytes ({columns} float32 columns); set the column count (bin_columns)",
             bytes.len()

@@ -331,7 +331,7 @@ pub(crate) fn read_ply_stream<R: BufRead + Seek>(r: &mut R, file_len: u64) -> PR
     let avail = file_len - start;
     let n = v.count;
     let need = (n as u64).checked_mul(stride as u64);
-    if need.map_or(true, |b| b > avail) {
+    if need.is_none_or(|b| b > avail) {
         let have = avail / stride as u64;
         return Err(Fail::at_offset(
             (start + have * stride as u64) as usize,
@@ -580,7 +580,7 @@ fn read_binary_into(
     if let Some(stride) = fixed_stride(&v.props) {
         let avail = body.len() - pos;
         let need = v.count.checked_mul(stride);
-        if need.map_or(true, |n| n > avail) {
+        if need.is_none_or(|n| n > avail) {
             let have = avail.checked_div(stride).unwrap_or(0);
             return Err(Fail::at_offset(
                 body_start + pos + have * stride,

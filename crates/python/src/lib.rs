@@ -34,6 +34,8 @@ fn reduce_err(e: ReduceError) -> PyErr {
     match e {
         ReduceError::Operator(o) => operator_err(o),
         ReduceError::BadOption(_) => PyValueError::new_err(e.to_string()),
+        // The package hands the core no cancellation token, so this is an internal failure.
+        ReduceError::Cancelled => PyRuntimeError::new_err(e.to_string()),
     }
 }
 

@@ -277,7 +277,7 @@ pub struct Cloud {
 }
 
 fn chunks<T: Copy + Into<f64>>(positions: &[T]) -> Result<Vec<DVec3>, String> {
-    if positions.len() % 3 != 0 {
+    if !positions.len().is_multiple_of(3) {
         return Err(format!(
             "positions must be xyz interleaved: length {} is not a multiple of 3",
             positions.len()
