@@ -76,7 +76,7 @@ pub enum HullError {
         /// Number of points given.
         count: usize,
     },
-    /// The build was cancelled through its [`CancelToken`](crate::cancel::CancelToken).
+    /// The build was cancelled through its [`crate::cancel::CancelToken`].
     Cancelled,
     /// An internal invariant failed (a bug: please report it with the input).
     Internal(String),

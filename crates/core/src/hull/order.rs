@@ -175,7 +175,7 @@ fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut [u32], bits: u32) {
 }
 
 /// Indices of `points` sorted along a Hilbert curve over their directions from `centre` (the
-/// order [`HullBuilder::build_presorted`] wants; stable, so equal directions keep input order).
+/// order [`super::HullBuilder::build_presorted`] wants; stable, so equal directions keep input order).
 /// Points equal to `centre` or not finite come first.
 ///
 /// ```
