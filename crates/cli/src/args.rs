@@ -233,6 +233,11 @@ pub struct ReduceArgs {
     /// Print a JSON run summary on stdout (counts per level, parameters, viewpoint, timings).
     #[arg(long)]
     pub json: bool,
+    /// Reduce only the preview subsample, 1/F of the points (the same points for every view,
+    /// drawn by --seed), with γv and levels chosen for its own density, as the web demo's
+    /// live previews: records outside it are not selected. 1 reduces the whole cloud.
+    #[arg(long, default_value_t = 1, value_name = "F")]
+    pub preview: usize,
 }
 
 /// `pitsil render`.

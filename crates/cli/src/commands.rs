@@ -467,12 +467,16 @@ pub(crate) fn plan_groups(
     }])
 }
 
+/// Reduces every group and gathers the labels per file record. `preview` > 1 reduces only each
+/// group's preview subsample ([`pitsil_core::progressive::reduce_preview`], 1/`preview` of its
+/// points): the records outside it get zero labels.
 pub(crate) fn run_groups(
     loaded: &Loaded,
     groups: &[Group],
     options: &ReduceOptions,
     input: &Path,
     show: bool,
+    preview: usize,
 ) -> Result<FileLabels, CliError> {
     let n = loaded.records();
     let mut l = FileLabels {
@@ -499,8 +503,13 @@ pub(crate) fn run_groups(
             seed: options.seed.wrapping_add(g.seed_offset),
             ..options.clone()
         };
-        let r =
-            reduce_with_progress(pts, g.viewpoint, &opts, show).map_err(|e| reduce_error(input, e, pts))?;
+        let r = if preview > 1 {
+            let p = pitsil_core::progressive::reduce_preview(pts, g.viewpoint, &opts, preview)
+                .map_err(|e| reduce_error(input, e, pts))?;
+            preview_labels(&p, pts.len())
+        } else {
+            reduce_with_progress(pts, g.viewpoint, &opts, show).map_err(|e| reduce_error(input, e, pts))?
+        };
         l.gamma_v.push(r.gamma_v);
         for (j, c) in r.pit_counts.iter().enumerate() {
             l.pit_counts[j] += c;
@@ -523,6 +532,27 @@ pub(crate) fn run_groups(
     Ok(l)
 }
 
+/// A preview's labels spread over the `n` points it was drawn from (zero outside the subsample).
+fn preview_labels(p: &pitsil_core::progressive::Preview, n: usize) -> pitsil_core::Reduction {
+    let mut r = pitsil_core::Reduction {
+        gamma_v: p.reduction.gamma_v,
+        visible: vec![false; n],
+        pit_level: vec![0; n],
+        sil_level: vec![0; n],
+        selected: vec![false; n],
+        selected_indices: p.selected_indices.clone(),
+        ..p.reduction.clone()
+    };
+    for (k, &i) in p.subsample.iter().enumerate() {
+        let i = i as usize;
+        r.visible[i] = p.reduction.visible[k];
+        r.pit_level[i] = p.reduction.pit_level[k];
+        r.sil_level[i] = p.reduction.sil_level[k];
+        r.selected[i] = p.reduction.selected[k];
+    }
+    r
+}
+
 /// `pitsil reduce`.
 pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
     let inp = &a.input.input;
@@ -537,6 +567,9 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
         a.json,
     )?;
     check_cloud_format(&a.out)?;
+    if a.preview == 0 {
+        return Err(CliError::Bad("--preview 0: the factor must be at least 1".into()));
+    }
     let drawing_format = match &a.render {
         Some(p) => {
             check_size(a.size)?;
@@ -555,7 +588,14 @@ pub fn reduce(a: ReduceArgs) -> Result<(), CliError> {
     let groups = plan_groups(&loaded, &a.view, up, &a.params, &a.input)?;
     let options = memory_plan(&a.input, loaded.points().len(), options)?;
     let t1 = Instant::now();
-    let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input))?;
+    let labels = run_groups(
+        &loaded,
+        &groups,
+        &options,
+        inp,
+        show_progress(&a.input),
+        a.preview,
+    )?;
     let t_reduce = t1.elapsed();
     let selected: Vec<u32> = (0..labels.selected.len() as u32)
         .filter(|&i| labels.selected[i as usize] != 0)
@@ -655,7 +695,7 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
     let up = drawing::view_up(&a.input, &a.view, &loaded.cloud, true);
     let groups = plan_groups(&loaded, &a.view, up, &a.params, &a.input)?;
     let options = memory_plan(&a.input, loaded.points().len(), options)?;
-    let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input))?;
+    let labels = run_groups(&loaded, &groups, &options, inp, show_progress(&a.input), 1)?;
     let pos = |i: usize| DVec3::from_array(loaded.cloud.positions[i]);
     let all: Vec<DVec3> = loaded.points().to_vec();
     let vis: Vec<DVec3> = (0..labels.visible.len())

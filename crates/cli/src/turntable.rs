@@ -91,7 +91,7 @@ pub fn turntable(a: TurntableArgs) -> Result<(), CliError> {
         .par_iter()
         .map(|view| -> Result<_, CliError> {
             let groups = plan_groups(&loaded, view, up, &a.params, &quiet)?;
-            let labels: FileLabels = run_groups(&loaded, &groups, &options, inp, false)?;
+            let labels: FileLabels = run_groups(&loaded, &groups, &options, inp, false, 1)?;
             let eye = groups[0].viewpoint;
             let sel = drawing::Selection::new(
                 &loaded,

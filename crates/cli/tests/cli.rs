@@ -581,6 +581,56 @@ fn reduce_seed_and_thread_count() {
 }
 
 #[test]
+fn reduce_preview_keeps_points_of_the_subsample_only() {
+    let d = tmp();
+    let b = s(&bunny());
+    let run = |factor: &str, tag: &str| -> Vec<u32> {
+        let i = d.path().join(format!("{tag}.txt"));
+        let r = pitsil(&[
+            "reduce",
+            &b,
+            "--viewpoint",
+            "0,0.1,0.6",
+            "--seed",
+            "4",
+            "--preview",
+            factor,
+            "--indices",
+            &s(&i),
+        ]);
+        assert_ok(&r);
+        read_indices(&i)
+    };
+    let full = run("1", "full");
+    let preview = run("16", "preview");
+    // The bunny's records are all finite, so file indices are point indices.
+    let subsample = pitsil_core::progressive::preview_indices(35_947, 16, 4);
+    assert!(preview.iter().all(|i| subsample.binary_search(i).is_ok()));
+    assert_ascending(&preview);
+    let (fp, ff) = (
+        preview.len() as f64 / subsample.len() as f64,
+        full.len() as f64 / 35_947.0,
+    );
+    assert!(
+        (fp / ff - 1.0).abs() < 0.25,
+        "preview keeps {fp:.3}, full {ff:.3}"
+    );
+    assert_ne!(run("16", "again"), Vec::<u32>::new());
+    assert_eq!(run("16", "again2"), preview, "a preview is deterministic");
+    assert_bad(
+        &pitsil(&[
+            "reduce",
+            &b,
+            "--preview",
+            "0",
+            "--indices",
+            &s(&d.path().join("x.txt")),
+        ]),
+        &["--preview 0"],
+    );
+}
+
+#[test]
 fn render_writes_png_panels() {
     let d = tmp();
     let out = d.path().join("panels.png");
