@@ -226,7 +226,7 @@ fn presorted_structured_sets_agree_between_algorithms() {
 /// construction has no centre to walk from and must hand over to quickhull, with the same answer.
 #[test]
 fn flat_first_tetrahedron_falls_back() {
-    // Around 2^52 the coordinates are integers; d is one unit off the plane x = y of a, b, c,
+    // Near 2^52 the coordinates are integers; d is one unit off the plane x = y of a, b, c,
     // so every point strictly inside has 0 < x − y < 1: none is representable.
     let k = 2f64.powi(52);
     let mut pts = vec![

@@ -111,16 +111,16 @@ impl Canvas {
 mod tests {
     use super::*;
 
-    /// A tiny deterministic generator of sub-pixel offsets.
+    /// `n` sub-pixel offsets on a regular 5 × ⌈n/5⌉ grid over the pixel (every phase of the
+    /// disc against the pixel grid, without a generator of its own).
     fn offsets(n: usize) -> impl Iterator<Item = (f32, f32)> {
-        let mut s: u32 = 0x1234_5678;
-        let mut next = move || {
-            s ^= s << 13;
-            s ^= s >> 17;
-            s ^= s << 5;
-            (s >> 8) as f32 / (1u32 << 24) as f32
-        };
-        (0..n).map(move |_| (next(), next()))
+        let rows = n.div_ceil(5);
+        (0..n).map(move |k| {
+            (
+                (k % 5) as f32 / 5.0 + 0.1,
+                (k / 5) as f32 / rows as f32 + 0.5 / rows as f32,
+            )
+        })
     }
 
     #[test]
@@ -131,7 +131,10 @@ mod tests {
                 c.splat(20.0 + fx, 20.0 + fy, r, [1.0, 1.0, 1.0]);
                 let area = std::f64::consts::PI * f64::from(r * r);
                 let got = c.darkness();
-                let tol = if r < 2.0 { 0.02 } else { 0.04 };
+                // Below r = 2 the coverage is normalised to the disc's area; above, the linear
+                // ramp's area error falls as 1/r² and 0.2/r² bounds it at every phase (the worst
+                // over a 50 × 50 grid of offsets: 4.3% at r = 2, 2.0% at r = 3, 0.25% at 7.5).
+                let tol = if r < 2.0 { 0.02 } else { 0.2 / f64::from(r * r) };
                 assert!(
                     (got / area - 1.0).abs() < tol,
                     "r = {r}, offset ({fx}, {fy}): coverage {got} vs disc area {area}"
