@@ -361,7 +361,9 @@ pub fn visible_mask(
 }
 
 /// Runs one job: the indices (into `points`, ascending) of its operator's hull set.
-/// `visible` is `V` from [`visible_mask`]; silhouette jobs take their hull of `V` only.
+/// `visible` is `V` from [`visible_mask`]; silhouette jobs take their hull of `V` only. Pit jobs
+/// use the exponents [`reduce()`] uses (with the automatic γv, capped for a noisy cloud by
+/// [`crate::gamma::noise_aware_options`]), so [`combine`] of every job's set equals `reduce`.
 ///
 /// ```
 /// use pitsil_core::{reduce::*, operators::OperatorContext, DVec3, ReduceOptions};
@@ -387,6 +389,8 @@ pub fn run_job(
     options: &ReduceOptions,
     job: CascadeJob,
 ) -> Result<Vec<u32>, OperatorError> {
+    // The pit exponents as `reduce` uses them: capped for a noisy cloud with the automatic γv.
+    let options = &crate::gamma::noise_aware_options(points, options, gamma_v);
     let g = job_gamma(gamma_v, options, job);
     let inversion = Inversion::Exponential { gamma: g };
     let mut order = direction_order(points, viewpoint);

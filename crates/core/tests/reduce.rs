@@ -188,6 +188,33 @@ fn parallel_equals_sequential_and_the_pieces_equal_the_whole() {
 }
 
 #[test]
+fn the_pieces_equal_the_whole_on_a_noisy_cloud() {
+    // Radial noise well above the spacing, so the automatic pit exponents are capped
+    // (gamma::noise_aware_options): the pieces must apply the same cap as `reduce`.
+    let mut r = Rng(17);
+    let pts: Vec<DVec3> = bumpy_sphere(30_000, 9)
+        .into_iter()
+        .map(|p| p * (1.0 + 0.02 * (r.unit().x + r.unit().y + r.unit().z)))
+        .collect();
+    let c = DVec3::new(0.5, 0.5, 3.0);
+    let o = ReduceOptions::default().with_seed(2);
+    let whole = pitsil_core::reduce(&pts, c, &o).unwrap();
+    let g = whole.gamma_v;
+    assert_ne!(
+        pitsil_core::gamma::noise_aware_options(&pts, &o, g),
+        o,
+        "the test cloud must be noisy enough for the cap"
+    );
+    let mut ctx = OperatorContext::new();
+    let v = visible_mask(&mut ctx, &pts, c, g, &o).unwrap();
+    let sets: Vec<Vec<u32>> = cascade_jobs(&o)
+        .into_iter()
+        .map(|j| run_job(&mut ctx, &pts, c, g, &v, &o, j).unwrap())
+        .collect();
+    assert_eq!(combine(&o, g, v, &sets), whole);
+}
+
+#[test]
 fn options_are_validated() {
     let bad = [
         ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(0.1)),
