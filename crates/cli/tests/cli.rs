@@ -1379,6 +1379,7 @@ fn expected_flags(sub: &str) -> Vec<(&'static str, Option<&'static str>)> {
                 ("--render", None),
                 ("--size", Some("default: 1024")),
                 ("--json", None),
+                ("--preview", Some("default: 1")),
             ]);
             v.extend(draw);
         }
