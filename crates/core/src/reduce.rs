@@ -13,9 +13,9 @@
 
 mod cascade;
 mod distinct;
-mod session;
+mod reducer;
 
-pub use session::ViewSession;
+pub use reducer::CloudReducer;
 
 use crate::cancel::CancelToken;
 use crate::gamma::auto_gamma;
@@ -611,7 +611,7 @@ pub fn reduce_with(
     options: &ReduceOptions,
     control: &Control,
 ) -> Result<Reduction, ReduceError> {
-    ViewSession::new(points).reduce_with(viewpoint, options, control)
+    CloudReducer::new(points).reduce_with(viewpoint, options, control)
 }
 
 /// The first point with a NaN or infinite coordinate, as the error the hulls give for it.

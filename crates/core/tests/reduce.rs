@@ -4,7 +4,7 @@ mod common;
 
 use common::Rng;
 use pitsil_core::cancel::CancelToken;
-use pitsil_core::reduce::{cascade_jobs, combine, reduce_with, run_job, visible_mask, Control, ViewSession};
+use pitsil_core::reduce::{cascade_jobs, combine, reduce_with, run_job, visible_mask, CloudReducer, Control};
 use pitsil_core::{
     hpr, operators::OperatorContext, rng::uniform, tpo, DVec3, GammaChoice, Inversion, Level, ReduceOptions,
 };
@@ -279,18 +279,18 @@ fn a_cancelled_reduction_stops_promptly_and_an_uncancelled_one_is_unchanged() {
 }
 
 #[test]
-fn a_session_gives_reduce_from_every_viewpoint() {
+fn a_reducer_gives_reduce_from_every_viewpoint() {
     // With exact duplicates and a point at one of the viewpoints.
     let mut pts = bumpy_sphere(6000, 12);
     pts.extend_from_within(100..400);
     let eye = DVec3::new(0.0, 0.5, 4.0);
     pts.push(eye);
     let o = ReduceOptions::default().with_seed(2);
-    let mut session = ViewSession::new(&pts);
+    let mut reducer = CloudReducer::new(&pts);
     for k in 0..4 {
         let a = (k as f64 * 2.0).to_radians();
         let c = DVec3::new(4.0 * a.sin(), 0.5, 4.0 * a.cos());
-        let r = session.reduce(c, &o).unwrap();
+        let r = reducer.reduce(c, &o).unwrap();
         assert_eq!(r, pitsil_core::reduce(&pts, c, &o).unwrap());
         assert!(!r.selected[pts.len() - 1] || k > 0);
         // Duplicates share their representative's labels.

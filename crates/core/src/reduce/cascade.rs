@@ -5,7 +5,7 @@
 //! Every inversion about the viewpoint keeps directions, so one direction order serves all
 //! seven hulls (each reads its input in sequence), and `ln r` is computed once per point
 //! instead of once per hull. Each worker keeps its workspace (images, faces, insertion order)
-//! from one hull to the next, and a [`super::ViewSession`] keeps them from one view to the next:
+//! from one hull to the next, and a [`super::CloudReducer`] keeps them from one view to the next:
 //! their pages stay mapped, so later hulls do not fault in fresh memory.
 
 use super::distinct::Distinct;

@@ -1,12 +1,12 @@
 //! Time per view of consecutive viewpoints 2° apart: `reduce` from scratch against a
-//! [`ViewSession`] that keeps what it can between views (distinct points, buffers, workspaces).
+//! [`CloudReducer`] that keeps what it can between views (distinct points, buffers, workspaces).
 //!
-//! `cargo run --release -p pitsil-core --example view_session -- CLOUD.ply [VIEWS]` where
+//! `cargo run --release -p pitsil-core --example view_reuse -- CLOUD.ply [VIEWS]` where
 //! `CLOUD.ply` is a binary little-endian PLY of `double x, y, z` only (as
 //! `benches/scripts/compare_reduce.py` writes it). Runs alternate between the two, and the
-//! medians are printed; every session result is checked equal to `reduce`'s.
+//! medians are printed; every reducer result is checked equal to `reduce`'s.
 
-use pitsil_core::reduce::ViewSession;
+use pitsil_core::reduce::CloudReducer;
 use pitsil_core::{DVec3, ReduceOptions};
 use std::time::Instant;
 
@@ -34,7 +34,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).expect("usage: view_session CLOUD.ply [VIEWS]");
+    let path = args.get(1).expect("usage: view_reuse CLOUD.ply [VIEWS]");
     let views: usize = args.get(2).and_then(|v| v.parse().ok()).unwrap_or(10);
     let pts = read_xyz_ply(path);
     let (lo, hi) = pts
@@ -42,7 +42,7 @@ fn main() {
         .fold((pts[0], pts[0]), |(lo, hi), &p| (lo.min(p), hi.max(p)));
     let (centre, dist) = ((lo + hi) * 0.5, 1.5 * (hi - lo).length());
     let o = ReduceOptions::paper().with_sil_levels(pitsil_core::reduce::PAPER_PIT_LEVELS.to_vec());
-    let mut session = ViewSession::new(&pts);
+    let mut reducer = CloudReducer::new(&pts);
     let (mut fresh, mut kept) = (Vec::new(), Vec::new());
     for k in 0..views {
         let a = (2.0 * k as f64).to_radians();
@@ -51,13 +51,13 @@ fn main() {
         let r = pitsil_core::reduce(&pts, eye, &o).expect("reduce");
         fresh.push(t.elapsed().as_secs_f64());
         let t = Instant::now();
-        let s = session.reduce(eye, &o).expect("session");
+        let s = reducer.reduce(eye, &o).expect("reducer");
         kept.push(t.elapsed().as_secs_f64());
-        assert_eq!(r, s, "view {k}: the session differs from reduce");
+        assert_eq!(r, s, "view {k}: the reducer differs from reduce");
     }
     let (f, s) = (median(fresh), median(kept));
     println!(
-        "{} points, {views} views 2 degrees apart: reduce {:.1} ms per view, ViewSession {:.1} ms per view ({:.2}x)",
+        "{} points, {views} views 2 degrees apart: reduce {:.1} ms per view, CloudReducer {:.1} ms per view ({:.2}x)",
         pts.len(),
         f * 1e3,
         s * 1e3,

@@ -12,11 +12,11 @@ use glam::DVec3;
 /// What does not depend on the view is done once: the finiteness check and the merging of
 /// exact duplicates. What does is done in memory kept from the previous view: the direction
 /// order and log-distances of the points, and every worker's hull workspace (images, faces,
-/// insertion order), whose pages then stay mapped. The session holds about as much memory
+/// insertion order), whose pages then stay mapped. The reducer holds about as much memory
 /// between views as one reduction needs at its peak; drop it to free that.
 ///
 /// ```
-/// use pitsil_core::{reduce::ViewSession, DVec3, ReduceOptions};
+/// use pitsil_core::{reduce::CloudReducer, DVec3, ReduceOptions};
 /// let pts: Vec<DVec3> = (0..3000)
 ///     .map(|i| {
 ///         let t = i as f64 * 2.399963;
@@ -26,14 +26,14 @@ use glam::DVec3;
 ///     })
 ///     .collect();
 /// let o = ReduceOptions::default();
-/// let mut session = ViewSession::new(&pts);
+/// let mut reducer = CloudReducer::new(&pts);
 /// for k in 0..3 {
 ///     let a = k as f64 * 2f64.to_radians();
 ///     let eye = DVec3::new(5.0 * a.sin(), 0.0, 5.0 * a.cos());
-///     assert_eq!(session.reduce(eye, &o).unwrap(), pitsil_core::reduce(&pts, eye, &o).unwrap());
+///     assert_eq!(reducer.reduce(eye, &o).unwrap(), pitsil_core::reduce(&pts, eye, &o).unwrap());
 /// }
 /// ```
-pub struct ViewSession<'a> {
+pub struct CloudReducer<'a> {
     points: &'a [DVec3],
     finite: Result<(), ReduceError>,
     distinct: Distinct,
@@ -41,12 +41,12 @@ pub struct ViewSession<'a> {
     workspaces: Workspaces,
 }
 
-impl<'a> ViewSession<'a> {
-    /// A session for `points` (all finite, else every reduction returns the error for the
+impl<'a> CloudReducer<'a> {
+    /// A reducer for `points` (all finite, else every reduction returns the error for the
     /// first bad point).
     pub fn new(points: &'a [DVec3]) -> Self {
         let finite = check_finite(points);
-        ViewSession {
+        CloudReducer {
             points,
             distinct: if finite.is_ok() {
                 Distinct::of(points)
@@ -59,22 +59,22 @@ impl<'a> ViewSession<'a> {
         }
     }
 
-    /// The points of the session.
+    /// The points of the reducer.
     ///
     /// ```
     /// let pts = [pitsil_core::DVec3::X];
-    /// assert_eq!(pitsil_core::reduce::ViewSession::new(&pts).points().len(), 1);
+    /// assert_eq!(pitsil_core::reduce::CloudReducer::new(&pts).points().len(), 1);
     /// ```
     pub fn points(&self) -> &'a [DVec3] {
         self.points
     }
 
-    /// [`crate::reduce()`] of the session's points from `viewpoint`.
+    /// [`crate::reduce()`] of the reducer's points from `viewpoint`.
     pub fn reduce(&mut self, viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
         self.reduce_with(viewpoint, options, &Control::default())
     }
 
-    /// [`super::reduce_with`] of the session's points from `viewpoint`.
+    /// [`super::reduce_with`] of the reducer's points from `viewpoint`.
     pub fn reduce_with(
         &mut self,
         viewpoint: DVec3,
