@@ -176,13 +176,31 @@ pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
 /// assert_eq!(noise_aware_options(&flat, &o, -1e-4), o);
 /// ```
 pub fn noise_aware_options(points: &[DVec3], options: &ReduceOptions, gamma_v: f64) -> ReduceOptions {
+    noise_aware_options_with(|| noise_ratio(points), options, gamma_v)
+}
+
+/// [`noise_aware_options`] with `ρ` from `rho`, called only when it is needed (automatic γv
+/// and at least one pit level), so that a caller holding one cloud measures it once.
+///
+/// ```
+/// use pitsil_core::{gamma::noise_aware_options_with, ReduceOptions};
+/// let o = ReduceOptions::default();
+/// assert_eq!(noise_aware_options_with(|| 0.0, &o, -1e-4), o);
+/// assert_ne!(noise_aware_options_with(|| 0.2, &o, -1.2e-5), o);
+/// assert_eq!(noise_aware_options_with(|| unreachable!(), &ReduceOptions::paper(), -1e-5), ReduceOptions::paper());
+/// ```
+pub fn noise_aware_options_with(
+    rho: impl FnOnce() -> f64,
+    options: &ReduceOptions,
+    gamma_v: f64,
+) -> ReduceOptions {
     let mut out = options.clone();
     let Some(weakest_e) = options.pit_levels.iter().map(|l| l.e).reduce(f64::max) else {
         return out;
     };
     if options.gamma_v == GammaChoice::Auto {
         let weakest = AUTO_PIT_GAMMA * 0.01 / weakest_e;
-        let scale = pit_noise_scale(noise_ratio(points), gamma_v, weakest);
+        let scale = pit_noise_scale(rho(), gamma_v, weakest);
         if scale < 1.0 {
             for l in &mut out.pit_levels {
                 l.e /= scale;

@@ -39,6 +39,8 @@ pub struct CloudReducer<'a> {
     distinct: Distinct,
     rays: ViewRays,
     workspaces: Workspaces,
+    /// The cloud's noise-to-spacing ratio, measured at the first reduction that needs it.
+    noise_ratio: Option<f64>,
 }
 
 impl<'a> CloudReducer<'a> {
@@ -48,6 +50,7 @@ impl<'a> CloudReducer<'a> {
         let finite = check_finite(points);
         CloudReducer {
             points,
+            noise_ratio: None,
             distinct: if finite.is_ok() {
                 Distinct::of(points)
             } else {
@@ -90,7 +93,9 @@ impl<'a> CloudReducer<'a> {
             return Err(ReduceError::Cancelled);
         }
         let gamma_v = resolve_gamma(self.points, viewpoint, options);
-        let options = &crate::gamma::noise_aware_options(self.points, options, gamma_v);
+        let (points, cached) = (self.points, &mut self.noise_ratio);
+        let rho = || *cached.get_or_insert_with(|| crate::noise::noise_ratio(points));
+        let options = &crate::gamma::noise_aware_options_with(rho, options, gamma_v);
         self.rays.fill(self.points, &self.distinct, viewpoint);
         cascade::run(
             self.points.len(),
