@@ -220,9 +220,9 @@ pub struct ReduceArgs {
     /// Add visible, pit_level and sil_level properties to the -o output.
     #[arg(long)]
     pub with_labels: bool,
-    /// Draw the selected points as the viewer sees them: OUT.png (raster) or OUT.svg (one
-    /// circle per drawn point), the format from the extension.
-    #[arg(long, value_name = "OUT.png|OUT.svg")]
+    /// Draw the selected points as the viewer sees them: OUT.png (raster), OUT.svg or OUT.pdf
+    /// (vector, one circle per drawn point), the format from the extension.
+    #[arg(long, value_name = "OUT.png|OUT.svg|OUT.pdf")]
     pub render: Option<PathBuf>,
     /// Image size in pixels for --render (1 to 16384).
     #[arg(long, default_value_t = 1024, value_name = "PX")]
@@ -252,8 +252,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     /// Parameters.
     pub params: ReduceParams,
-    /// Output with the four panels: OUT.png or OUT.svg, the format from the extension.
-    #[arg(short, long, value_name = "OUT.png|OUT.svg")]
+    /// Output with the four panels: OUT.png, OUT.svg or OUT.pdf, the format from the extension.
+    #[arg(short, long, value_name = "OUT.png|OUT.svg|OUT.pdf")]
     pub output: PathBuf,
     /// Size of each panel in pixels (1 to 16384).
     #[arg(long, default_value_t = 640, value_name = "PX")]

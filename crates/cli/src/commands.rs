@@ -742,6 +742,7 @@ pub fn render(a: RenderArgs) -> Result<(), CliError> {
             &a.output,
             render::render_svg_panels(&panels, &cam, &ro).as_bytes(),
         ),
+        DrawingFormat::Pdf => write_bytes(&a.output, &render::render_pdf_panels(&panels, &cam, &ro)),
     }
 }
 

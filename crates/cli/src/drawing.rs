@@ -23,11 +23,14 @@ const MAX_DOT_SIZE: f64 = 100.0;
 pub enum DrawingFormat {
     /// A raster image.
     Png,
-    /// A vector drawing, one circle per point.
+    /// A vector drawing, one `<circle>` per point.
     Svg,
+    /// A vector drawing, one filled circle per point.
+    Pdf,
 }
 
-/// The format named by `path`'s extension; anything but `.png` and `.svg` is a usage error.
+/// The format named by `path`'s extension; anything but `.png`, `.svg` and `.pdf` is a usage
+/// error.
 pub fn drawing_format(flag: &str, path: &Path) -> Result<DrawingFormat, CliError> {
     let ext = path
         .extension()
@@ -36,8 +39,9 @@ pub fn drawing_format(flag: &str, path: &Path) -> Result<DrawingFormat, CliError
     match ext.as_str() {
         "png" => Ok(DrawingFormat::Png),
         "svg" => Ok(DrawingFormat::Svg),
+        "pdf" => Ok(DrawingFormat::Pdf),
         _ => Err(CliError::Bad(format!(
-            "{flag} {}: unknown drawing format: use an extension .png or .svg",
+            "{flag} {}: unknown drawing format: use an extension .png, .svg or .pdf",
             path.display()
         ))),
     }
@@ -170,7 +174,7 @@ pub fn note_behind(input: &InputArgs, layers: &[Layer<'_>], camera: &Camera) {
     }
 }
 
-/// Draws `layers` through `camera` into `path` as PNG or SVG.
+/// Draws `layers` through `camera` into `path` as PNG, SVG or PDF.
 pub fn write_drawing(
     path: &Path,
     format: DrawingFormat,
@@ -184,5 +188,6 @@ pub fn write_drawing(
             write_bytes(path, &render::encode_png(&img))
         }
         DrawingFormat::Svg => write_bytes(path, render::render_svg(layers, camera, ro).as_bytes()),
+        DrawingFormat::Pdf => write_bytes(path, &render::render_pdf(layers, camera, ro)),
     }
 }

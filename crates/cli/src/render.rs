@@ -1,6 +1,6 @@
 //! Pen-and-ink style rendering of point clouds: dark antialiased round dots on white, as a
 //! viewer at the eye sees them, single images or captioned side-by-side panels (like
-//! Figure 1 of Katz & Tal 2013), as PNG or SVG.
+//! Figure 1 of Katz & Tal 2013), as PNG, SVG or PDF.
 //!
 //! Everything here is a pure function of its inputs except [`write_png`].
 //!
@@ -33,8 +33,10 @@ mod dots;
 mod font;
 mod image;
 mod panels;
+mod pdf;
 mod raster;
 mod svg;
+mod vector;
 
 pub use camera::{bbox_center, Camera};
 pub use dots::{
@@ -43,6 +45,7 @@ pub use dots::{
 };
 pub use image::{decode_apng_frames, decode_png, encode_apng, encode_png, write_png, Image};
 pub use panels::{caption_band_height, render_layered_panels, render_panels};
+pub use pdf::{render_pdf, render_pdf_panels};
 pub use svg::{render_svg, render_svg_panels};
 
 /// Helpers shared by the unit tests of the rendering modules.

@@ -1633,12 +1633,20 @@ fn bad_up_axis_and_drawing_extension_are_usage_errors() {
         let r = pitsil(&["reduce", &s(&bunny()), "--up", bad, "--render", &s(&out), "-q"]);
         assert_bad(&r, &["--up"]);
     }
-    for (args, flag) in [
-        (vec!["reduce", "--render"], "--render"),
-        (vec!["render", "-o"], "-o"),
-        (vec!["turntable", "-o"], "-o"),
+    for (args, flag, names) in [
+        (
+            vec!["reduce", "--render"],
+            "--render",
+            &["x.jpg", "x.eps", "x"][..],
+        ),
+        (vec!["render", "-o"], "-o", &["x.jpg", "x.eps", "x"][..]),
+        (
+            vec!["turntable", "-o"],
+            "-o",
+            &["x.jpg", "x.pdf", "x.svg", "x"][..],
+        ),
     ] {
-        for name in ["x.jpg", "x.pdf", "x"] {
+        for &name in names {
             let p = d.path().join(name);
             let mut a: Vec<String> = vec![args[0].into(), s(&bunny()), args[1].into(), s(&p)];
             a.push("-q".into());
@@ -1732,6 +1740,227 @@ fn points_behind_the_viewer_are_noted() {
     let v: serde_json::Value = serde_json::from_str(r.stdout.trim()).unwrap();
     let circles = fs::read_to_string(&svg).unwrap().matches("<circle").count() as u64;
     assert!(circles < v["selected"].as_u64().unwrap());
+}
+
+/// A PDF file checked for the structure pitsil writes: `%PDF-` header, a classic cross-reference
+/// table at `startxref` whose every entry points at its `N 0 obj`, a trailer with `/Size` and
+/// `/Root`, `%%EOF`. Returns the text of every object outside streams and the inflated
+/// content stream.
+fn parse_pdf(bytes: &[u8]) -> (String, String) {
+    use std::io::Read;
+    assert!(bytes.starts_with(b"%PDF-1."), "no PDF header");
+    // ASCII with every other byte as '.', so that string offsets are file offsets.
+    let text: String = bytes
+        .iter()
+        .map(|&b| if b.is_ascii() { b as char } else { '.' })
+        .collect();
+    assert!(text.trim_end().ends_with("%%EOF"), "no %%EOF");
+    let sx = text.rfind("startxref").expect("no startxref");
+    let xref: usize = text[sx + 9..].split_whitespace().next().unwrap().parse().unwrap();
+    assert!(
+        text[xref..].starts_with("xref\n"),
+        "startxref does not point at xref"
+    );
+    let mut lines = text[xref + 5..].lines();
+    let head: Vec<usize> = lines
+        .next()
+        .unwrap()
+        .split(' ')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(head[0], 0);
+    let size = head[1];
+    let table = xref + 5 + text[xref + 5..].find('\n').unwrap() + 1;
+    for i in 0..size {
+        // Entries are exactly 20 bytes: 10-digit offset, 5-digit generation, n|f, 2-byte EOL.
+        let e = &text[table + 20 * i..table + 20 * (i + 1)];
+        assert!(e.ends_with("\r\n") || e.ends_with(" \n"), "entry {i}: {e:?}");
+        let offset: usize = e[..10].parse().unwrap();
+        if &e[17..18] == "n" {
+            assert!(
+                text[offset..].starts_with(&format!("{i} 0 obj")),
+                "xref entry {i} points at {:?}",
+                &text[offset..offset + 12]
+            );
+        }
+    }
+    let trailer = &text[table + 20 * size..sx];
+    assert!(trailer.starts_with("trailer"), "{trailer}");
+    assert!(trailer.contains(&format!("/Size {size}")) && trailer.contains("/Root 1 0 R"));
+    // The one content stream.
+    let f = text.find("/Filter /FlateDecode").expect("no compressed stream");
+    let dict_start = text[..f].rfind("obj").unwrap();
+    let len: usize = text[dict_start..]
+        .split("/Length ")
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    let start = f + text[f..].find("stream\n").unwrap() + 7;
+    assert!(
+        text[start + len..].starts_with("\nendstream"),
+        "/Length {len} is wrong"
+    );
+    let mut content = String::new();
+    flate2::read::ZlibDecoder::new(&bytes[start..start + len])
+        .read_to_string(&mut content)
+        .unwrap();
+    let objects = format!("{}{}", &text[..start], &text[start + len..]);
+    (objects, content)
+}
+
+/// The dots of a PDF content stream: `x y m x y l S` (a zero-length round-capped line) with
+/// its stroke colour `r g b RG` as 8-bit sRGB, in drawing order.
+fn pdf_dots(content: &str) -> Vec<([u8; 3], [f64; 2])> {
+    let (mut ink, mut args, mut at, mut out) = ([0u8; 3], Vec::<f64>::new(), None, Vec::new());
+    for tok in content.split_whitespace() {
+        if let Ok(v) = tok.parse::<f64>() {
+            args.push(v);
+            continue;
+        }
+        match tok {
+            "RG" => ink = [0, 1, 2].map(|k| (args[args.len() - 3 + k] * 255.0).round() as u8),
+            "m" => at = Some([args[args.len() - 2], args[args.len() - 1]]),
+            "l" => assert_eq!(at, Some([args[args.len() - 2], args[args.len() - 1]])),
+            "S" => out.push((ink, at.take().expect("S without a dot"))),
+            _ => {}
+        }
+        args.clear();
+    }
+    out
+}
+
+/// The circles of an SVG drawing with their group's fill, in drawing order.
+fn svg_circles(svg: &str) -> Vec<([u8; 3], [f64; 2])> {
+    let attr = |line: &str, key: &str| -> String {
+        let i = line.find(&format!(" {key}=\"")).unwrap() + key.len() + 3;
+        line[i..].split('"').next().unwrap().to_string()
+    };
+    let mut ink = [0u8; 3];
+    let mut out = Vec::new();
+    for line in svg.lines() {
+        if line.starts_with("<g ") {
+            let h = attr(line, "fill");
+            ink = [1, 3, 5].map(|k| u8::from_str_radix(&h[k..k + 2], 16).unwrap());
+        } else if line.starts_with("<circle") {
+            out.push((
+                ink,
+                [
+                    attr(line, "cx").parse().unwrap(),
+                    attr(line, "cy").parse().unwrap(),
+                ],
+            ));
+        }
+    }
+    out
+}
+
+/// Asserts that the PDF dots are the SVG circles: same count, inks and centres (to the
+/// hundredth both round to).
+fn assert_same_dots(pdf: &[([u8; 3], [f64; 2])], svg: &[([u8; 3], [f64; 2])]) {
+    assert_eq!(pdf.len(), svg.len());
+    for (i, ((ia, a), (ib, b))) in pdf.iter().zip(svg).enumerate() {
+        assert_eq!(ia, ib, "dot {i}");
+        assert!(
+            (a[0] - b[0]).abs() < 0.011 && (a[1] - b[1]).abs() < 0.011,
+            "dot {i}: {a:?} vs {b:?}"
+        );
+    }
+}
+
+#[test]
+fn pdf_draws_the_svg_circles_in_the_level_inks() {
+    let d = tmp();
+    let (pdf, svg) = (d.path().join("bunny.pdf"), d.path().join("bunny.svg"));
+    // From outside (every selected point drawn) and from inside the bunny's bounding box (part
+    // of the selection behind the eye: not drawn, and said so).
+    for (viewpoint, inside) in [("0,0.1,1", false), ("-0.02,0.1,0.0", true)] {
+        let extra = ["--json", "--color-by", "level", "--dot-size", "1.25"];
+        let r = bunny_drawing(viewpoint, &pdf, "300", &extra);
+        assert_ok(&r);
+        assert_eq!(
+            r.stderr.contains("behind the viewer and not drawn"),
+            inside,
+            "{}",
+            describe(&r)
+        );
+        let selected = serde_json::from_str::<serde_json::Value>(r.stdout.trim()).unwrap()["selected"]
+            .as_u64()
+            .unwrap() as usize;
+        assert_ok(&bunny_drawing(viewpoint, &svg, "300", &extra));
+        let (objects, content) = parse_pdf(&fs::read(&pdf).unwrap());
+        assert!(objects.contains("/MediaBox [0 0 300 300]"), "{objects}");
+        assert!(objects.contains("/CA 0.85"), "{objects}");
+        assert!(content.contains("\n1 J\n2.5 w\n"), "round caps, the dot diameter");
+        let dots = pdf_dots(&content);
+        assert_same_dots(&dots, &svg_circles(&fs::read_to_string(&svg).unwrap()));
+        if inside {
+            assert!(
+                dots.len() < selected && !dots.is_empty(),
+                "{} of {selected}",
+                dots.len()
+            );
+        } else {
+            assert_eq!(dots.len(), selected);
+        }
+        // Pits near-black, silhouettes brick red.
+        for ink in [[20, 20, 20], [190, 40, 30]] {
+            assert!(dots.iter().any(|(i, _)| *i == ink), "no dot in {ink:?}");
+        }
+    }
+    // render -o OUT.pdf: the four captioned panels of the SVG.
+    let (pdf, svg) = (d.path().join("panels.pdf"), d.path().join("panels.svg"));
+    for out in [&pdf, &svg] {
+        let args = [
+            "render",
+            &s(&bunny()),
+            "--viewpoint",
+            "0,0.1,1",
+            "-o",
+            &s(out),
+            "--size",
+            "200",
+            "-q",
+        ];
+        assert_ok(&pitsil(&args));
+    }
+    let (objects, content) = parse_pdf(&fs::read(&pdf).unwrap());
+    let svg = fs::read_to_string(&svg).unwrap();
+    let height = svg.split("height=\"").nth(1).unwrap().split('"').next().unwrap();
+    assert!(
+        objects.contains(&format!("/MediaBox [0 0 800 {height}]")),
+        "{objects}"
+    );
+    assert!(objects.contains("/BaseFont /Helvetica"), "{objects}");
+    assert_eq!(content.matches(" Tj").count(), 4);
+    assert!(content.contains("(input: 35,947 points) Tj"), "{content}");
+    assert_same_dots(&pdf_dots(&content), &svg_circles(&svg));
+}
+
+#[test]
+fn pdf_output_errors_leave_no_file() {
+    let d = tmp();
+    let missing = d.path().join("no_such_folder").join("x.pdf");
+    let r = bunny_drawing("0,0.1,1", &missing, "100", &["-q"]);
+    assert_bad(&r, &["x.pdf", "does not exist"]);
+    let folder = d.path().join("folder.pdf");
+    fs::create_dir(&folder).unwrap();
+    let r = bunny_drawing("0,0.1,1", &folder, "100", &["-q"]);
+    assert_bad(&r, &["folder.pdf", "is a directory"]);
+    // A bad input found after the output was checked: no PDF and no temporary file.
+    let broken = d.path().join("broken.ply");
+    fs::write(
+        &broken,
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n",
+    )
+    .unwrap();
+    let out = d.path().join("out.pdf");
+    let r = pitsil(&["reduce", &s(&broken), "--render", &s(&out), "-q"]);
+    assert_bad(&r, &["broken.ply"]);
+    assert_eq!(files_in(d.path()), ["broken.ply", "folder.pdf"]);
 }
 
 /// The chunks of a PNG file, in order: type and data.

@@ -7,10 +7,10 @@ use super::font;
 use super::{Camera, Image, Layer, RenderOptions};
 
 /// Colour of the caption text.
-const CAPTION_INK: [u8; 3] = [30, 30, 30];
+pub(super) const CAPTION_INK: [u8; 3] = [30, 30, 30];
 
 /// Colour of the one-pixel line between two panels.
-const SEPARATOR: [u8; 3] = [205, 205, 205];
+pub(super) const SEPARATOR: [u8; 3] = [205, 205, 205];
 
 /// Side-by-side panels, one per `(caption, points)`, left to right, all seen through the
 /// same camera (frame it on the input cloud), each `opts.width x opts.height` with its

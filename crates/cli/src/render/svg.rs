@@ -3,8 +3,8 @@
 
 use std::fmt::Write;
 
-use super::dots::Dots;
-use super::panels::caption_band_height;
+use super::panels::{CAPTION_INK, SEPARATOR};
+use super::vector::VectorPage;
 use super::{Camera, Layer, RenderOptions, DOT_OPACITY};
 
 /// `#rrggbb`.
@@ -20,7 +20,11 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn header(out: &mut String, width: u32, height: u32) {
+/// The SVG text of `page`: per panel, one group per layer in its ink at opacity
+/// [`DOT_OPACITY`] with one `<circle>` per dot, then the caption, then the separator.
+fn to_svg(page: &VectorPage<'_>) -> String {
+    let (width, height) = (page.width, page.height);
+    let mut out = String::with_capacity(64 * page.dot_count() + 512);
     let _ = write!(
         out,
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
@@ -28,25 +32,38 @@ fn header(out: &mut String, width: u32, height: u32) {
          viewBox=\"0 0 {width} {height}\">\n\
          <rect width=\"{width}\" height=\"{height}\" fill=\"#ffffff\"/>\n"
     );
-}
-
-/// Appends one group per layer, its dots shifted right by `dx` pixels.
-fn circles(out: &mut String, layers: &[Layer<'_>], dots: &Dots, dx: f32) {
-    for (layer, pts) in layers.iter().zip(&dots.layers) {
-        if pts.is_empty() {
-            continue;
+    for panel in &page.panels {
+        let (dx, r) = (panel.x0 as f32, panel.dots.radius);
+        for (ink, pts) in panel.layers() {
+            let _ = writeln!(out, "<g fill=\"{}\" fill-opacity=\"{DOT_OPACITY}\">", hex(ink));
+            for &[x, y] in pts {
+                let _ = writeln!(out, "<circle cx=\"{:.2}\" cy=\"{y:.2}\" r=\"{r:.2}\"/>", x + dx);
+            }
+            out.push_str("</g>\n");
         }
-        let _ = writeln!(
-            out,
-            "<g fill=\"{}\" fill-opacity=\"{DOT_OPACITY}\">",
-            hex(layer.ink)
-        );
-        let r = dots.radius;
-        for &[x, y] in pts {
-            let _ = writeln!(out, "<circle cx=\"{:.2}\" cy=\"{y:.2}\" r=\"{r:.2}\"/>", x + dx);
+        if let Some(c) = &panel.caption {
+            let _ = writeln!(
+                out,
+                "<text x=\"{}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{:.1}\" \
+                 text-anchor=\"middle\" dominant-baseline=\"middle\" fill=\"{}\">{}</text>",
+                c.x,
+                c.y,
+                c.font_px,
+                hex(CAPTION_INK),
+                escape(c.text)
+            );
         }
-        out.push_str("</g>\n");
+        if panel.separator {
+            let _ = writeln!(
+                out,
+                "<rect x=\"{}\" y=\"0\" width=\"1\" height=\"{height}\" fill=\"{}\"/>",
+                panel.x0,
+                hex(SEPARATOR)
+            );
+        }
     }
+    out.push_str("</svg>\n");
+    out
 }
 
 /// An SVG drawing of `layers` as [`render_layers`](super::render_layers) draws them: an
@@ -64,13 +81,7 @@ fn circles(out: &mut String, layers: &[Layer<'_>], dots: &Dots, dx: f32) {
 /// assert_eq!(svg.matches("<circle").count(), 2); // the third point is behind the eye
 /// ```
 pub fn render_svg(layers: &[Layer<'_>], camera: &Camera, opts: &RenderOptions) -> String {
-    let (width, height) = opts.size();
-    let dots = Dots::project(layers, camera, opts, width, height);
-    let mut out = String::with_capacity(64 * dots.count() + 512);
-    header(&mut out, width, height);
-    circles(&mut out, layers, &dots, 0.0);
-    out.push_str("</svg>\n");
-    out
+    to_svg(&VectorPage::single(layers, camera, opts))
 }
 
 /// Side-by-side panels as SVG, laid out like
@@ -89,37 +100,7 @@ pub fn render_svg(layers: &[Layer<'_>], camera: &Camera, opts: &RenderOptions) -
 /// assert!(svg.contains(">a &amp; b</text>"));
 /// ```
 pub fn render_svg_panels(panels: &[(String, &[Layer<'_>])], camera: &Camera, opts: &RenderOptions) -> String {
-    let (width, height) = opts.size();
-    let captions: Vec<&str> = panels.iter().map(|(c, _)| c.as_str()).collect();
-    let band = caption_band_height(width, &captions);
-    let total_w = width * panels.len().max(1) as u32;
-    let mut out = String::new();
-    header(&mut out, total_w, height + band);
-    let font_px = (f64::from(band) * 0.45).max(8.0);
-    for (i, (caption, layers)) in panels.iter().enumerate() {
-        let x0 = i as u32 * width;
-        let dots = Dots::project(layers, camera, opts, width, height);
-        circles(&mut out, layers, &dots, x0 as f32);
-        if !caption.is_empty() {
-            let _ = writeln!(
-                out,
-                "<text x=\"{}\" y=\"{:.1}\" font-family=\"sans-serif\" font-size=\"{font_px:.1}\" \
-                 text-anchor=\"middle\" dominant-baseline=\"middle\" fill=\"#1e1e1e\">{}</text>",
-                f64::from(x0) + 0.5 * f64::from(width),
-                f64::from(height) + 0.5 * f64::from(band),
-                escape(caption)
-            );
-        }
-        if i > 0 {
-            let _ = writeln!(
-                out,
-                "<rect x=\"{x0}\" y=\"0\" width=\"1\" height=\"{}\" fill=\"#cdcdcd\"/>",
-                height + band
-            );
-        }
-    }
-    out.push_str("</svg>\n");
-    out
+    to_svg(&VectorPage::panels(panels, camera, opts))
 }
 
 #[cfg(test)]
