@@ -51,7 +51,44 @@ pub use svg::{render_svg, render_svg_panels};
 /// Helpers shared by the unit tests of the rendering modules.
 #[cfg(test)]
 pub(crate) mod testing {
-    use super::{Image, RenderOptions};
+    use super::{Camera, Image, Layer, RenderOptions};
+    use pitsil_core::DVec3;
+
+    /// The 20x10 drawing the vector writers' golden tests draw: a pit at the centre in the
+    /// default ink and, in a red ink, a silhouette point up-left of it and one behind the eye.
+    pub(crate) struct TwoInkDrawing {
+        pub(crate) opts: RenderOptions,
+        pub(crate) camera: Camera,
+        pits: [DVec3; 1],
+        sils: [DVec3; 2],
+    }
+
+    impl TwoInkDrawing {
+        pub(crate) fn new() -> TwoInkDrawing {
+            let opts = RenderOptions {
+                dot_radius: Some(2.0),
+                fov_deg: 90.0,
+                ..self::opts(20, 10)
+            };
+            let camera = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &[], &opts);
+            TwoInkDrawing {
+                opts,
+                camera,
+                pits: [DVec3::ZERO],
+                sils: [DVec3::new(-2.0, 1.0, 0.0), DVec3::new(0.0, 0.0, 20.0)],
+            }
+        }
+
+        pub(crate) fn layers(&self) -> [Layer<'_>; 2] {
+            [
+                Layer::new(&self.pits),
+                Layer {
+                    points: &self.sils,
+                    ink: [180, 30, 30],
+                },
+            ]
+        }
+    }
 
     pub(crate) fn opts(width: u32, height: u32) -> RenderOptions {
         RenderOptions {

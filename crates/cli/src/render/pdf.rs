@@ -192,34 +192,20 @@ pub fn render_pdf_panels(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::testing::opts;
+    use crate::render::testing::{opts, TwoInkDrawing};
     use pitsil_core::DVec3;
 
     #[test]
     fn tiny_drawing_has_one_round_dot_per_svg_circle() {
-        let o = RenderOptions {
-            dot_radius: Some(2.0),
-            fov_deg: 90.0,
-            ..opts(20, 10)
-        };
-        let c = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &[], &o);
-        let pits = [DVec3::new(0.0, 0.0, 0.0)];
-        let sils = [DVec3::new(-2.0, 1.0, 0.0), DVec3::new(0.0, 0.0, 20.0)];
-        let layers = [
-            Layer::new(&pits),
-            Layer {
-                points: &sils,
-                ink: [180, 30, 30],
-            },
-        ];
-        let ops = String::from_utf8(content(&VectorPage::single(&layers, &c, &o))).unwrap();
+        let d = TwoInkDrawing::new();
+        let ops = String::from_utf8(content(&VectorPage::single(&d.layers(), &d.camera, &d.opts))).unwrap();
         // The same centres as the SVG golden drawing (cx 10, cy 5 and cx 9, cy 4.5), in the
         // page flipped to image coordinates, 4 px wide round-capped strokes, the inks in order.
         let expected = "1 0 0 -1 0 10 cm\n1 1 1 rg\n0 0 20 10 re\nf\nq\n/Dots gs\n1 J\n4 w\n\
              0.078431375 0.078431375 0.078431375 RG\n10 5 m\n10 5 l\nS\n\
              0.7058824 0.11764706 0.11764706 RG\n9 4.5 m\n9 4.5 l\nS\nQ";
         assert_eq!(ops, expected);
-        let pdf = render_pdf(&layers, &c, &o);
+        let pdf = render_pdf(&d.layers(), &d.camera, &d.opts);
         let text = String::from_utf8_lossy(&pdf);
         assert!(text.contains("/MediaBox [0 0 20 10]"), "{text}");
         assert!(text.contains("/CA 0.85"), "{text}");

@@ -106,7 +106,7 @@ pub fn render_svg_panels(panels: &[(String, &[Layer<'_>])], camera: &Camera, opt
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::render::testing::opts;
+    use crate::render::testing::{opts, TwoInkDrawing};
     use pitsil_core::DVec3;
 
     #[test]
@@ -136,25 +136,8 @@ mod tests {
 
     #[test]
     fn tiny_drawing_matches_its_golden_text() {
-        let o = RenderOptions {
-            dot_radius: Some(2.0),
-            fov_deg: 90.0,
-            ..opts(20, 10)
-        };
-        let c = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &[], &o);
-        let pits = [DVec3::new(0.0, 0.0, 0.0)];
-        let sils = [DVec3::new(-2.0, 1.0, 0.0), DVec3::new(0.0, 0.0, 20.0)];
-        let svg = render_svg(
-            &[
-                Layer::new(&pits),
-                Layer {
-                    points: &sils,
-                    ink: [180, 30, 30],
-                },
-            ],
-            &c,
-            &o,
-        );
+        let d = TwoInkDrawing::new();
+        let svg = render_svg(&d.layers(), &d.camera, &d.opts);
         let golden = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n\
 <svg xmlns=\"http://www.w3.org/2000/svg\" width=\"20\" height=\"10\" viewBox=\"0 0 20 10\">\n\
 <rect width=\"20\" height=\"10\" fill=\"#ffffff\"/>\n\
