@@ -27,6 +27,7 @@ pub mod hull;
 pub mod inversion;
 pub mod noise;
 pub mod operators;
+mod parallel;
 pub mod predicates;
 pub mod progressive;
 pub mod reduce;

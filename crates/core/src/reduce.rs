@@ -421,23 +421,47 @@ pub fn run_job(
 /// assert_eq!(r.selected_indices, vec![1, 2]);
 /// ```
 pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: &[Vec<u32>]) -> Reduction {
-    combine_with(options, gamma_v, visible, |j, member| {
-        member.iter_mut().for_each(|m| *m = false);
-        for &i in &sets[j] {
-            if let Some(m) = member.get_mut(i as usize) {
-                *m = true;
-            }
-        }
-    })
+    let members = SetMembers::new(visible.len(), sets.iter().map(Vec::as_slice));
+    combine_with(options, gamma_v, visible, |job, i| members.contains(job, i))
 }
 
-/// [`combine`] with the sets given by `fill_member(j, member)`, which writes into `member`
-/// whether each point is in the hull set of job `j` (in [`cascade_jobs`] order).
+/// Which of a few sets of indices below `len` hold each index: one bit per set, the bits of an
+/// index side by side (one cache line serves every set).
+pub(crate) struct SetMembers {
+    words: usize,
+    bits: Vec<u64>,
+}
+
+impl SetMembers {
+    /// The members of each of `sets` (indices at or above `len` are ignored).
+    pub(crate) fn new<'a>(len: usize, sets: impl ExactSizeIterator<Item = &'a [u32]>) -> Self {
+        let words = sets.len().div_ceil(64).max(1);
+        let mut bits = vec![0u64; len * words];
+        for (j, set) in sets.enumerate() {
+            for &i in set {
+                if let Some(w) = bits.get_mut(i as usize * words + j / 64) {
+                    *w |= 1 << (j % 64);
+                }
+            }
+        }
+        SetMembers { words, bits }
+    }
+
+    /// Whether set `j` holds index `i`.
+    #[inline]
+    pub(crate) fn contains(&self, j: usize, i: usize) -> bool {
+        self.bits[i * self.words + j / 64] >> (j % 64) & 1 != 0
+    }
+}
+
+/// [`combine`] with the sets given by `in_set(j, i)`: whether point `i` is in the hull set of
+/// job `j` (in [`cascade_jobs`] order). The points are combined in index ranges, on the thread
+/// pool when `options.parallel`, with the same result.
 fn combine_with(
     options: &ReduceOptions,
     gamma_v: f64,
     visible: Vec<bool>,
-    mut fill_member: impl FnMut(usize, &mut [bool]),
+    in_set: impl Fn(usize, usize) -> bool + Sync + Send,
 ) -> Reduction {
     let n = visible.len();
     let jobs = cascade_jobs(options);
@@ -446,46 +470,51 @@ fn combine_with(
         pit_level: vec![0; n],
         sil_level: vec![0; n],
         selected: vec![false; n],
-        pit_counts: vec![0; options.pit_levels.len()],
-        sil_counts: vec![0; options.sil_levels.len()],
-        pit_kept: vec![0; options.pit_levels.len()],
-        sil_kept: vec![0; options.sil_levels.len()],
         ..Default::default()
     };
-    let draws: Vec<f64> = (0..n as u64).map(|i| uniform(options.seed, i)).collect();
-    let mut member = vec![false; n];
-    for (k, job) in jobs.iter().enumerate() {
-        fill_member(k, &mut member);
-        let (levels, labels, counts, kept, j) = match *job {
-            CascadeJob::Pit(j) => (
-                &options.pit_levels,
-                &mut out.pit_level,
-                &mut out.pit_counts,
-                &mut out.pit_kept,
-                j,
-            ),
-            CascadeJob::Sil(j) => (
-                &options.sil_levels,
-                &mut out.sil_level,
-                &mut out.sil_counts,
-                &mut out.sil_kept,
-                j,
-            ),
+    let visible_ref = &visible;
+    let jobs_ref = &jobs;
+    // Per range: how many points each job's level counts, and how many of them it keeps.
+    let tallies = crate::parallel::for_chunks3(
+        (&mut out.pit_level, &mut out.sil_level, &mut out.selected),
+        options.parallel,
+        |start, pit, sil, selected| {
+            let mut tally = vec![[0usize; 2]; jobs_ref.len()];
+            for k in 0..pit.len() {
+                let i = start + k;
+                if !visible_ref[i] {
+                    continue;
+                }
+                let draw = uniform(options.seed, i as u64);
+                for (jk, job) in jobs_ref.iter().enumerate() {
+                    if in_set(jk, i) {
+                        continue;
+                    }
+                    let (label, levels, j) = match *job {
+                        CascadeJob::Pit(j) => (&mut pit[k], &options.pit_levels, j),
+                        CascadeJob::Sil(j) => (&mut sil[k], &options.sil_levels, j),
+                    };
+                    tally[jk][0] += 1;
+                    if *label == 0 {
+                        *label = (j + 1) as u8;
+                    }
+                    if draw <= levels[j].tone {
+                        tally[jk][1] += 1;
+                        selected[k] = true;
+                    }
+                }
+            }
+            tally
+        },
+    );
+    let sum = |jk: usize, what: usize| tallies.iter().map(|t| t[jk][what]).sum::<usize>();
+    for (jk, job) in jobs.iter().enumerate() {
+        let (counts, kept) = match job {
+            CascadeJob::Pit(_) => (&mut out.pit_counts, &mut out.pit_kept),
+            CascadeJob::Sil(_) => (&mut out.sil_counts, &mut out.sil_kept),
         };
-        let tone = levels[j].tone;
-        for i in 0..n {
-            if !visible[i] || member[i] {
-                continue;
-            }
-            counts[j] += 1;
-            if labels[i] == 0 {
-                labels[i] = (j + 1) as u8;
-            }
-            if draws[i] <= tone {
-                kept[j] += 1;
-                out.selected[i] = true;
-            }
-        }
+        counts.push(sum(jk, 0));
+        kept.push(sum(jk, 1));
     }
     out.selected_indices = (0..n as u32).filter(|&i| out.selected[i as usize]).collect();
     out.visible = visible;

@@ -170,7 +170,9 @@ fn same_seed_same_selection_other_seed_other_selection() {
 
 #[test]
 fn parallel_equals_sequential_and_the_pieces_equal_the_whole() {
-    let pts = bumpy_sphere(20_000, 5);
+    // Large enough that the per-point work (direction keys, log-distances, the combination) is
+    // split into index ranges on the pool too, not only the hulls.
+    let pts = bumpy_sphere(80_000, 5);
     let c = DVec3::new(1.0, 0.5, 3.0);
     let o = ReduceOptions::default().with_seed(3);
     let par = pitsil_core::reduce(&pts, c, &o.clone().with_parallel(true)).unwrap();

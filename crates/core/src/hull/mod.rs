@@ -29,6 +29,7 @@ mod scan;
 use faces::Surface;
 use incremental::Incremental;
 pub use order::direction_order;
+pub(crate) use order::direction_order_with;
 use order::Presort;
 use quickhull::Quickhull;
 use scan::{Prescale, Scan};

@@ -188,7 +188,15 @@ fn radix_sort(keys: &[u32], order: &mut Vec<u32>, tmp: &mut [u32], bits: u32) {
 /// assert_eq!(pos(0).abs_diff(pos(3)), 1);
 /// ```
 pub fn direction_order(points: &[DVec3], centre: DVec3) -> Vec<u32> {
-    let keys: Vec<u32> = points.iter().map(|&p| direction_key(p - centre)).collect();
+    direction_order_with(points, centre, false)
+}
+
+/// [`direction_order`], its keys computed on the thread pool when `parallel` (the same order).
+pub(crate) fn direction_order_with(points: &[DVec3], centre: DVec3, parallel: bool) -> Vec<u32> {
+    let mut keys = Vec::new();
+    crate::parallel::map_into(&mut keys, points.len(), parallel, |i| {
+        direction_key(points[i] - centre)
+    });
     let (mut order, mut tmp) = (Vec::new(), Vec::new());
     tmp.resize(keys.len(), 0);
     radix_sort(&keys, &mut order, &mut tmp, 12);

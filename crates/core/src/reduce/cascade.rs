@@ -11,10 +11,12 @@
 use super::distinct::Distinct;
 use super::{
     cascade_jobs, combine_with, job_gamma, CascadeJob, Control, ReduceError, ReduceOptions, Reduction,
+    SetMembers,
 };
-use crate::hull::direction_order;
+use crate::hull::direction_order_with;
 use crate::inversion::LogPolar;
 use crate::operators::{OperatorContext, OperatorError};
+use crate::parallel::{self, join, workers};
 use crate::HullError;
 use glam::DVec3;
 use std::sync::Mutex;
@@ -48,24 +50,24 @@ pub(crate) struct ViewRays {
 }
 
 impl ViewRays {
-    /// Refills `self` for `viewpoint` (the buffers are reused).
-    pub fn fill(&mut self, points: &[DVec3], distinct: &Distinct, viewpoint: DVec3) {
+    /// Refills `self` for `viewpoint` (the buffers are reused), the per-point work on the
+    /// thread pool when `parallel`.
+    pub fn fill(&mut self, points: &[DVec3], distinct: &Distinct, viewpoint: DVec3, parallel: bool) {
         let pts = distinct.points(points);
-        self.order = direction_order(pts, viewpoint);
-        self.rays.clear();
-        self.rays.extend(
-            self.order
-                .iter()
-                .map(|&d| LogPolar::of(pts[d as usize], viewpoint)),
-        );
+        self.order = direction_order_with(pts, viewpoint, parallel);
+        let order = &self.order;
+        parallel::map_into(&mut self.rays, order.len(), parallel, |k| {
+            LogPolar::of(pts[order[k] as usize], viewpoint)
+        });
         self.position_of_distinct.clear();
         self.position_of_distinct.resize(pts.len(), 0);
         for (k, &d) in self.order.iter().enumerate() {
             self.position_of_distinct[d as usize] = k as u32;
         }
-        self.position.clear();
-        self.position
-            .extend((0..points.len()).map(|i| self.position_of_distinct[distinct.of_input(i) as usize]));
+        let position_of_distinct = &self.position_of_distinct;
+        parallel::map_into(&mut self.position, points.len(), parallel, |i| {
+            position_of_distinct[distinct.of_input(i) as usize]
+        });
     }
 
     /// An error about position `k` names the first input point there.
@@ -171,36 +173,10 @@ pub(crate) fn run(
         .collect::<Result<Vec<Vec<u32>>, _>>()
         .map_err(|e| rays.input_error(e, distinct))?;
     debug_assert_eq!(visible.len(), points_len);
-    let mut in_set = vec![false; n];
-    Ok(combine_with(options, gamma_v, visible, |j, member| {
-        in_set.iter_mut().for_each(|m| *m = false);
-        for &k in &sets[j] {
-            in_set[k as usize] = true;
-        }
-        for (m, &k) in member.iter_mut().zip(&rays.position) {
-            *m = in_set[k as usize];
-        }
+    let members = SetMembers::new(n, sets.iter().map(Vec::as_slice));
+    Ok(combine_with(options, gamma_v, visible, |j, i| {
+        members.contains(j, rays.position[i] as usize)
     }))
-}
-
-#[cfg(feature = "parallel")]
-fn workers() -> usize {
-    rayon::current_num_threads()
-}
-
-#[cfg(not(feature = "parallel"))]
-fn workers() -> usize {
-    1
-}
-
-#[cfg(feature = "parallel")]
-fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    rayon::join(a, b)
-}
-
-#[cfg(not(feature = "parallel"))]
-fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
-    (a(), b())
 }
 
 #[cfg(feature = "parallel")]

@@ -96,7 +96,8 @@ impl<'a> CloudReducer<'a> {
         let (points, cached) = (self.points, &mut self.noise_ratio);
         let rho = || *cached.get_or_insert_with(|| crate::noise::noise_ratio(points));
         let options = &crate::gamma::noise_aware_options_with(rho, options, gamma_v);
-        self.rays.fill(self.points, &self.distinct, viewpoint);
+        self.rays
+            .fill(self.points, &self.distinct, viewpoint, options.parallel);
         cascade::run(
             self.points.len(),
             &self.distinct,
