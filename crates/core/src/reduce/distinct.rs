@@ -32,25 +32,32 @@ fn key(p: DVec3) -> [u64; 3] {
 
 impl Distinct {
     /// Merges the exact duplicates of `points` (one pass over a hash table of twice their
-    /// number of slots).
+    /// number of slots). A slot holds a distinct point's index and 32 more bits of its hash, so
+    /// that a probe loads a point's coordinates only when those bits match: on a cloud without
+    /// duplicates, almost never.
     pub fn of(points: &[DVec3]) -> Self {
+        const EMPTY: u64 = u64::MAX;
         let n = points.len();
         let slots = (2 * n).next_power_of_two().max(16);
         let mask = slots - 1;
-        let mut table = vec![u32::MAX; slots];
+        let mut table = vec![EMPTY; slots];
         let mut first: Vec<u32> = Vec::with_capacity(n);
         let mut of_input: Vec<u32> = Vec::with_capacity(n);
         for (i, &p) in points.iter().enumerate() {
             let k = key(p);
-            let mut h = mix64(k[0] ^ mix64(k[1] ^ mix64(k[2]))) as usize & mask;
+            let hash = mix64(k[0] ^ mix64(k[1] ^ mix64(k[2])));
+            let tag = hash >> 32;
+            let mut h = hash as usize & mask;
             let d = loop {
-                let d = table[h];
-                if d == u32::MAX {
-                    table[h] = first.len() as u32;
+                let entry = table[h];
+                if entry == EMPTY {
+                    let d = first.len() as u32;
+                    table[h] = tag << 32 | u64::from(d);
                     first.push(i as u32);
-                    break first.len() as u32 - 1;
+                    break d;
                 }
-                if key(points[first[d as usize] as usize]) == k {
+                let d = entry as u32;
+                if entry >> 32 == tag && key(points[first[d as usize] as usize]) == k {
                     break d;
                 }
                 h = (h + 1) & mask;
