@@ -248,10 +248,13 @@ impl OperatorContext {
                 .extend(s.iter().map(|&k| rays[k as usize].image(gamma))),
             None => self.images.extend(rays.iter().map(|r| r.image(gamma))),
         }
-        if let Some(k) = self.images[1..].iter().position(|q| !q.is_finite()) {
-            return Err(OperatorError::ImageOutOfRange { index: k });
-        }
-        let hull = self.builder.build_presorted(&self.images, 0, false)?;
+        // The hull's scan finds the first non-finite image (the centre, image 0, is finite).
+        let hull = match self.builder.build_presorted(&self.images, 0, false) {
+            Err(HullError::NonFinite { index }) => {
+                return Err(OperatorError::ImageOutOfRange { index: index - 1 })
+            }
+            built => built?,
+        };
         let ray = |k: u32| subset.map_or(k, |s| s[k as usize]) as usize;
         Ok(hull
             .vertices

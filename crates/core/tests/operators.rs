@@ -158,3 +158,32 @@ fn extreme_coordinates_do_not_overflow() {
         assert_eq!(hpr(&pts, c, inv).unwrap(), expect, "scale {s}");
     }
 }
+
+#[test]
+fn an_image_that_overflows_is_named_by_its_position() {
+    use pitsil_core::inversion::LogPolar;
+    use pitsil_core::operators::OperatorContext;
+    let mut rays: Vec<LogPolar> = (0..50)
+        .map(|i| {
+            let t = i as f64 * 0.7;
+            LogPolar::of(DVec3::new(t.cos(), t.sin(), 1.0 + (i % 3) as f64), DVec3::ZERO)
+        })
+        .collect();
+    // exp(0.9 · 900) overflows f64: positions 17 and 31.
+    rays[31].ln_r = 900.0;
+    rays[17].ln_r = 900.0;
+    let mut ctx = OperatorContext::new();
+    assert_eq!(
+        ctx.hull_of_log_polar(&rays, 0.9, None),
+        Err(OperatorError::ImageOutOfRange { index: 17 })
+    );
+    // Through a subset the position is the subset's.
+    let subset: Vec<u32> = (10..40).collect();
+    assert_eq!(
+        ctx.hull_of_log_polar(&rays, 0.9, Some(&subset)),
+        Err(OperatorError::ImageOutOfRange { index: 7 })
+    );
+    rays[17].ln_r = 0.5;
+    rays[31].ln_r = 0.5;
+    assert!(ctx.hull_of_log_polar(&rays, 0.9, None).is_ok());
+}
