@@ -34,30 +34,48 @@ try {
     await waitLoaded(page, 600000);
     await page.waitForFunction(() => window.pitsil.draws.some((d) => d.stage === 'full'), null, { timeout: 600000 });
     const factor = await page.evaluate(() => window.pitsil.state.preview.factor);
-    const p = [], f = [], wall = [];
+    const p = [], f = [];
     for (const v of orbitViewpoints(K, 0.3)) {
       const r = await moveAndSettle(page, v, 600000);
-      p.push(r.preview.latencyMs);
-      f.push(r.full.latencyMs);
-      wall.push(await page.evaluate(() => window.pitsil.state.result.timings));
+      p.push(r.preview);
+      f.push(r.full);
     }
     await page.close();
+    const t = (d) => d.timings;
+    const med = (xs) => median(xs.filter((x) => x !== undefined));
     const row = {
-      n, factor, preview: median(p), full: median(f),
-      v: median(wall.map((t) => t.visibleMs)), jobs: median(wall.map((t) => Math.max(...t.jobs.map((j) => j.ms)))),
-      reduce: median(wall.map((t) => t.wallMs)),
+      n, factor,
+      preview: med(p.map((d) => d.latencyMs)),
+      previewReduce: med(p.map((d) => t(d).wallMs)),
+      previewWorker: med(p.map((d) => t(d).reduceMs ?? t(d).wallMs)),
+      previewDraw: med(p.map((d) => d.drawMs)),
+      full: med(f.map((d) => d.latencyMs)),
+      reduce: med(f.map((d) => t(d).wallMs)),
+      fullDraw: med(f.map((d) => d.drawMs)),
+      gamma: med(f.map((d) => t(d).gammaMs)),
+      view: med(f.map((d) => t(d).viewMs && Math.max(...t(d).viewMs))),
+      v: med(f.map((d) => t(d).visibleMs)),
+      jobs: med(f.map((d) => t(d).jobs && Math.max(...t(d).jobs.map((j) => j.ms)))),
+      pitJobs: med(f.map((d) => t(d).jobs && t(d).jobs.filter((j) => j.name.startsWith('pit')).reduce((a, j) => a + j.ms, 0))),
+      silJobs: med(f.map((d) => t(d).jobs && t(d).jobs.filter((j) => !j.name.startsWith('pit')).reduce((a, j) => a + j.ms, 0))),
+      combine: med(f.map((d) => t(d).combineMs)),
     };
+    const list = (ds) => ds.map((d) => d.latencyMs.toFixed(0)).join(', ');
+    const o = (x) => (x === undefined || Number.isNaN(x) ? '-' : x.toFixed(0));
+    console.log(`${n} points (preview 1/${factor}): preview ${o(row.preview)} ms [${list(p)}] ` +
+      `(pool ${o(row.previewReduce)} ms, in the worker ${o(row.previewWorker)} ms, drawing ${o(row.previewDraw)} ms); ` +
+      `full ${o(row.full)} ms [${list(f)}] after the camera change, of which the 150 ms rest, the pool ${o(row.reduce)} ms ` +
+      `(γv ${o(row.gamma)}, direction order ${o(row.view)}, V ${o(row.v)}, pit jobs ${o(row.pitJobs)} in all, ` +
+      `silhouette jobs ${o(row.silJobs)} in all, slowest job ${o(row.jobs)}, combine ${o(row.combine)}) and drawing ${o(row.fullDraw)} ms`);
     rows.push(row);
-    console.log(`${n} points (preview 1/${factor}): preview ${row.preview.toFixed(0)} ms [${p.map((x) => x.toFixed(0)).join(', ')}], ` +
-      `full ${row.full.toFixed(0)} ms [${f.map((x) => x.toFixed(0)).join(', ')}] after the camera change ` +
-      `(reduce ${row.reduce.toFixed(0)} ms: V ${row.v.toFixed(0)} ms, slowest level job ${row.jobs.toFixed(0)} ms)`);
   }
 } finally {
   await browser.close();
   server.kill('SIGTERM');
 }
-console.log('\n| points | preview factor | preview (median) | full after the change (median) | of which the reduction | V | slowest level job |');
-console.log('|---|---|---|---|---|---|---|');
+const o = (x) => (x === undefined || Number.isNaN(x) ? '-' : `${x.toFixed(0)} ms`);
+console.log('\n| points | preview factor | preview (median) | its reduction in the worker | full after the change (median) | after the rest | the pool\'s reduction | γv | direction order | V | slowest job | combine | drawing the full result |');
+console.log('|---|---|---|---|---|---|---|---|---|---|---|---|---|');
 for (const r of rows) {
-  console.log(`| ${r.n.toLocaleString('en-US')} | 1/${r.factor} | ${r.preview.toFixed(0)} ms | ${r.full.toFixed(0)} ms | ${r.reduce.toFixed(0)} ms | ${r.v.toFixed(0)} ms | ${r.jobs.toFixed(0)} ms |`);
+  console.log(`| ${r.n.toLocaleString('en-US')} | 1/${r.factor} | ${o(r.preview)} | ${o(r.previewWorker)} | ${o(r.full)} | ${o(r.full - 150)} | ${o(r.reduce)} | ${o(r.gamma)} | ${o(r.view)} | ${o(r.v)} | ${o(r.jobs)} | ${o(r.combine)} | ${o(r.fullDraw)} |`);
 }

@@ -19,7 +19,7 @@ export async function waitLoaded(page, timeoutMs) {
 export async function waitDrawn(page, viewpoint, stage, since, timeoutMs) {
   const key = viewpoint.join(',');
   await page.waitForFunction(([k, s, n]) => window.pitsil.draws.slice(n).some((d) => d.viewpoint === k && d.stage === s) ||
-    document.getElementById('status').dataset.state === 'error', [key, stage, since], { timeout: timeoutMs });
+    document.getElementById('status').dataset.state === 'error', [key, stage, since], { timeout: timeoutMs, polling: 25 });
   const d = await page.evaluate(([k, s, n]) => window.pitsil.draws.slice(n).find((e) => e.viewpoint === k && e.stage === s),
     [key, stage, since]);
   if (!d) throw new Error(await page.$eval('#status', (s) => s.textContent));

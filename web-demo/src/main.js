@@ -98,8 +98,10 @@ const state = {
   sample: null, // Float32Array: a stride sample of the scene positions (screenFootprint)
   layers: {}, // name -> THREE.Points
   result: null, // the last full result drawn
-  shown: null, // { stage, viewpoint, selected, latencyMs }: what the view shows
+  shown: null, // { stage, viewpoint, selected, latencyMs }: the last result drawn
+  lastPreview: null, // the last preview drawn (shown while the camera moves)
   pool: null, // full reductions
+  fullAbort: null, // the AbortController of the full reduction in flight
   previewPool: null, // previews, on the subsample `preview`
   preview: null, // { factor, seed, indices (Uint32Array, ascending) }
   exact: null, // { viewpoint, cameraAt }: a viewpoint given exactly, valid while the camera stays there
@@ -153,6 +155,7 @@ function showCloud(c) {
   if (state.geometry) state.geometry.dispose();
   state.result = null;
   state.shown = null;
+  state.lastPreview = null;
   state.shownOnce = false;
   state.exact = null;
   const n = c.positions.length / 3;
@@ -208,8 +211,8 @@ function placeCamera(v) {
   controls.update();
   state.moving = false;
   state.exact = { viewpoint: v.slice(), cameraAt: camera.position.clone() };
-  render();
   cameraChanged();
+  render();
 }
 
 /**
@@ -247,13 +250,20 @@ function currentViewpoint() {
 }
 
 function onControlsChange() {
-  render();
   if (!state.moving) cameraChanged();
+  render();
 }
 
-/** A new viewpoint (or new options) for the reductions. */
+/**
+ * A new viewpoint (or new options) for the reductions. The request goes out before the view is
+ * redrawn, so the workers start at once. In live mode a full result on screen gives way to the
+ * last preview while the camera moves (the view shows previews then): it has 1/factor of the
+ * points, so redrawing it at every camera change stays cheap even without a GPU.
+ */
 function cameraChanged() {
-  if (state.cloud && state.pool && !state.loading) scheduler.change(currentViewpoint().slice());
+  if (!state.cloud || !state.pool || state.loading) return;
+  scheduler.change(currentViewpoint().slice());
+  if (LIVE && state.shown && state.shown.stage === 'full' && state.lastPreview) setLayers(state.lastPreview);
 }
 
 /** Test hook: moves the camera to `v` = [x, y, z] exactly as an orbit would. */
@@ -447,11 +457,15 @@ async function runFull(request) {
   bar.value = 0;
   setActivity(`Computing the full result from (${vpText(request.viewpoint)})…`);
   try {
-    const r = await state.pool.reduce(request.viewpoint, options, (done, total, what) => {
-      if (!scheduler.isNewest(request) && LIVE) return;
-      bar.max = total;
-      bar.value = done;
-      setActivity(`Full result from (${vpText(request.viewpoint)}): ${what} (${done}/${total})`);
+    state.fullAbort = new AbortController();
+    const r = await state.pool.reduce(request.viewpoint, options, {
+      signal: state.fullAbort.signal,
+      onProgress: (done, total, what) => {
+        if (!scheduler.isNewest(request) && LIVE) return;
+        bar.max = total;
+        bar.value = done;
+        setActivity(`Full result from (${vpText(request.viewpoint)}): ${what} (${done}/${total})`);
+      },
     });
     r.options = options;
     r.fileSelected = fileIndices(r.selectedIndices);
@@ -461,9 +475,10 @@ async function runFull(request) {
   }
 }
 
+/** Stops the full reduction in flight: the pool replaces the workers busy with it. */
 function cancelFull() {
-  if (state.pool) state.pool.terminate();
-  state.pool = makeFullPool();
+  if (state.fullAbort) state.fullAbort.abort();
+  state.fullAbort = null;
   $('progress').hidden = true;
 }
 
@@ -498,9 +513,13 @@ function draw(stage, request, r) {
     r.viewpoint = request.viewpoint;
     state.result = r;
     $('download-ply').disabled = false;
+  } else {
+    state.lastPreview = r;
   }
+  const tDraw = performance.now();
   showResult(r);
   const latencyMs = performance.now() - request.t0;
+  const drawMs = performance.now() - tDraw;
   const n = r.layerIndices.result.length;
   state.shown = { stage, viewpoint: request.viewpoint, selected: n, latencyMs, result: r };
   const what = stage === 'full' ? 'Full result' : `Preview (1/${r.factor} of the points)`;
@@ -510,11 +529,14 @@ function draw(stage, request, r) {
   Object.assign(statusEl.dataset, {
     stage, viewpoint: request.viewpoint.join(','), selected: String(n), latencyMs: latencyMs.toFixed(1),
   });
-  draws.push({ stage, viewpoint: statusEl.dataset.viewpoint, selected: n, latencyMs, t: performance.now(), timings: r.timings });
+  draws.push({ stage, viewpoint: statusEl.dataset.viewpoint, selected: n, latencyMs, drawMs, t: performance.now(), timings: r.timings });
   if (draws.length > 1000) draws.splice(0, draws.length - 1000);
 }
 
-/** Every result drawn (the last 1000), for tests: { stage, viewpoint, selected, latencyMs, t, timings }. */
+/**
+ * Every result drawn (the last 1000), for tests and benchmarks: { stage, viewpoint, selected,
+ * latencyMs, drawMs (of which on this thread, drawing), t, timings (the pool's) }.
+ */
 const draws = [];
 
 function fail(stage, request, e) {
@@ -532,7 +554,15 @@ function indicesWhere(labels, bit) {
   return out;
 }
 
+/** Shows the layers of result `r` and its counts, and draws. */
 function showResult(r) {
+  setLayers(r);
+  showCounts(r);
+  render();
+}
+
+/** Replaces the result layers by those of `r` (drawn at the next render). */
+function setLayers(r) {
   clearLayers(['visible', 'pits', 'sils', 'result']);
   for (const name of ['visible', 'pits', 'sils', 'result']) addLayer(name, r.layerIndices[name], r.factor);
   if ($('show-input').checked && !state.shownOnce) {
@@ -542,8 +572,6 @@ function showResult(r) {
   }
   state.shownOnce = true;
   for (const [name, p] of Object.entries(state.layers)) p.visible = $(`show-${name}`).checked;
-  showCounts(r);
-  render();
 }
 
 function showCounts(r = null) {
@@ -558,10 +586,17 @@ function showCounts(r = null) {
     r.pitCounts.forEach((n, j) => rows.push([`${sw('pits')}pit level ${j + 1} (kept)`, `${fmt(n)} (${fmt(r.pitKept[j])})`]));
     r.silCounts.forEach((n, j) => rows.push([`${sw('sils')}silhouette ${j + 1} (kept)`, `${fmt(n)} (${fmt(r.silKept[j])})`]));
     rows.push([`${sw('result')}selected`, fmt(r.selectedIndices.length)]);
-    rows.push(['V time', ms(r.timings.visibleMs)]);
-    for (const j of r.timings.jobs) rows.push([`${j.name} time (worker ${j.worker})`, ms(j.ms)]);
-    rows.push(['combine time', ms(r.timings.combineMs)]);
-    rows.push(['total (wall)', ms(r.timings.wallMs)]);
+    const t = r.timings;
+    if (t.mode === 'split') {
+      rows.push(['γv time', ms(t.gammaMs)]);
+      rows.push(['direction order time (per worker)', t.viewMs.map(ms).join(', ')]);
+      rows.push(['V time (worker 0)', ms(t.visibleMs)]);
+      for (const j of t.jobs) rows.push([`${j.name} time (worker ${j.worker})`, ms(j.ms)]);
+      rows.push(['combine time', ms(t.combineMs)]);
+    } else {
+      rows.push(['reduction time (one worker)', ms(t.reduceMs)]);
+    }
+    rows.push(['total (wall)', ms(t.wallMs)]);
   }
   const tb = $('counts').tBodies[0];
   tb.innerHTML = '';

@@ -7,7 +7,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { init, hpr, hull, readCloud } from '../dist/vendor/pitsil/node.js';
 // The bindings under the package's API (the same wasm instance): the pieces the pool runs.
-import { Cloud, Options, combine, jobCount, jobName } from '../dist/vendor/pitsil/pitsil.js';
+import { Cloud, Options, jobCount, jobName } from '../dist/vendor/pitsil/pitsil.js';
 import { parseCloud, writePly } from '../src/parse.js';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
@@ -45,7 +45,7 @@ test('cloud: interleaved positions from Float64Array and Float32Array', () => {
   c.free();
 });
 
-test('split pipeline (V, jobs, combine) equals reduce', () => {
+test('split pipeline (γv, view, V, jobs, combine) equals reduce', () => {
   const pts = sphere(4000);
   const o = new Options();
   o.setSeed(5n);
@@ -54,19 +54,21 @@ test('split pipeline (V, jobs, combine) equals reduce', () => {
   const whole = c.reduce(...vp, o);
   const g = c.resolveGamma(...vp, o);
   assert.equal(g, whole.gammaV);
-  const mask = c.visibleMask(...vp, g, o);
-  assert.deepEqual(mask, whole.visible);
+  c.prepareView(...vp);
+  const visible = c.visibleSet(...vp, g, o);
+  assert.deepEqual(visible, Uint32Array.from(Array.from(whole.visible).flatMap((b, i) => (b ? [i] : []))));
   const n = jobCount(o);
   assert.equal(n, 6);
   assert.equal(jobName(o, 0), 'pit 1');
   assert.equal(jobName(o, 5), 'silhouette 3');
+  // Each job in a cloud of its own, as in another worker; the pit jobs do not read V.
   const sets = [];
-  for (let k = 0; k < n; k++) sets.push(Cloud.fromF64(pts).runJob(...vp, g, mask, o, k));
+  for (let k = 0; k < n; k++) sets.push(Cloud.fromF64(pts).jobSet(...vp, g, k < 3 ? new Uint32Array(0) : visible, o, k));
   const lengths = Uint32Array.from(sets, (s) => s.length);
   const data = new Uint32Array(lengths.reduce((a, b) => a + b, 0));
   let at = 0;
   for (const s of sets) { data.set(s, at); at += s.length; }
-  const split = combine(o, g, mask, data, lengths);
+  const split = c.combine(o, g, visible, data, lengths);
   assert.deepEqual(split.selectedIndices, whole.selectedIndices);
   assert.deepEqual(split.labels, whole.labels);
   assert.deepEqual(split.pitLevel, whole.pitLevel);
@@ -74,8 +76,10 @@ test('split pipeline (V, jobs, combine) equals reduce', () => {
   assert.ok(whole.selectedCount > 0 && whole.selectedCount < whole.visibleCount);
   // Packed labels: bit 3 is the selection.
   for (const i of whole.selectedIndices) assert.ok(whole.labels[i] & 8);
-  assert.throws(() => c.runJob(...vp, g, mask, o, 6), /job 6 does not exist/);
-  assert.throws(() => combine(o, g, mask, data, lengths.subarray(1)), /5 job sets given/);
+  assert.throws(() => c.jobSet(...vp, g, visible, o, 6), /job 6 does not exist/);
+  assert.throws(() => c.jobSet(...vp, g, Uint32Array.of(4000), o, 3), /index 4000/);
+  assert.throws(() => c.prepareView(NaN, 0, 0), /viewpoint/);
+  assert.throws(() => c.combine(o, g, visible, data, lengths.subarray(1)), /5 job sets given/);
 });
 
 test('visible (HPR) and hull vertices', () => {

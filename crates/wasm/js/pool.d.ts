@@ -9,6 +9,11 @@ export interface PoolOptions {
   workerUrl?: URL | string;
   /** The WebAssembly module: URL, bytes or compiled module; default pitsil_bg.wasm next to pool.js. */
   wasm?: URL | string | BufferSource | WebAssembly.Module;
+  /**
+   * Clouds of at least this many points are reduced in pieces on all the workers, smaller ones
+   * whole in one worker (default 65,536).
+   */
+  splitFrom?: number;
 }
 
 /** Cancellation and progress of one `Pool.reduce`. */
@@ -19,12 +24,24 @@ export interface ReduceControl {
   onProgress?: (done: number, total: number, what: string) => void;
 }
 
-/** Time spent in each piece, in milliseconds. */
+/** Where the time went, in milliseconds (the pieces' times as measured in their workers). */
 export interface PoolTimings {
-  visibleMs: number;
-  jobs: { name: string; ms: number; worker: number }[];
-  combineMs: number;
+  /** `split`: in pieces on all the workers; `whole`: in one worker (a small cloud, or one worker). */
+  mode: 'split' | 'whole';
+  /** From the start of the reduction to its result, on the calling thread. */
   wallMs: number;
+  /** The whole reduction in its worker (`whole` only). */
+  reduceMs?: number;
+  /** γv, on worker 0 (`split` only). */
+  gammaMs?: number;
+  /** The points put in direction order about the viewpoint, on each worker (`split` only). */
+  viewMs?: number[];
+  /** V's hull, on worker 0 (`split` only). */
+  visibleMs?: number;
+  /** Each cascade job (`split` only). */
+  jobs?: { name: string; ms: number; worker: number }[];
+  /** Combining the sets, on worker 0 (`split` only). */
+  combineMs?: number;
 }
 
 /** A reduction by the pool: `reduce`'s result plus timings. */

@@ -1,6 +1,8 @@
-// pitsil/pool: the reduction spread over a pool of Web Workers (worker.js). Worker 0 computes the
-// visible set V, the cascade's jobs (one per pit and silhouette level) run on all workers at
-// once, then worker 0 combines their sets: the result equals `reduce` of the main module.
+// pitsil/pool: the reduction spread over a pool of Web Workers (worker.js), each holding its own
+// copy of the cloud. Worker 0 computes γv and the visible set V while the pit jobs (hulls of all
+// points, which do not need V) start on the other workers; the silhouette jobs (hulls of V) follow
+// V on whichever worker is free; worker 0 combines the sets: the result equals `reduce` of the
+// main module. Small clouds are reduced whole in one worker.
 //
 // Operations (load, reduce) run one after another, in call order. A reduction cancelled through
 // its AbortSignal rejects at once; the workers still busy with it are terminated and replaced
@@ -17,6 +19,14 @@ async function compileWasm(source) {
   return WebAssembly.compile(await response.arrayBuffer());
 }
 
+/**
+ * Default `splitFrom`: smaller clouds are reduced whole in one worker, since their hulls take
+ * a few milliseconds each, less than the messages between the workers would add
+ * (web-demo/SPEED.md).
+ */
+const SPLIT_FROM = 65536;
+const NO_POINTS = new Uint32Array(0);
+
 const terminatedError = () => new DOMException('the pitsil pool was terminated', 'AbortError');
 
 export class Pool {
@@ -29,20 +39,26 @@ export class Pool {
   #nextId = 1;
   #terminated = false;
   #restarts = 0;
+  #splitFrom;
 
   /**
    * `options`: `size` (number of workers, default `navigator.hardwareConcurrency`), `workerUrl`
    * (where the bundled worker.js is, default next to this module), `wasm` (URL, bytes or
-   * WebAssembly.Module of pitsil_bg.wasm, default next to this module). A number is the size.
+   * WebAssembly.Module of pitsil_bg.wasm, default next to this module), `splitFrom` (clouds of
+   * at least this many points are reduced in pieces on all the workers, smaller ones whole in
+   * one worker; default 65,536). A number is the size.
    */
   constructor(options = {}) {
-    const o = checkKeys('Pool options', typeof options === 'number' ? { size: options } : options, ['size', 'workerUrl', 'wasm']);
+    const o = checkKeys('Pool options', typeof options === 'number' ? { size: options } : options, ['size', 'workerUrl', 'wasm', 'splitFrom']);
     if (typeof Worker !== 'function') {
       throw new Error('pitsil/pool needs Web Workers (a browser or Deno); in Node call reduce() of "pitsil"');
     }
     const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency;
     const size = o.size === undefined ? cores || 2 : o.size;
     if (!Number.isInteger(size) || size < 1) throw new Error(`Pool options: size must be a positive integer, not ${size}`);
+    const splitFrom = o.splitFrom === undefined ? SPLIT_FROM : o.splitFrom;
+    if (typeof splitFrom !== 'number' || !(splitFrom >= 0)) throw new Error(`Pool options: splitFrom must be a number of points >= 0, not ${splitFrom}`);
+    this.#splitFrom = splitFrom;
     /** Number of workers. */
     this.size = size;
     this.#workerUrl = o.workerUrl;
@@ -188,32 +204,66 @@ export class Pool {
   async #run(run, viewpoint, options, onProgress) {
     if (!this.#positions) throw new Error('pitsil pool: no cloud loaded: call pool.load(xyz) first');
     const progress = (...a) => { if (!run.cancelled) onProgress(...a); };
+    if (this.size === 1 || this.#positions.length / 3 < this.#splitFrom) return this.#runWhole(run, viewpoint, options, progress);
     const t0 = performance.now();
-    const plan = await this.#call(0, { op: 'plan', options }, run);
-    const n = plan.names.length;
-    const total = n + 2;
-    progress(0, total, 'visible set V');
-    const vis = await this.#call(0, { op: 'visible', viewpoint, options }, run);
-    const used = Math.max(1, Math.min(this.size, n));
-    progress(1, total, `V done; ${n} levels on ${used} workers`);
-    const sets = new Array(n);
-    const jobs = new Array(n);
-    let next = 0;
-    let done = 1;
+    const call = (w, op, msg = {}) => this.#call(w, { op, viewpoint, options, ...msg }, run);
+    // Worker 0 computes γv, then V; meanwhile every worker puts the points in direction order
+    // about the viewpoint (once per view, for all its hulls).
+    const gamma = call(0, 'gamma');
+    const views = this.#slots.map((_, w) => call(w, 'view'));
+    for (const v of views) v.catch(() => {}); // a failure reaches the worker's next call too
+    const { gammaV, names, ms: gammaMs } = await gamma;
+    const total = names.length + 2; // V, the jobs, combine
+    let done = 0;
+    progress(done, total, 'visible set V');
+    const visible = call(0, 'visible', { gammaV });
+    visible.then(() => progress(++done, total, 'V done'), () => {});
+    // The pit jobs do not need V: they start on the other workers at once, beside V's hull;
+    // the silhouette jobs (hulls of V) once V is known. Pits first: they are the larger hulls.
+    const pits = [], sils = [];
+    names.forEach((name, k) => (name.startsWith('pit') ? pits : sils).push(k));
+    const sets = new Array(names.length);
+    const jobs = new Array(names.length);
     const runOn = async (w) => {
-      while (next < n) {
-        const k = next++;
-        const r = await this.#call(w, { op: 'job', viewpoint, gammaV: vis.gammaV, mask: vis.mask, options, job: k }, run);
+      if (w === 0) await visible;
+      for (;;) {
+        let k = pits.shift();
+        let v = NO_POINTS;
+        if (k === undefined) {
+          k = sils.shift();
+          if (k === undefined) return;
+          v = (await visible).visible;
+        }
+        const r = await call(w, 'job', { gammaV, visible: v, job: k });
         sets[k] = r.set;
-        jobs[k] = { name: plan.names[k], ms: r.ms, worker: w };
-        progress(++done, total, `${plan.names[k]} done`);
+        jobs[k] = { name: names[k], ms: r.ms, worker: w };
+        progress(++done, total, `${names[k]} done`);
       }
     };
-    await Promise.all(Array.from({ length: used }, (_, w) => runOn(w)));
-    const c = await this.#call(0, { op: 'combine', gammaV: vis.gammaV, mask: vis.mask, sets, options }, run);
+    await Promise.all(this.#slots.map((_, w) => runOn(w)));
+    const vis = await visible;
+    const c = await call(0, 'combine', { gammaV, visible: vis.visible, sets });
     progress(total, total, 'done');
     const { id, ok, ms, ...result } = c;
-    result.timings = { visibleMs: vis.ms, jobs, combineMs: ms, wallMs: performance.now() - t0 };
+    result.timings = {
+      mode: 'split',
+      gammaMs,
+      viewMs: await Promise.all(views.map((v) => v.then((r) => r.ms))),
+      visibleMs: vis.ms,
+      jobs,
+      combineMs: ms,
+      wallMs: performance.now() - t0,
+    };
+    return result;
+  }
+
+  /** The whole reduction in worker 0 (small clouds, where the pieces' round trips would dominate). */
+  async #runWhole(run, viewpoint, options, progress) {
+    const t0 = performance.now();
+    progress(0, 1, 'reduction');
+    const { id, ok, ms, ...result } = await this.#call(0, { op: 'reduce', viewpoint, options }, run);
+    progress(1, 1, 'done');
+    result.timings = { mode: 'whole', reduceMs: ms, wallMs: performance.now() - t0 };
     return result;
   }
 

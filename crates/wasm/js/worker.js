@@ -1,11 +1,19 @@
 // A worker of the pool (pool.js): holds the cloud in its own wasm memory and runs the pieces of
-// a reduction (V, one cascade job, combine) on request. Messages { id, op, ... } are handled one
-// after another, in order; each is answered with { id, ok, ms, ... } or { id, ok: false, error }.
+// a reduction (γv, the rays of a view, V, one cascade job, combine) or a whole reduction on
+// request. Messages { id, op, ... } are handled one after another, in order; each is answered
+// with { id, ok, ms, ... } or { id, ok: false, error }.
 import { init } from './index.js';
-import { combine, jobCount, jobName } from './pitsil.js';
+import { jobCount, jobName } from './pitsil.js';
 import { cloudOf, optionsOf, reductionOf, using } from './internal.js';
 
 let cloud = null;
+
+/** The plain result of a wasm Reduction, its arrays transferred. */
+function transferred(r) {
+  const out = reductionOf(r);
+  out.transfer = [out.selectedIndices, out.visible, out.pitLevel, out.silLevel, out.labels].map((a) => a.buffer);
+  return out;
+}
 
 const ops = {
   async init({ module }) {
@@ -16,39 +24,43 @@ const ops = {
     if (cloud) cloud.free();
     cloud = null;
     cloud = cloudOf(positions);
+    // Measured now so that no view waits for it (the automatic pit levels read it).
+    cloud.noiseRatio();
     return { count: cloud.length };
   },
-  plan({ options }) {
+  gamma({ viewpoint: [x, y, z], options }) {
     return using([() => optionsOf(options)], (opts) => {
       const names = [];
       for (let k = 0, n = jobCount(opts); k < n; k++) names.push(jobName(opts, k));
-      return { names };
+      return { gammaV: cloud.resolveGamma(x, y, z, opts), names };
     });
   },
-  visible({ viewpoint: [x, y, z], options }) {
+  view({ viewpoint: [x, y, z] }) {
+    cloud.prepareView(x, y, z);
+    return {};
+  },
+  visible({ viewpoint: [x, y, z], gammaV, options }) {
     return using([() => optionsOf(options)], (opts) => {
-      const gammaV = cloud.resolveGamma(x, y, z, opts);
-      const mask = cloud.visibleMask(x, y, z, gammaV, opts);
-      return { gammaV, mask, transfer: [mask.buffer] };
+      const visible = cloud.visibleSet(x, y, z, gammaV, opts);
+      return { visible, transfer: [visible.buffer] };
     });
   },
-  job({ viewpoint: [x, y, z], gammaV, mask, options, job }) {
+  job({ viewpoint: [x, y, z], gammaV, visible, options, job }) {
     return using([() => optionsOf(options)], (opts) => {
-      const set = cloud.runJob(x, y, z, gammaV, mask, opts, job);
+      const set = cloud.jobSet(x, y, z, gammaV, visible, opts, job);
       return { set, transfer: [set.buffer] };
     });
   },
-  combine({ gammaV, mask, sets, options }) {
+  combine({ gammaV, visible, sets, options }) {
     const lengths = Uint32Array.from(sets, (s) => s.length);
     const data = new Uint32Array(lengths.reduce((a, b) => a + b, 0));
     let at = 0;
     for (const s of sets) { data.set(s, at); at += s.length; }
     return using([() => optionsOf(options)], (opts) =>
-      using([() => combine(opts, gammaV, mask, data, lengths)], (r) => {
-        const out = reductionOf(r);
-        out.transfer = [out.selectedIndices, out.visible, out.pitLevel, out.silLevel, out.labels].map((a) => a.buffer);
-        return out;
-      }));
+      using([() => cloud.combine(opts, gammaV, visible, data, lengths)], transferred));
+  },
+  reduce({ viewpoint: [x, y, z], options }) {
+    return using([() => optionsOf(options)], (opts) => using([() => cloud.reduce(x, y, z, opts)], transferred));
   },
 };
 

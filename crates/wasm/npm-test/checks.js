@@ -115,7 +115,8 @@ export async function apiChecks(api, bytes, expected, { check }) {
 /** The pool's checks (browser): equal to reduce, cancellation, errors. */
 export async function poolChecks(api, Pool, cloud, expected, { check }) {
   const pos = cloud.positions;
-  const pool = new Pool({ size: 3 });
+  // splitFrom 0: the cloud (about 36k points) is reduced in pieces, as a large one would be.
+  const pool = new Pool({ size: 3, splitFrom: 0 });
   try {
     await check('pool.load rejects bad points with the core\'s message, then loads good ones', async () => {
       let err;
@@ -135,7 +136,21 @@ export async function poolChecks(api, Pool, cloud, expected, { check }) {
       for (const k of ['selectedIndices', 'visible', 'pitLevel', 'silLevel', 'labels']) sameArray(r[k], want[k], k);
       assert(r.gammaV === want.gammaV, 'gammaV');
       assert(steps[0] === `0/${steps.length - 1}` && steps[steps.length - 1] === `${steps.length - 1}/${steps.length - 1}`, `progress ${steps}`);
-      assert(r.timings.jobs.length === steps.length - 3 && r.timings.wallMs > 0, 'timings');
+      assert(r.timings.mode === 'split' && r.timings.jobs.length === steps.length - 3 && r.timings.wallMs > 0, 'timings');
+      assert(r.timings.viewMs.length === 3 && new Set(r.timings.jobs.map((j) => j.worker)).size > 1, 'the jobs ran on several workers');
+    });
+    await check('a small cloud is reduced whole in one worker, equal to reduce', async () => {
+      const whole = new Pool({ size: 2 });
+      try {
+        await whole.load(pos);
+        const want = api.reduce(pos, c1.viewpoint, c1.options);
+        const r = await whole.reduce(c1.viewpoint, c1.options);
+        for (const k of ['selectedIndices', 'visible', 'pitLevel', 'silLevel', 'labels']) sameArray(r[k], want[k], k);
+        assert(r.timings.mode === 'whole' && r.timings.reduceMs > 0, `timings ${JSON.stringify(r.timings)}`);
+      } finally {
+        whole.terminate();
+      }
+      throwsError(() => new Pool({ splitFrom: -1 }), /splitFrom must be a number/, 'a bad splitFrom');
     });
     await check('a reduction cancelled mid-way rejects with AbortError, never resolves; the next one is right', async () => {
       const controller = new AbortController();

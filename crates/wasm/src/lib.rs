@@ -6,9 +6,10 @@
 //! * [`Options`]: the reduction's options (γv, pit and silhouette levels, seed, range mode).
 //! * [`Cloud`]: the points (from a `Float64Array` or `Float32Array`, xyz interleaved) with reusable
 //!   hull buffers; runs the whole reduction, HPR, or the per-level pieces.
-//! * [`job_count`], [`job_name`] and [`combine`]: with [`Cloud::visible_mask`] and [`Cloud::run_job`],
-//!   the pieces that let the cascade's levels run in separate Web Workers. `combine` of the
-//!   jobs' sets gives exactly what [`Cloud::reduce`] gives.
+//! * [`job_count`], [`job_name`], [`Cloud::prepare_view`], [`Cloud::visible_set`],
+//!   [`Cloud::job_set`] and [`Cloud::combine`]: the pieces that let the cascade's hulls run in
+//!   separate Web Workers (the rays of a view computed once per worker, [`view`]). `combine` of
+//!   the jobs' sets gives exactly what [`Cloud::reduce`] gives.
 //! * [`Cloud::visible`] (HPR, as `pitsil visible`) and [`Cloud::hull_vertices`] (the exact
 //!   convex hull's vertices).
 //! * [`read_cloud`]: the CLI's readers (`pitsil-io` without LAS/E57), so that a page sees
@@ -29,7 +30,10 @@ use pitsil_core::operators::OperatorContext;
 use pitsil_core::reduce::{self as core_reduce, CascadeJob};
 use pitsil_core::{DVec3, GammaChoice, Inversion, Level, ReduceOptions};
 use std::path::Path;
+use view::ViewRays;
 use wasm_bindgen::prelude::*;
+
+pub mod view;
 
 /// Bit of [`Reduction::labels`]: the point is visible (in `V`).
 pub const LABEL_VISIBLE: u8 = 1;
@@ -269,11 +273,21 @@ impl Reduction {
     }
 }
 
-/// Points (xyz interleaved) with reusable hull buffers.
+/// Points (xyz interleaved) with reusable hull buffers, the rays of the last view and the
+/// cloud's noise ratio once measured.
 #[wasm_bindgen]
 pub struct Cloud {
     points: Vec<DVec3>,
     ctx: OperatorContext,
+    view: ViewRays,
+    noise_ratio: Option<f64>,
+    /// The first point with a non-finite coordinate, if any (no hull can take the cloud).
+    non_finite: Option<usize>,
+}
+
+/// The noise ratio of `points`, from `cached` once measured.
+fn noise_of(points: &[DVec3], cached: &mut Option<f64>) -> f64 {
+    *cached.get_or_insert_with(|| pitsil_core::noise::noise_ratio(points))
 }
 
 fn chunks<T: Copy + Into<f64>>(positions: &[T]) -> Result<Vec<DVec3>, String> {
@@ -296,22 +310,26 @@ fn job_at(options: &Options, job: u32) -> Result<CascadeJob, String> {
         .ok_or_else(|| format!("job {job} does not exist: these options have {} jobs", jobs.len()))
 }
 
-fn mask_from_bytes(visible: &[u8], n: usize) -> Result<Vec<bool>, String> {
-    if visible.len() != n {
-        return Err(format!(
-            "the visible mask has {} entries for {n} points",
-            visible.len()
-        ));
+/// The mask of `V` given as ascending indices of a cloud of `n` points.
+fn mask_from_indices(visible: &[u32], n: usize) -> Result<Vec<bool>, String> {
+    let mut mask = vec![false; n];
+    for &i in visible {
+        *mask
+            .get_mut(i as usize)
+            .ok_or_else(|| format!("the visible set holds index {i}, but the cloud has {n} points"))? = true;
     }
-    Ok(visible.iter().map(|&b| b != 0).collect())
+    Ok(mask)
 }
 
 impl Cloud {
     /// A cloud of these points.
     pub fn from_points(points: Vec<DVec3>) -> Cloud {
         Cloud {
+            non_finite: points.iter().position(|p| !p.is_finite()),
             points,
             ctx: OperatorContext::new(),
+            view: ViewRays::default(),
+            noise_ratio: None,
         }
     }
 
@@ -320,39 +338,157 @@ impl Cloud {
         &self.points
     }
 
-    /// [`Cloud::visible_mask`] with Rust errors.
-    pub fn try_visible_mask(
+    /// The cloud's noise-to-spacing ratio ([`pitsil_core::noise::noise_ratio`]), measured at
+    /// the first call.
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// let pts: Vec<DVec3> = (0..1000).map(|i| DVec3::new((i % 40) as f64, (i / 40) as f64, 0.0)).collect();
+    /// let mut c = pitsil_wasm::Cloud::from_points(pts.clone());
+    /// assert_eq!(c.noise(), pitsil_core::noise::noise_ratio(&pts));
+    /// ```
+    pub fn noise(&mut self) -> f64 {
+        noise_of(&self.points, &mut self.noise_ratio)
+    }
+
+    /// [`Cloud::prepare_view`] with Rust errors.
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// let mut c = pitsil_wasm::Cloud::from_points(vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE]);
+    /// assert!(c.try_prepare_view(DVec3::splat(3.0)).is_ok());
+    /// assert!(c.try_prepare_view(DVec3::new(f64::NAN, 0.0, 0.0)).is_err());
+    /// ```
+    pub fn try_prepare_view(&mut self, viewpoint: DVec3) -> Result<(), String> {
+        if !viewpoint.is_finite() {
+            return Err(pitsil_core::OperatorError::NonFiniteViewpoint.to_string());
+        }
+        if let Some(index) = self.non_finite {
+            return Err(pitsil_core::HullError::NonFinite { index }.to_string());
+        }
+        self.view.fill(&self.points, viewpoint);
+        Ok(())
+    }
+
+    /// [`Cloud::visible_set`] with Rust errors.
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// use pitsil_wasm::{Cloud, Options};
+    /// // Two points on one ray from the viewpoint (the origin): only the nearer one is visible.
+    /// let pts = [[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.5, 1.0, 0.0], [1.5, -1.0, 0.3], [1.5, 0.0, 1.0]];
+    /// let mut c = Cloud::from_points(pts.iter().map(|&p| DVec3::from(p)).collect());
+    /// let v = c.try_visible_set(DVec3::ZERO, -0.1, &Options::new()).unwrap();
+    /// assert!(v.contains(&0) && !v.contains(&1));
+    /// ```
+    pub fn try_visible_set(
         &mut self,
         viewpoint: DVec3,
         gamma_v: f64,
         options: &Options,
-    ) -> Result<Vec<u8>, String> {
-        let m = core_reduce::visible_mask(&mut self.ctx, &self.points, viewpoint, gamma_v, &options.inner)
-            .map_err(|e| e.to_string())?;
-        Ok(m.into_iter().map(u8::from).collect())
+    ) -> Result<Vec<u32>, String> {
+        options.inner.validate().map_err(|e| e.to_string())?;
+        self.try_prepare_view(viewpoint)?;
+        self.view
+            .visible_set(&mut self.ctx, gamma_v, &options.inner)
+            .map_err(|e| e.to_string())
     }
 
-    /// [`Cloud::run_job`] with Rust errors.
-    pub fn try_run_job(
+    /// [`Cloud::job_set`] with Rust errors.
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// use pitsil_wasm::{Cloud, Options};
+    /// let mut c = Cloud::from_points(vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE]);
+    /// let e = c.try_job_set(DVec3::splat(3.0), -1e-3, &[], &Options::new(), 9).unwrap_err();
+    /// assert!(e.contains("job 9 does not exist"), "{e}");
+    /// ```
+    pub fn try_job_set(
         &mut self,
         viewpoint: DVec3,
         gamma_v: f64,
-        visible: &[u8],
+        visible: &[u32],
         options: &Options,
         job: u32,
     ) -> Result<Vec<u32>, String> {
+        options.inner.validate().map_err(|e| e.to_string())?;
         let job = job_at(options, job)?;
-        let mask = mask_from_bytes(visible, self.points.len())?;
-        core_reduce::run_job(
-            &mut self.ctx,
-            &self.points,
-            viewpoint,
-            gamma_v,
-            &mask,
-            &options.inner,
-            job,
-        )
-        .map_err(|e| e.to_string())
+        if let Some(&i) = visible.iter().find(|&&i| i as usize >= self.points.len()) {
+            return Err(format!(
+                "the visible set holds index {i}, but the cloud has {} points",
+                self.points.len()
+            ));
+        }
+        self.try_prepare_view(viewpoint)?;
+        // The pit exponents as `reduce` uses them: capped for a noisy cloud with the automatic γv.
+        let (points, cached) = (&self.points, &mut self.noise_ratio);
+        let rho = || noise_of(points, cached);
+        let aware = pitsil_core::gamma::noise_aware_options_with(rho, &options.inner, gamma_v);
+        self.view
+            .job_set(&mut self.ctx, gamma_v, visible, &aware, job)
+            .map_err(|e| e.to_string())
+    }
+
+    /// [`Cloud::combine`] with Rust errors.
+    ///
+    /// The whole split pipeline, as the pool's workers run it:
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// use pitsil_wasm::{job_count, Cloud, Options};
+    /// let pts: Vec<DVec3> = (0..2000)
+    ///     .map(|i| {
+    ///         let t = i as f64 * 2.399963;
+    ///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+    ///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+    ///         DVec3::new(r * t.cos(), r * t.sin(), z)
+    ///     })
+    ///     .collect();
+    /// let (vp, o) = (DVec3::new(0.0, 0.3, 4.0), Options::new());
+    /// let mut c = Cloud::from_points(pts);
+    /// let g = pitsil_core::reduce::resolve_gamma(c.points(), vp, o.core());
+    /// let v = c.try_visible_set(vp, g, &o).unwrap();
+    /// let (mut data, mut lengths) = (Vec::new(), Vec::new());
+    /// for k in 0..job_count(&o) {
+    ///     let set = c.try_job_set(vp, g, &v, &o, k).unwrap();
+    ///     lengths.push(set.len() as u32);
+    ///     data.extend(set);
+    /// }
+    /// let r = c.try_combine(&o, g, &v, &data, &lengths).unwrap();
+    /// assert_eq!(r.core(), c.try_reduce(vp, &o).unwrap().core());
+    /// ```
+    pub fn try_combine(
+        &self,
+        options: &Options,
+        gamma_v: f64,
+        visible: &[u32],
+        set_data: &[u32],
+        set_lengths: &[u32],
+    ) -> Result<Reduction, String> {
+        let jobs = core_reduce::cascade_jobs(&options.inner).len();
+        if set_lengths.len() != jobs {
+            return Err(format!(
+                "{} job sets given, but these options have {jobs} jobs",
+                set_lengths.len()
+            ));
+        }
+        let total: usize = set_lengths.iter().map(|&l| l as usize).sum();
+        if total != set_data.len() {
+            return Err(format!(
+                "the set lengths add up to {total}, but {} indices were given",
+                set_data.len()
+            ));
+        }
+        let mut sets = Vec::with_capacity(jobs);
+        let mut at = 0;
+        for &l in set_lengths {
+            sets.push(set_data[at..at + l as usize].to_vec());
+            at += l as usize;
+        }
+        let mask = mask_from_indices(visible, self.points.len())?;
+        Ok(Reduction {
+            inner: core_reduce::combine(&options.inner, gamma_v, mask, &sets),
+        })
     }
 
     /// [`Cloud::visible`] with Rust errors; giving both `gamma` and `radius` is an error.
@@ -468,36 +604,68 @@ impl Cloud {
         ))
     }
 
-    /// Step 2: `V` as a mask (1 = visible), one byte per point.
-    #[wasm_bindgen(js_name = visibleMask)]
-    pub fn visible_mask(
-        &mut self,
-        x: f64,
-        y: f64,
-        z: f64,
-        gamma_v: f64,
-        options: &Options,
-    ) -> Result<Vec<u8>, JsError> {
-        self.try_visible_mask(DVec3::new(x, y, z), gamma_v, options)
+    /// Step 2 (in every worker that runs hulls of this view, e.g. while another computes γv):
+    /// the points in direction order about `(x, y, z)`, kept for the hulls of that viewpoint
+    /// ([`view::ViewRays`]). The other steps prepare the view themselves when it is not.
+    #[wasm_bindgen(js_name = prepareView)]
+    pub fn prepare_view(&mut self, x: f64, y: f64, z: f64) -> Result<(), JsError> {
+        self.try_prepare_view(DVec3::new(x, y, z))
             .map_err(|m| JsError::new(&m))
     }
 
-    /// Step 3 (one per job, in any worker): the hull set of job `job` (0-based, see
-    /// [`job_count`]), indices ascending. `visible` is the mask of step 2.
-    #[wasm_bindgen(js_name = runJob)]
-    #[allow(clippy::too_many_arguments)]
-    pub fn run_job(
+    /// Step 3: `V`, the visible set (ascending indices; every point in range mode).
+    #[wasm_bindgen(js_name = visibleSet)]
+    pub fn visible_set(
         &mut self,
         x: f64,
         y: f64,
         z: f64,
         gamma_v: f64,
-        visible: &[u8],
+        options: &Options,
+    ) -> Result<Vec<u32>, JsError> {
+        self.try_visible_set(DVec3::new(x, y, z), gamma_v, options)
+            .map_err(|m| JsError::new(&m))
+    }
+
+    /// Step 4 (one per job, in any worker): the hull set of job `job` (0-based, see
+    /// [`job_count`]), indices ascending. `visible` is `V` of step 3 (ascending indices); the
+    /// pit jobs do not read it (an empty array will do).
+    #[wasm_bindgen(js_name = jobSet)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn job_set(
+        &mut self,
+        x: f64,
+        y: f64,
+        z: f64,
+        gamma_v: f64,
+        visible: &[u32],
         options: &Options,
         job: u32,
     ) -> Result<Vec<u32>, JsError> {
-        self.try_run_job(DVec3::new(x, y, z), gamma_v, visible, options, job)
+        self.try_job_set(DVec3::new(x, y, z), gamma_v, visible, options, job)
             .map_err(|m| JsError::new(&m))
+    }
+
+    /// Step 5: combines `V` (ascending indices) and the jobs' sets into the result. The sets are
+    /// concatenated in job order in `set_data` (a `Uint32Array`), with `set_lengths[k]`
+    /// indices for job `k`.
+    pub fn combine(
+        &self,
+        options: &Options,
+        gamma_v: f64,
+        visible: &[u32],
+        set_data: &[u32],
+        set_lengths: &[u32],
+    ) -> Result<Reduction, JsError> {
+        self.try_combine(options, gamma_v, visible, set_data, set_lengths)
+            .map_err(|m| JsError::new(&m))
+    }
+
+    /// The cloud's noise-to-spacing ratio, which the automatic pit levels read: measured at
+    /// the first call (a worker calls it when the cloud is loaded, so that no view waits for it).
+    #[wasm_bindgen(js_name = noiseRatio)]
+    pub fn noise_ratio(&mut self) -> f64 {
+        self.noise()
     }
 }
 
@@ -514,53 +682,6 @@ pub fn job_name(options: &Options, job: u32) -> Result<String, JsError> {
         CascadeJob::Pit(j) => Ok(format!("pit {}", j + 1)),
         CascadeJob::Sil(j) => Ok(format!("silhouette {}", j + 1)),
     }
-}
-
-/// [`combine`] with Rust errors.
-pub fn try_combine(
-    options: &Options,
-    gamma_v: f64,
-    visible: &[u8],
-    set_data: &[u32],
-    set_lengths: &[u32],
-) -> Result<Reduction, String> {
-    let jobs = core_reduce::cascade_jobs(&options.inner).len();
-    if set_lengths.len() != jobs {
-        return Err(format!(
-            "{} job sets given, but these options have {jobs} jobs",
-            set_lengths.len()
-        ));
-    }
-    let total: usize = set_lengths.iter().map(|&l| l as usize).sum();
-    if total != set_data.len() {
-        return Err(format!(
-            "the set lengths add up to {total}, but {} indices were given",
-            set_data.len()
-        ));
-    }
-    let mut sets = Vec::with_capacity(jobs);
-    let mut at = 0;
-    for &l in set_lengths {
-        sets.push(set_data[at..at + l as usize].to_vec());
-        at += l as usize;
-    }
-    let mask = mask_from_bytes(visible, visible.len())?;
-    Ok(Reduction {
-        inner: core_reduce::combine(&options.inner, gamma_v, mask, &sets),
-    })
-}
-
-/// Step 4: combines `V` and the jobs' sets into the result. The sets are concatenated in job
-/// order in `set_data` (a `Uint32Array`), with `set_lengths[k]` indices for job `k`.
-#[wasm_bindgen]
-pub fn combine(
-    options: &Options,
-    gamma_v: f64,
-    visible: &[u8],
-    set_data: &[u32],
-    set_lengths: &[u32],
-) -> Result<Reduction, JsError> {
-    try_combine(options, gamma_v, visible, set_data, set_lengths).map_err(|m| JsError::new(&m))
 }
 
 /// The preview subsample of a cloud of `n` points (`pitsil_core::progressive::preview_indices`):
@@ -701,9 +822,12 @@ mod tests {
     #[test]
     fn combine_checks_shapes() {
         let o = Options::new();
-        assert!(try_combine(&o, -1e-5, &[1, 1], &[0], &[1]).is_err());
-        assert!(try_combine(&o, -1e-5, &[1, 1], &[0], &[0; 6]).is_err());
-        let r = try_combine(&o, -1e-5, &[1, 1], &[], &[0; 6]).unwrap();
+        let c = Cloud::from_points(bumpy_sphere(2));
+        assert!(c.try_combine(&o, -1e-5, &[0, 1], &[0], &[1]).is_err());
+        assert!(c.try_combine(&o, -1e-5, &[0, 1], &[0], &[0; 6]).is_err());
+        let e = c.try_combine(&o, -1e-5, &[0, 2], &[], &[0; 6]).unwrap_err();
+        assert!(e.contains("index 2"), "{e}");
+        let r = c.try_combine(&o, -1e-5, &[0, 1], &[], &[0; 6]).unwrap();
         assert_eq!(r.core().visible, vec![true, true]);
     }
 
@@ -711,11 +835,20 @@ mod tests {
     fn bad_job_index() {
         let o = Options::new();
         let mut c = Cloud::from_points(bumpy_sphere(10));
-        let e = c
-            .try_run_job(DVec3::splat(5.0), -1e-5, &[1; 10], &o, 6)
-            .unwrap_err();
+        let e = c.try_job_set(DVec3::splat(5.0), -1e-5, &[], &o, 6).unwrap_err();
         assert!(e.contains("6 jobs"), "{e}");
-        assert!(c.try_run_job(DVec3::splat(5.0), -1e-5, &[1; 9], &o, 0).is_err());
+        let e = c
+            .try_job_set(DVec3::splat(5.0), -1e-5, &[3, 10], &o, 3)
+            .unwrap_err();
+        assert!(e.contains("index 10"), "{e}");
+        let e = c.try_job_set(DVec3::NAN, -1e-5, &[], &o, 0).unwrap_err();
+        assert!(e.contains("viewpoint"), "{e}");
+        let mut bad = bumpy_sphere(10);
+        bad[7].y = f64::INFINITY;
+        let e = Cloud::from_points(bad)
+            .try_visible_set(DVec3::splat(5.0), -1e-5, &o)
+            .unwrap_err();
+        assert!(e.contains('7'), "{e}");
     }
 
     #[test]
@@ -758,30 +891,57 @@ mod tests {
         assert_eq!(c.finite_positions(), vec![1.0, 2.0, 3.0, 7.0, 8.0, 9.0]);
     }
 
-    /// The split pipeline (what the workers run) equals the one-call reduction.
+    /// The split pipeline (what the workers run) equals the one-call reduction, with each job
+    /// in a cloud of its own (as in another worker) or all in one, for automatic and fixed γv,
+    /// for a noisy cloud (whose pit levels the noise ratio weakens) and in range mode.
     #[test]
     fn split_equals_reduce() {
-        let pts = bumpy_sphere(3000);
-        let mut o = Options::new();
-        o.inner.seed = 11;
+        let clean = bumpy_sphere(3000);
+        let u = |i: usize| pitsil_core::rng::uniform(3, i as u64);
+        let noisy: Vec<DVec3> = bumpy_sphere(30_000)
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| p * (1.0 + 0.02 * (u(3 * i) + u(3 * i + 1) + u(3 * i + 2) - 1.5)))
+            .collect();
         let vp = DVec3::new(0.3, 0.2, 5.0);
-        let mut c = Cloud::from_points(pts);
-        let whole = c.try_reduce(vp, &o).unwrap();
-        let g = core_reduce::resolve_gamma(c.points(), vp, o.core());
-        let v = c.try_visible_mask(vp, g, &o).unwrap();
-        let mut data = Vec::new();
-        let mut lens = Vec::new();
-        for k in 0..job_count(&o) {
-            let s = c.try_run_job(vp, g, &v, &o, k).unwrap();
-            lens.push(s.len() as u32);
-            data.extend(s);
+        let mut fixed = Options::new();
+        fixed.set_gamma_v(Some(-1e-4));
+        let mut range = Options::new();
+        range.set_range(true);
+        let mut noisy_differs = false;
+        for (pts, mut o) in [
+            (&clean, Options::new()),
+            (&noisy, Options::new()),
+            (&clean, fixed),
+            (&clean, range),
+        ] {
+            o.inner.seed = 11;
+            let mut c = Cloud::from_points(pts.clone());
+            let whole = c.try_reduce(vp, &o).unwrap();
+            let g = core_reduce::resolve_gamma(c.points(), vp, o.core());
+            let v = c.try_visible_set(vp, g, &o).unwrap();
+            let (mut data, mut data_apart, mut lens) = (Vec::new(), Vec::new(), Vec::new());
+            for k in 0..job_count(&o) {
+                let s = c.try_job_set(vp, g, &v, &o, k).unwrap();
+                let apart = Cloud::from_points(pts.clone())
+                    .try_job_set(vp, g, &v, &o, k)
+                    .unwrap();
+                assert!(s.windows(2).all(|w| w[0] < w[1]));
+                lens.push(s.len() as u32);
+                data.extend(s);
+                data_apart.extend(apart);
+            }
+            assert_eq!(data, data_apart);
+            let split = c.try_combine(&o, g, &v, &data, &lens).unwrap();
+            assert_eq!(split.core(), whole.core());
+            assert!(!whole.core().selected_indices.is_empty());
+            let labels = whole.labels();
+            for &i in &whole.core().selected_indices {
+                assert_ne!(labels[i as usize] & LABEL_SELECTED, 0);
+            }
+            let aware = pitsil_core::gamma::noise_aware_options(pts, o.core(), g);
+            noisy_differs |= aware != *o.core();
         }
-        let split = try_combine(&o, g, &v, &data, &lens).unwrap();
-        assert_eq!(split.core(), whole.core());
-        assert!(!whole.core().selected_indices.is_empty());
-        let labels = whole.labels();
-        for &i in &whole.core().selected_indices {
-            assert_ne!(labels[i as usize] & LABEL_SELECTED, 0);
-        }
+        assert!(noisy_differs, "the noisy cloud should weaken the pit levels");
     }
 }
