@@ -127,21 +127,39 @@ function clearLayers(names) {
     if (!p) continue;
     scene.remove(p);
     if (p.geometry !== state.geometry) p.geometry.dispose();
-    p.material.dispose();
     delete state.layers[name];
   }
 }
 
-/** Shows the points `indices` (all when null) of the cloud as layer `name`; `factor` > 1 for a preview. */
+/**
+ * One material per layer, kept for the page's lifetime: every result reuses them, so no result
+ * waits for a shader program to be compiled again (which takes long where WebGL runs on the
+ * CPU, as in headless Chromium).
+ */
+const layerMaterials = Object.fromEntries(LAYERS.map((name) => [name, dotMaterial(COLORS[name])]));
+
+/**
+ * Shows the points `indices` (all when null) of the cloud as layer `name`; `factor` > 1 for a
+ * preview. A layer of some points holds its own copy of their positions: disposing a geometry
+ * frees its attributes' GPU buffers, so layers must not share the cloud's (which would then be
+ * uploaded again, all of it, with every result).
+ */
 function addLayer(name, indices, factor = 1) {
   let g = state.geometry;
   if (indices) {
+    const all = state.geometry.getAttribute('position').array;
+    const xyz = new Float32Array(3 * indices.length);
+    for (let k = 0; k < indices.length; k++) {
+      const i = 3 * indices[k];
+      xyz[3 * k] = all[i];
+      xyz[3 * k + 1] = all[i + 1];
+      xyz[3 * k + 2] = all[i + 2];
+    }
     g = new THREE.BufferGeometry();
-    g.setAttribute('position', state.geometry.getAttribute('position'));
-    g.setIndex(new THREE.BufferAttribute(indices, 1));
+    g.setAttribute('position', new THREE.BufferAttribute(xyz, 3));
     g.boundingSphere = state.geometry.boundingSphere;
   }
-  const pts = new THREE.Points(g, dotMaterial(COLORS[name]));
+  const pts = new THREE.Points(g, layerMaterials[name]);
   pts.frustumCulled = false;
   pts.renderOrder = LAYERS.indexOf(name);
   pts.userData = { count: indices ? indices.length : state.cloud.positions.length / 3, factor };
@@ -249,8 +267,10 @@ function currentViewpoint() {
   return [camera.position.x + c[0], camera.position.y + c[1], camera.position.z + c[2]];
 }
 
+/** An orbit, pan or zoom (the page's own camera moves draw once they are done). */
 function onControlsChange() {
-  if (!state.moving) cameraChanged();
+  if (state.moving) return;
+  cameraChanged();
   render();
 }
 
