@@ -25,8 +25,8 @@ const LIVE = flag('live', true);
 const REST_MS = 150;
 /**
  * Previews reduce at most this many points: the subsample factor is 16, doubled until the
- * subsample fits (1M points: 32; 4M: 128). 32k points reduce in about 80 ms in wasm on two
- * workers (SPEED.md); 62.5k (1M at factor 16) take about twice that, over the 100 ms target.
+ * subsample fits (1M points: 32; 4M: 128). 32k points reduce in 50-90 ms in one wasm worker
+ * (SPEED.md); 62.5k (1M at factor 16) take about twice that, over the 100 ms target.
  */
 const PREVIEW_MAX_POINTS = 32768;
 /** The default view: like the CLI's `--view 0,0`, 1.5 bounding-box diagonals from the centre. */
@@ -340,7 +340,8 @@ async function ensurePreviewSubsample(seed) {
     sub[3 * k + 1] = pos[i + 1];
     sub[3 * k + 2] = pos[i + 2];
   }
-  if (!state.previewPool) state.previewPool = new Pool(poolSize());
+  // One worker: the subsample is reduced whole, in one call (pitsil/pool's splitFrom).
+  if (!state.previewPool) state.previewPool = new Pool(1);
   state.preview = { factor, seed, indices };
   return state.previewPool.load(sub);
 }

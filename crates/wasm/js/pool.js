@@ -34,6 +34,7 @@ export class Pool {
   #module;
   #slots;
   #positions = null;
+  #noiseRatio = null;
   #loaded = null;
   #queue = Promise.resolve();
   #nextId = 1;
@@ -93,9 +94,11 @@ export class Pool {
       slot.ready.catch(() => {});
     };
     const positions = this.#positions;
+    // A replacement worker is given the noise ratio its predecessor measured on these points.
+    const noiseRatio = this.#noiseRatio;
     slot.ready = this.#module
       .then((module) => this.#post(slot, { op: 'init', module }))
-      .then(() => positions && this.#post(slot, { op: 'load', positions }));
+      .then(() => positions && this.#post(slot, { op: 'load', positions, noiseRatio }));
     slot.ready.catch(() => {});
     return slot;
   }
@@ -145,8 +148,10 @@ export class Pool {
     const positions = xyz.slice();
     this.#loaded = this.#enqueue(async () => {
       this.#positions = positions;
+      this.#noiseRatio = null;
       try {
         const r = await Promise.all(this.#slots.map((_, i) => this.#call(i, { op: 'load', positions })));
+        this.#noiseRatio = r[0].noiseRatio;
         return { count: r[0].count };
       } catch (e) {
         this.#positions = null;

@@ -20,13 +20,15 @@ const ops = {
     await init(module);
     return {};
   },
-  load({ positions }) {
+  load({ positions, noiseRatio = null }) {
     if (cloud) cloud.free();
     cloud = null;
     cloud = cloudOf(positions);
-    // Measured now so that no view waits for it (the automatic pit levels read it).
-    cloud.noiseRatio();
-    return { count: cloud.length };
+    // The automatic pit levels read the cloud's noise ratio: measured now, so that no view
+    // waits for it, unless another worker measured it on the same points already.
+    if (noiseRatio === null) noiseRatio = cloud.noiseRatio();
+    else cloud.setNoiseRatio(noiseRatio);
+    return { count: cloud.length, noiseRatio };
   },
   gamma({ viewpoint: [x, y, z], options }) {
     return using([() => optionsOf(options)], (opts) => {

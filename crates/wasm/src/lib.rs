@@ -667,6 +667,14 @@ impl Cloud {
     pub fn noise_ratio(&mut self) -> f64 {
         self.noise()
     }
+
+    /// Gives the cloud the noise ratio that [`Cloud::noise_ratio`] of another cloud of the same
+    /// points returned (a worker that reloads a cloud another one measured), so that it is not
+    /// measured again. Any other value changes the automatic pit levels of [`Cloud::job_set`].
+    #[wasm_bindgen(js_name = setNoiseRatio)]
+    pub fn set_noise_ratio(&mut self, ratio: f64) {
+        self.noise_ratio = Some(ratio);
+    }
 }
 
 /// Number of cascade jobs of `options` (pit levels first, then silhouette levels).
@@ -923,9 +931,12 @@ mod tests {
             let (mut data, mut data_apart, mut lens) = (Vec::new(), Vec::new(), Vec::new());
             for k in 0..job_count(&o) {
                 let s = c.try_job_set(vp, g, &v, &o, k).unwrap();
-                let apart = Cloud::from_points(pts.clone())
-                    .try_job_set(vp, g, &v, &o, k)
-                    .unwrap();
+                // In another worker, half of them given the noise ratio measured here.
+                let mut other = Cloud::from_points(pts.clone());
+                if k % 2 == 0 {
+                    other.set_noise_ratio(c.noise());
+                }
+                let apart = other.try_job_set(vp, g, &v, &o, k).unwrap();
                 assert!(s.windows(2).all(|w| w[0] < w[1]));
                 lens.push(s.len() as u32);
                 data.extend(s);
