@@ -57,7 +57,7 @@ try {
   for (const workers of [1, 2]) {
     const runs = [];
     const page = await browser.newPage();
-    await page.goto(`http://127.0.0.1:${port}/?file=/data/${file}&viewpoint=${VIEWPOINT}&seed=${SEED}&workers=${workers}`);
+    await page.goto(`http://127.0.0.1:${port}/?file=/data/${file}&viewpoint=${VIEWPOINT}&seed=${SEED}&workers=${workers}&live=0`);
     await page.waitForFunction(() => !document.getElementById('reduce').disabled, null, { timeout: 300000 });
     for (let k = 0; k < 3; k++) {
       await page.evaluate(() => { delete document.getElementById('status').dataset.selected; });
@@ -68,7 +68,7 @@ try {
       if (r.n !== nativeSelected) throw new Error(`browser selected ${r.n}, native ${nativeSelected}: ${r.s}`);
       runs.push(r.t);
     }
-    results[workers] = { wall: med(runs.map((t) => t.wallMs)), v: med(runs.map((t) => t.visibleMs)) };
+    results[workers] = { wall: med(runs.map((t) => t.wallMs)), mode: runs[0].mode, v: med(runs.map((t) => t.visibleMs ?? NaN)) };
     await page.close();
   }
 } finally {
@@ -79,5 +79,6 @@ const nat = med(native.map((x) => x.reduce));
 console.log(`points: ${N}; viewpoint ${VIEWPOINT}; seed ${SEED}; selected ${nativeSelected} (same in the browser)`);
 console.log(`native, RAYON_NUM_THREADS=1: reduce ${nat.toFixed(0)} ms (median of 3; whole command ${med(native.map((x) => x.wall)).toFixed(0)} ms)`);
 for (const [w, r] of Object.entries(results)) {
-  console.log(`chromium, ${w} worker(s): reduce ${r.wall.toFixed(0)} ms (V ${r.v.toFixed(0)} ms), ${(r.wall / nat).toFixed(2)}x native`);
+  const how = r.mode === 'split' ? `in pieces, V ${r.v.toFixed(0)} ms` : 'whole in one worker';
+  console.log(`chromium, ${w} worker(s): reduce ${r.wall.toFixed(0)} ms (${how}), ${(r.wall / nat).toFixed(2)}x native`);
 }

@@ -26,7 +26,7 @@ const REST_MS = 150;
 /**
  * Previews reduce at most this many points: the subsample factor is 16, doubled until the
  * subsample fits (1M points: 32; 4M: 128). 32k points reduce in 50-90 ms in one wasm worker
- * (SPEED.md); 62.5k (1M at factor 16) take about twice that, over the 100 ms target.
+ * (SPEED.md); twice as many take about twice as long, over the 100 ms target.
  */
 const PREVIEW_MAX_POINTS = 32768;
 /** The default view: like the CLI's `--view 0,0`, 1.5 bounding-box diagonals from the centre. */

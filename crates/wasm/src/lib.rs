@@ -310,6 +310,25 @@ fn job_at(options: &Options, job: u32) -> Result<CascadeJob, String> {
         .ok_or_else(|| format!("job {job} does not exist: these options have {} jobs", jobs.len()))
 }
 
+/// The sets concatenated in `set_data`, `set_lengths[k]` indices for set `k`.
+fn split_sets(set_data: &[u32], set_lengths: &[u32]) -> Result<Vec<Vec<u32>>, String> {
+    let total: usize = set_lengths.iter().map(|&l| l as usize).sum();
+    if total != set_data.len() {
+        return Err(format!(
+            "the set lengths add up to {total}, but {} indices were given",
+            set_data.len()
+        ));
+    }
+    let mut at = 0;
+    Ok(set_lengths
+        .iter()
+        .map(|&l| {
+            at += l as usize;
+            set_data[at - l as usize..at].to_vec()
+        })
+        .collect())
+}
+
 /// The mask of `V` given as ascending indices of a cloud of `n` points.
 fn mask_from_indices(visible: &[u32], n: usize) -> Result<Vec<bool>, String> {
     let mut mask = vec![false; n];
@@ -448,13 +467,8 @@ impl Cloud {
     /// let mut c = Cloud::from_points(pts);
     /// let g = pitsil_core::reduce::resolve_gamma(c.points(), vp, o.core());
     /// let v = c.try_visible_set(vp, g, &o).unwrap();
-    /// let (mut data, mut lengths) = (Vec::new(), Vec::new());
-    /// for k in 0..job_count(&o) {
-    ///     let set = c.try_job_set(vp, g, &v, &o, k).unwrap();
-    ///     lengths.push(set.len() as u32);
-    ///     data.extend(set);
-    /// }
-    /// let r = c.try_combine(&o, g, &v, &data, &lengths).unwrap();
+    /// let sets: Vec<Vec<u32>> = (0..job_count(&o)).map(|k| c.try_job_set(vp, g, &v, &o, k).unwrap()).collect();
+    /// let r = c.try_combine(&o, g, &v, &sets).unwrap();
     /// assert_eq!(r.core(), c.try_reduce(vp, &o).unwrap().core());
     /// ```
     pub fn try_combine(
@@ -462,28 +476,14 @@ impl Cloud {
         options: &Options,
         gamma_v: f64,
         visible: &[u32],
-        set_data: &[u32],
-        set_lengths: &[u32],
+        sets: &[Vec<u32>],
     ) -> Result<Reduction, String> {
         let jobs = core_reduce::cascade_jobs(&options.inner).len();
-        if set_lengths.len() != jobs {
+        if sets.len() != jobs {
             return Err(format!(
                 "{} job sets given, but these options have {jobs} jobs",
-                set_lengths.len()
+                sets.len()
             ));
-        }
-        let total: usize = set_lengths.iter().map(|&l| l as usize).sum();
-        if total != set_data.len() {
-            return Err(format!(
-                "the set lengths add up to {total}, but {} indices were given",
-                set_data.len()
-            ));
-        }
-        let mut sets = Vec::with_capacity(jobs);
-        let mut at = 0;
-        for &l in set_lengths {
-            sets.push(set_data[at..at + l as usize].to_vec());
-            at += l as usize;
         }
         let mask = mask_from_indices(visible, self.points.len())?;
         Ok(Reduction {
@@ -657,7 +657,8 @@ impl Cloud {
         set_data: &[u32],
         set_lengths: &[u32],
     ) -> Result<Reduction, JsError> {
-        self.try_combine(options, gamma_v, visible, set_data, set_lengths)
+        split_sets(set_data, set_lengths)
+            .and_then(|sets| self.try_combine(options, gamma_v, visible, &sets))
             .map_err(|m| JsError::new(&m))
     }
 
@@ -831,11 +832,16 @@ mod tests {
     fn combine_checks_shapes() {
         let o = Options::new();
         let c = Cloud::from_points(bumpy_sphere(2));
-        assert!(c.try_combine(&o, -1e-5, &[0, 1], &[0], &[1]).is_err());
-        assert!(c.try_combine(&o, -1e-5, &[0, 1], &[0], &[0; 6]).is_err());
-        let e = c.try_combine(&o, -1e-5, &[0, 2], &[], &[0; 6]).unwrap_err();
+        assert!(split_sets(&[0], &[0; 6]).unwrap_err().contains("add up to 0"));
+        assert_eq!(
+            split_sets(&[4, 5, 6], &[1, 0, 2]).unwrap(),
+            vec![vec![4], vec![], vec![5, 6]]
+        );
+        let e = c.try_combine(&o, -1e-5, &[0, 1], &[vec![0]]).unwrap_err();
+        assert!(e.contains("1 job sets given"), "{e}");
+        let e = c.try_combine(&o, -1e-5, &[0, 2], &vec![vec![]; 6]).unwrap_err();
         assert!(e.contains("index 2"), "{e}");
-        let r = c.try_combine(&o, -1e-5, &[0, 1], &[], &[0; 6]).unwrap();
+        let r = c.try_combine(&o, -1e-5, &[0, 1], &vec![vec![]; 6]).unwrap();
         assert_eq!(r.core().visible, vec![true, true]);
     }
 
@@ -928,22 +934,19 @@ mod tests {
             let whole = c.try_reduce(vp, &o).unwrap();
             let g = core_reduce::resolve_gamma(c.points(), vp, o.core());
             let v = c.try_visible_set(vp, g, &o).unwrap();
-            let (mut data, mut data_apart, mut lens) = (Vec::new(), Vec::new(), Vec::new());
+            let mut sets = Vec::new();
             for k in 0..job_count(&o) {
-                let s = c.try_job_set(vp, g, &v, &o, k).unwrap();
+                let set = c.try_job_set(vp, g, &v, &o, k).unwrap();
                 // In another worker, half of them given the noise ratio measured here.
                 let mut other = Cloud::from_points(pts.clone());
                 if k % 2 == 0 {
                     other.set_noise_ratio(c.noise());
                 }
-                let apart = other.try_job_set(vp, g, &v, &o, k).unwrap();
-                assert!(s.windows(2).all(|w| w[0] < w[1]));
-                lens.push(s.len() as u32);
-                data.extend(s);
-                data_apart.extend(apart);
+                assert_eq!(other.try_job_set(vp, g, &v, &o, k).unwrap(), set);
+                assert!(set.windows(2).all(|w| w[0] < w[1]));
+                sets.push(set);
             }
-            assert_eq!(data, data_apart);
-            let split = c.try_combine(&o, g, &v, &data, &lens).unwrap();
+            let split = c.try_combine(&o, g, &v, &sets).unwrap();
             assert_eq!(split.core(), whole.core());
             assert!(!whole.core().selected_indices.is_empty());
             let labels = whole.labels();
