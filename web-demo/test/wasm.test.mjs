@@ -79,7 +79,8 @@ test('split pipeline (γv, view, V, jobs, combine) equals reduce', () => {
   assert.throws(() => c.jobSet(...vp, g, visible, o, 6), /job 6 does not exist/);
   assert.throws(() => c.jobSet(...vp, g, Uint32Array.of(4000), o, 3), /index 4000/);
   assert.throws(() => c.prepareView(NaN, 0, 0), /viewpoint/);
-  assert.throws(() => c.combine(o, g, visible, data, lengths.subarray(1)), /5 job sets given/);
+  assert.throws(() => c.combine(o, g, visible, data, lengths.subarray(1)), new RegExp(`the set lengths add up to \\d+, but ${data.length} indices`));
+  assert.throws(() => c.combine(o, g, visible, data.subarray(0, lengths[0]), lengths.subarray(0, 1)), /1 job sets given/);
 });
 
 test('visible (HPR) and hull vertices', () => {
