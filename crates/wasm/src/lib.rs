@@ -487,7 +487,7 @@ impl Cloud {
         }
         let mask = mask_from_indices(visible, self.points.len())?;
         Ok(Reduction {
-            inner: core_reduce::combine(&options.inner, gamma_v, mask, &sets),
+            inner: core_reduce::combine(&options.inner, gamma_v, mask, sets),
         })
     }
 
