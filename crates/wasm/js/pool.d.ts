@@ -34,7 +34,10 @@ export interface PoolTimings {
   reduceMs?: number;
   /** γv, on worker 0 (`split` only). */
   gammaMs?: number;
-  /** The points put in direction order about the viewpoint, on each worker (`split` only). */
+  /**
+   * The points put in direction order about the viewpoint, on each worker; worker 0's entry is
+   * the time it took to take worker 1's copy (`split` only).
+   */
   viewMs?: number[];
   /** V's hull, on worker 0 (`split` only). */
   visibleMs?: number;

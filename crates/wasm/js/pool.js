@@ -103,12 +103,12 @@ export class Pool {
     return slot;
   }
 
-  #post(slot, msg, run = null) {
+  #post(slot, msg, run = null, transfer = []) {
     const id = this.#nextId++;
     return new Promise((resolve, reject) => {
       slot.pending.set(id, { resolve, reject, run });
       try {
-        slot.worker.postMessage({ id, ...msg });
+        slot.worker.postMessage({ id, ...msg }, transfer);
       } catch (e) {
         slot.pending.delete(id);
         reject(e);
@@ -116,12 +116,15 @@ export class Pool {
     });
   }
 
-  /** Posts `msg` to worker `i` once it is ready, unless `run` was cancelled meanwhile. */
-  async #call(i, msg, run = null) {
+  /**
+   * Posts `msg` to worker `i` once it is ready, unless `run` was cancelled meanwhile
+   * (`transfer`: the buffers it hands over).
+   */
+  async #call(i, msg, run = null, transfer = []) {
     await this.#slots[i].ready;
     if (this.#terminated) throw terminatedError();
     if (run && run.cancelled) throw run.reason;
-    return this.#post(this.#slots[i], msg, run);
+    return this.#post(this.#slots[i], msg, run, transfer);
   }
 
   #enqueue(op) {
@@ -211,13 +214,20 @@ export class Pool {
     const progress = (...a) => { if (!run.cancelled) onProgress(...a); };
     if (this.size === 1 || this.#positions.length / 3 < this.#splitFrom) return this.#runWhole(run, viewpoint, options, progress);
     const t0 = performance.now();
-    const call = (w, op, msg = {}) => this.#call(w, { op, viewpoint, options, ...msg }, run);
-    // Worker 0 computes γv, then V; meanwhile every worker puts the points in direction order
-    // about the viewpoint (once per view, for all its hulls).
+    const call = (w, op, msg = {}, transfer = []) => this.#call(w, { op, viewpoint, options, ...msg }, run, transfer);
+    // Worker 0 computes γv, then V. Meanwhile the other workers put the points in direction
+    // order about the viewpoint (once per view, for all their hulls), and worker 1 hands its
+    // rays to worker 0, which then need not compute them.
     const gamma = call(0, 'gamma');
-    const views = this.#slots.map((_, w) => call(w, 'view'));
-    for (const v of views) v.catch(() => {}); // a failure reaches the worker's next call too
-    const { gammaV, names, ms: gammaMs } = await gamma;
+    const views = this.#slots.map((_, w) => (w === 0 ? null : call(w, 'view', { share: w === 1 })));
+    const handed = views[1].then((r) => ({
+      ms: r.ms,
+      set: call(0, 'setView', { rays: r.rays, order: r.order }, [r.rays.buffer, r.order.buffer]),
+    }));
+    handed.catch(() => {});
+    for (const v of views) if (v) v.catch(() => {}); // a failure reaches the worker's next call too
+    // Worker 0 gets the rays before the V request (its messages are handled in order).
+    const [{ gammaV, names, ms: gammaMs }, shared] = await Promise.all([gamma, handed]);
     const total = names.length + 2; // V, the jobs, combine
     let done = 0;
     progress(done, total, 'visible set V');
@@ -253,7 +263,7 @@ export class Pool {
     result.timings = {
       mode: 'split',
       gammaMs,
-      viewMs: await Promise.all(views.map((v) => v.then((r) => r.ms))),
+      viewMs: await Promise.all(views.map((v) => (v ? v.then((r) => r.ms) : shared.set.then((r) => r.ms)))),
       visibleMs: vis.ms,
       jobs,
       combineMs: ms,

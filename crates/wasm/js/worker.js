@@ -37,8 +37,15 @@ const ops = {
       return { gammaV: cloud.resolveGamma(x, y, z, opts), names };
     });
   },
-  view({ viewpoint: [x, y, z] }) {
+  view({ viewpoint: [x, y, z], share = false }) {
     cloud.prepareView(x, y, z);
+    if (!share) return {};
+    const rays = cloud.viewRays();
+    const order = cloud.viewOrder();
+    return { rays, order, transfer: [rays.buffer, order.buffer] };
+  },
+  setView({ viewpoint: [x, y, z], rays, order }) {
+    cloud.setView(x, y, z, rays, order);
     return {};
   },
   visible({ viewpoint: [x, y, z], gammaV, options }) {

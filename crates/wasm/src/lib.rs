@@ -613,6 +613,28 @@ impl Cloud {
             .map_err(|m| JsError::new(&m))
     }
 
+    /// The rays of the view last prepared, four numbers per position (direction, then `ln r`),
+    /// for [`Cloud::set_view`] of another cloud of the same points (another worker).
+    #[wasm_bindgen(js_name = viewRays)]
+    pub fn view_rays(&self) -> Vec<f64> {
+        self.view.rays_flat()
+    }
+
+    /// The point at each position of the view last prepared (see [`Cloud::view_rays`]).
+    #[wasm_bindgen(js_name = viewOrder)]
+    pub fn view_order(&self) -> Vec<u32> {
+        self.view.order().to_vec()
+    }
+
+    /// Step 2 without computing it: the view from `(x, y, z)` as another cloud of the same
+    /// points prepared it ([`Cloud::view_rays`], [`Cloud::view_order`]).
+    #[wasm_bindgen(js_name = setView)]
+    pub fn set_view(&mut self, x: f64, y: f64, z: f64, rays: &[f64], order: &[u32]) -> Result<(), JsError> {
+        self.view
+            .set_parts(self.points.len(), DVec3::new(x, y, z), rays, order)
+            .map_err(|m| JsError::new(&m))
+    }
+
     /// Step 3: `V`, the visible set (ascending indices; every point in range mode).
     #[wasm_bindgen(js_name = visibleSet)]
     pub fn visible_set(

@@ -64,6 +64,83 @@ impl ViewRays {
         self.viewpoint
     }
 
+    /// The rays as four numbers per position (direction x, y, z, then `ln r`): with
+    /// [`ViewRays::order`], what [`ViewRays::set_parts`] takes to give another cloud of the same
+    /// points these rays without computing them again (another worker).
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// use pitsil_wasm::view::ViewRays;
+    /// let pts = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+    /// let (mut a, mut b) = (ViewRays::default(), ViewRays::default());
+    /// a.fill(&pts, DVec3::splat(3.0));
+    /// let (rays, order) = (a.rays_flat(), a.order().to_vec());
+    /// assert_eq!((rays.len(), order.len()), (16, 4));
+    /// b.set_parts(4, DVec3::splat(3.0), &rays, &order).unwrap();
+    /// assert_eq!((b.rays_flat(), b.order()), (rays, &order[..]));
+    /// assert!(b.set_parts(4, DVec3::splat(3.0), &[0.0; 16], &[0, 1, 1, 2]).is_err());
+    /// ```
+    pub fn rays_flat(&self) -> Vec<f64> {
+        self.rays
+            .iter()
+            .flat_map(|r| [r.dir.x, r.dir.y, r.dir.z, r.ln_r])
+            .collect()
+    }
+
+    /// The point at each position (direction order about the viewpoint).
+    ///
+    /// ```
+    /// use pitsil_core::DVec3;
+    /// let mut view = pitsil_wasm::view::ViewRays::default();
+    /// view.fill(&[DVec3::X, DVec3::new(1.0, 0.01, 0.0)], DVec3::ZERO);
+    /// assert_eq!(view.order().len(), 2);
+    /// ```
+    pub fn order(&self) -> &[u32] {
+        &self.order
+    }
+
+    /// Takes the rays of `n` points from `viewpoint` as [`ViewRays::rays_flat`] and
+    /// [`ViewRays::order`] of another cloud of the same points give them. Errors unless `order` is a permutation of `0..n` and `rays`
+    /// has four numbers per point (the rays are then unset).
+    pub fn set_parts(
+        &mut self,
+        n: usize,
+        viewpoint: DVec3,
+        rays: &[f64],
+        order: &[u32],
+    ) -> Result<(), String> {
+        self.viewpoint = None;
+        if order.len() != n || rays.len() != 4 * n {
+            return Err(format!(
+                "the rays of a view of {n} points need {n} positions and {} numbers, not {} and {}",
+                4 * n,
+                order.len(),
+                rays.len()
+            ));
+        }
+        self.position.clear();
+        self.position.resize(n, u32::MAX);
+        for (k, &i) in order.iter().enumerate() {
+            match self.position.get_mut(i as usize) {
+                Some(p) if *p == u32::MAX => *p = k as u32,
+                _ => {
+                    return Err(format!(
+                        "the order of a view is not a permutation (entry {k} is {i})"
+                    ))
+                }
+            }
+        }
+        self.order.clear();
+        self.order.extend_from_slice(order);
+        self.rays.clear();
+        self.rays.extend(rays.chunks_exact(4).map(|c| LogPolar {
+            dir: DVec3::new(c[0], c[1], c[2]),
+            ln_r: c[3],
+        }));
+        self.viewpoint = Some(viewpoint);
+        Ok(())
+    }
+
     /// The points (ascending indices) whose images under the exponential inversion of exponent
     /// `gamma` are vertices of the hull with the viewpoint: of every point, or of the points
     /// `subset` holds (ascending indices) when given. An image out of range names its point.
