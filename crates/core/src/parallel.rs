@@ -3,6 +3,7 @@
 //! pieces are put back in index order).
 
 /// Below this many items, work stays on the calling thread.
+#[cfg(any(feature = "parallel", test))]
 const MIN_CHUNK: usize = 1 << 14;
 
 /// The number of threads the pool runs (1 without the `parallel` feature).
