@@ -65,6 +65,120 @@ pub fn views(points: &[DVec3]) -> Vec<(&'static str, DVec3)> {
         .collect()
 }
 
+/// Distances of the extended viewpoints from the bounding-box centre, in diagonals: near, the
+/// standard [`VIEW_DISTANCE`], far.
+pub const EXTENDED_DISTANCES: [f64; 3] = [1.5, VIEW_DISTANCE, 5.0];
+
+/// The 26 extended view directions: the unit vectors towards the faces, edges and corners of
+/// the cube `[-1, 1]^3`, each with its name (`+x`, `+x-y`, `-x+y+z`, ...).
+///
+/// ```
+/// let d = pitsil_benches::accuracy::extended_view_directions();
+/// assert_eq!(d.len(), 26);
+/// assert_eq!(d[0].0, "-x-y-z");
+/// assert!(d.iter().all(|(_, v)| (v.length() - 1.0).abs() < 1e-12));
+/// ```
+pub fn extended_view_directions() -> Vec<(String, DVec3)> {
+    let mut out = Vec::with_capacity(26);
+    for i in -1i32..=1 {
+        for j in -1i32..=1 {
+            for k in -1i32..=1 {
+                if (i, j, k) == (0, 0, 0) {
+                    continue;
+                }
+                let mut name = String::new();
+                for (c, axis) in [(i, 'x'), (j, 'y'), (k, 'z')] {
+                    if c != 0 {
+                        name.push(if c > 0 { '+' } else { '-' });
+                        name.push(axis);
+                    }
+                }
+                out.push((name, DVec3::new(i as f64, j as f64, k as f64).normalize()));
+            }
+        }
+    }
+    out
+}
+
+/// The extended viewpoints of `points`: bbox centre + distance · diagonal · direction for every
+/// direction of [`extended_view_directions`] and distance of [`EXTENDED_DISTANCES`], named
+/// `DIRECTION@DISTANCE`.
+///
+/// ```
+/// use pitsil_benches::accuracy::extended_views;
+/// use pitsil_core::DVec3;
+/// let v = extended_views(&[DVec3::ZERO, DVec3::ONE]);
+/// assert_eq!(v.len(), 78);
+/// assert_eq!(v[0].0, "-x-y-z@1.5");
+/// assert!((v[0].1 - DVec3::splat(0.5 - 1.5)).length() < 1e-12);
+/// ```
+pub fn extended_views(points: &[DVec3]) -> Vec<(String, DVec3)> {
+    let (c, diag) = centre_and_diagonal(points);
+    let mut out = Vec::with_capacity(78);
+    for (name, d) in extended_view_directions() {
+        for dist in EXTENDED_DISTANCES {
+            out.push((format!("{name}@{dist}"), c + d * (dist * diag)));
+        }
+    }
+    out
+}
+
+/// The dense γ grid of the sweeps: `−10^(−6 + k/4)` for `k = 0..=16` (4 per decade, −1e−6 to
+/// −1e−2).
+///
+/// ```
+/// let g = pitsil_benches::accuracy::dense_gamma_grid();
+/// assert_eq!(g.len(), 17);
+/// assert!((g[0] + 1e-6).abs() < 1e-18 && (g[16] + 1e-2).abs() < 1e-14);
+/// ```
+pub fn dense_gamma_grid() -> Vec<f64> {
+    (0..=16).map(|k| -(10f64.powf(-6.0 + k as f64 / 4.0))).collect()
+}
+
+/// The best score of `f1` over [`dense_gamma_grid`], found by climbing from the grid value
+/// nearest `start` (< 0) towards the better neighbour until two steps in a row bring no gain
+/// (the F1 curves of HPR in γ are unimodal on the benchmark meshes). Returns the best γ and its
+/// score, and the number of evaluations.
+///
+/// ```
+/// use pitsil_benches::accuracy::best_on_grid;
+/// // A unimodal score peaking at γ = −1e−4.
+/// let f = |g: f64| 1.0 - (g.abs().log10() + 4.0).abs() / 10.0;
+/// let (g, s, evals) = best_on_grid(f, -1e-3);
+/// assert!((g + 1e-4).abs() < 1e-12 && (s - 1.0).abs() < 1e-12);
+/// assert!(evals < 10);
+/// ```
+pub fn best_on_grid(f1: impl Fn(f64) -> f64, start: f64) -> (f64, f64, usize) {
+    let grid = dense_gamma_grid();
+    let mut cache: Vec<Option<f64>> = vec![None; grid.len()];
+    let mut evals = 0;
+    let mut score = |k: usize, cache: &mut Vec<Option<f64>>| {
+        *cache[k].get_or_insert_with(|| {
+            evals += 1;
+            f1(grid[k])
+        })
+    };
+    let k0 = ((4.0 * (start.abs().log10() + 6.0)).round().max(0.0) as usize).min(grid.len() - 1);
+    let mut best = (k0, score(k0, &mut cache));
+    for step in [-1i64, 1] {
+        let (mut k, mut misses) = (k0 as i64, 0);
+        while misses < 2 {
+            k += step;
+            if k < 0 || k as usize >= grid.len() {
+                break;
+            }
+            let s = score(k as usize, &mut cache);
+            if s > best.1 {
+                best = (k as usize, s);
+                misses = 0;
+            } else {
+                misses += 1;
+            }
+        }
+    }
+    (grid[best.0], best.1, evals)
+}
+
 /// Bounding-box centre and diagonal length of `points`.
 pub fn centre_and_diagonal(points: &[DVec3]) -> (DVec3, f64) {
     let mut lo = DVec3::splat(f64::INFINITY);

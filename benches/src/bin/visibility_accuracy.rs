@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p pitsil-benches --bin visibility_accuracy -- [--models a,b] [--no-write] [--dump DIR]
-//!     [--noise normal:S|iso:S --points N]
+//!     [--noise normal:S|iso:S --points N] [--extended [--csv FILE [--full-grid]]]
 //! ```
 //!
 //! `--noise` replaces each mesh's vertices by `N` (default 1,000,000) points sampled by area
@@ -20,13 +20,15 @@
 //! view's ground truth (`NAME.VIEW.gt`, one byte per point) for offline analysis.
 
 use pitsil_benches::accuracy::{
-    centre_and_diagonal, data_dir, models, replace_section, views, Scores, VIEW_DISTANCE,
+    best_on_grid, centre_and_diagonal, dense_gamma_grid, data_dir, extended_views, models, replace_section, views,
+    Scores, EXTENDED_DISTANCES, VIEW_DISTANCE,
 };
 use pitsil_benches::mesh::{load, CleanStats};
 use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
 use pitsil_benches::sampling::{noise_arg, sample_surface, Noise};
-use pitsil_core::gamma::auto_gamma;
+use pitsil_core::gamma::{auto_gamma, front_sampling, FrontSampling};
 use pitsil_core::{hpr, Inversion};
+use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -54,6 +56,9 @@ fn main() {
     let mut dump: Option<PathBuf> = None;
     let mut noise = Noise::None;
     let mut points = 1_000_000usize;
+    let mut extended = false;
+    let mut csv: Option<PathBuf> = None;
+    let mut full_grid = false;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -62,6 +67,9 @@ fn main() {
             "--dump" => dump = it.next().map(PathBuf::from),
             "--noise" => noise = noise_arg(it.next()),
             "--points" => points = it.next().and_then(|s| s.parse().ok()).expect("--points N"),
+            "--extended" => extended = true,
+            "--csv" => csv = it.next().map(PathBuf::from),
+            "--full-grid" => full_grid = true,
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -72,6 +80,10 @@ fn main() {
         std::fs::create_dir_all(d).expect("create dump dir");
     }
     let dir = data_dir();
+    if extended {
+        run_extended(only.as_deref(), noise, points, write, csv.as_deref(), full_grid);
+        return;
+    }
     let mut rows = Vec::new();
     let mut notes = Vec::new();
     for model in models() {
@@ -315,5 +327,206 @@ fn render(rows: &[Row], notes: &[String]) -> String {
     for n in notes {
         let _ = writeln!(s, "{n}");
     }
+    s
+}
+
+/// One case of the extended views: the automatic γ against the best of the dense grid.
+struct Case {
+    model: String,
+    view: String,
+    auto_gamma: f64,
+    auto: Scores,
+    best_gamma: f64,
+    best_f1: f64,
+    /// The sampling measurements behind the automatic γ.
+    sampling: Option<FrontSampling>,
+    /// `ln(r_max / r_min)` of the distances from the viewpoint.
+    depth_range: f64,
+    /// F1 on every value of the dense grid (`--full-grid` only).
+    curve: Vec<f64>,
+}
+
+/// The `--extended` run (see the module docs).
+fn run_extended(
+    only: Option<&[String]>,
+    noise: Noise,
+    points: usize,
+    write: bool,
+    csv: Option<&std::path::Path>,
+    full_grid: bool,
+) {
+    let mut cases: Vec<Case> = Vec::new();
+    let mut model_names = Vec::new();
+    for model in models() {
+        if let Some(o) = only {
+            if !o.iter().any(|m| model.name.starts_with(m.as_str())) {
+                continue;
+            }
+        }
+        let t0 = Instant::now();
+        let mesh = match load(&data_dir().join(model.file)) {
+            Ok(m) => m.cleaned().0,
+            Err(e) => {
+                eprintln!("skipping {}: {e}", model.name);
+                continue;
+            }
+        };
+        let bvh = Bvh::new(&mesh);
+        let sample = (noise != Noise::None).then(|| sample_surface(&mesh, points, 2, noise));
+        let cloud = sample.as_ref().map_or(&mesh.vertices, |s| &s.points);
+        let views = extended_views(&mesh.vertices);
+        let mut done: Vec<Case> = views
+            .par_iter()
+            .map(|(view, c)| {
+                let c = *c;
+                let gt = match &sample {
+                    Some(s) => sample_ground_truth(&mesh, &bvh, s, c),
+                    None => ground_truth(&mesh, &bvh, c),
+                };
+                let score = |g: f64| {
+                    hpr(cloud, c, Inversion::Exponential { gamma: g })
+                        .map(|v| Scores::of(&v, &gt))
+                        .unwrap_or_default()
+                };
+                let auto_gamma = auto_gamma(cloud, c);
+                let auto = score(auto_gamma);
+                let (best_gamma, best_f1, _) = best_on_grid(|g| score(g).f1, auto_gamma);
+                let curve = if full_grid {
+                    dense_gamma_grid().into_iter().map(|g| score(g).f1).collect()
+                } else {
+                    Vec::new()
+                };
+                let (lo, hi) = cloud.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| {
+                    let r = (*p - c).length();
+                    (lo.min(r), hi.max(r))
+                });
+                Case {
+                    sampling: front_sampling(cloud, c),
+                    depth_range: (hi / lo).ln(),
+                    curve,
+                    model: model.name.to_string(),
+                    view: view.clone(),
+                    auto_gamma,
+                    auto,
+                    best_gamma,
+                    best_f1,
+                }
+            })
+            .collect();
+        let worst = done
+            .iter()
+            .min_by(|a, b| (a.auto.f1 - a.best_f1).total_cmp(&(b.auto.f1 - b.best_f1)))
+            .map(|c| format!("{} {:+.3}", c.view, c.auto.f1 - c.best_f1))
+            .unwrap_or_default();
+        eprintln!(
+            "{}: {} views in {:.1}s, worst {worst}",
+            model.name,
+            done.len(),
+            t0.elapsed().as_secs_f64()
+        );
+        model_names.push(model.name.to_string());
+        cases.append(&mut done);
+    }
+    if let Some(path) = csv {
+        let mut out = String::from(
+            "model,view,auto_gamma,auto_precision,auto_recall,auto_f1,best_gamma,best_f1,\
+             solid_angle,front_points,points,depth_range,curve\n",
+        );
+        for c in &cases {
+            let (omega, nf, n) = c
+                .sampling
+                .map_or((f64::NAN, 0, 0), |s| (s.solid_angle, s.front_points, s.points));
+            let curve: Vec<String> = c.curve.iter().map(|f| format!("{f:.4}")).collect();
+            let _ = writeln!(
+                out,
+                "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{}",
+                c.model,
+                c.view,
+                c.auto_gamma,
+                c.auto.precision,
+                c.auto.recall,
+                c.auto.f1,
+                c.best_gamma,
+                c.best_f1,
+                c.depth_range,
+                curve.join(";")
+            );
+        }
+        std::fs::write(path, out).expect("write --csv");
+    }
+    let md = render_extended(&cases, &model_names, noise, points);
+    println!("{md}");
+    if write {
+        let section = if noise == Noise::None {
+            "extended_visibility_accuracy"
+        } else {
+            "noisy_extended_visibility_accuracy"
+        };
+        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ACCURACY.md");
+        replace_section(&path, section, &md).expect("write ACCURACY.md");
+        eprintln!("wrote {}", path.display());
+    }
+}
+
+fn render_extended(cases: &[Case], model_names: &[String], noise: Noise, points: usize) -> String {
+    let mut s = String::new();
+    let distances = EXTENDED_DISTANCES.map(|d| d.to_string()).join(", ");
+    if noise == Noise::None {
+        let _ = writeln!(
+            s,
+            "## Visibility accuracy from 78 viewpoints\n\n\
+             Command: `cargo run --release -p pitsil-benches --bin visibility_accuracy -- --extended`\n"
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "## Visibility accuracy from 78 viewpoints, noisy samples\n\n\
+             Command: `cargo run --release -p pitsil-benches --bin visibility_accuracy -- --extended --noise {}:{} --points {points}`\n\n\
+             Each mesh sampled at {points} points by area (seed 2) with {} noise (σ as a fraction of the \
+             diagonal); a sample is visible iff its clean source point is.\n",
+            if matches!(noise, Noise::Normal(_)) { "normal" } else { "iso" },
+            noise.sigma(),
+            noise.label()
+        );
+    }
+    let _ = writeln!(
+        s,
+        "Viewpoints: bounding-box centre + distance × diagonal × direction, for the 26 directions \
+         towards the faces, edges and corners of a cube (`+x`, `+x-y`, `-x+y+z`, ...) and distances \
+         {distances}; ground truth as above. Best fixed = the best F1 over the dense grid \
+         −10^(−6+k/4), k = 0…16, found by climbing from the grid value nearest the automatic γ. \
+         Target: auto F1 ≥ best fixed F1 − {TARGET}.\n\n\
+         | model | cases | target met | mean auto F1 | mean auto − best | worst auto − best | worst view | its auto γ | its best γ |\n\
+         |---|---:|---:|---:|---:|---:|---|---:|---:|"
+    );
+    let (mut all, mut all_met, mut all_worst) = (0, 0, f64::INFINITY);
+    for m in model_names {
+        let mine: Vec<&Case> = cases.iter().filter(|c| &c.model == m).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let gap = |c: &Case| c.auto.f1 - c.best_f1;
+        let met = mine.iter().filter(|c| gap(c) >= -TARGET).count();
+        let worst = mine.iter().copied().min_by(|a, b| gap(a).total_cmp(&gap(b))).expect("non-empty");
+        let n = mine.len() as f64;
+        let _ = writeln!(
+            s,
+            "| {m} | {} | {met} | {:.3} | {:+.3} | {:+.3} | `{}` | {:.2e} | {:.1e} |",
+            mine.len(),
+            mine.iter().map(|c| c.auto.f1).sum::<f64>() / n,
+            mine.iter().map(|c| gap(c)).sum::<f64>() / n,
+            gap(worst),
+            worst.view,
+            worst.auto_gamma,
+            worst.best_gamma
+        );
+        all += mine.len();
+        all_met += met;
+        all_worst = all_worst.min(gap(worst));
+    }
+    let _ = writeln!(
+        s,
+        "\nTarget met on {all_met} of {all} model/viewpoint cases; worst auto − best fixed: {all_worst:+.3}."
+    );
     s
 }

@@ -252,20 +252,48 @@ fn cell_key(d: &Dir, h: f64) -> u64 {
     ((d.face as u64) << 56) | (i << 28) | j
 }
 
-/// The automatic γv for `points` seen from `viewpoint` (always in [[`GAMMA_MIN`], [`GAMMA_MAX`]]).
-///
-/// See the module documentation for the derivation. Points equal to the viewpoint and
-/// non-finite points are ignored; with fewer than 4 usable points the result is
-/// [`GAMMA_FALLBACK`].
+/// How densely the front surface of a cloud samples the directions seen from a viewpoint: the
+/// measurements [`auto_gamma`] is computed from (steps 1–3 of the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrontSampling {
+    /// Solid angle `Ω` covered by the directions to the points (steradians).
+    pub solid_angle: f64,
+    /// Points in the front layer of their direction cell, `n_f`.
+    pub front_points: usize,
+    /// Points used (finite and different from the viewpoint).
+    pub points: usize,
+}
+
+impl FrontSampling {
+    /// The front angular spacing `δ = √(Ω / n_f)` (radians).
+    ///
+    /// ```
+    /// use pitsil_core::gamma::FrontSampling;
+    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000 };
+    /// assert!((s.spacing() - 0.002).abs() < 1e-12);
+    /// ```
+    pub fn spacing(&self) -> f64 {
+        (self.solid_angle / self.front_points.max(1) as f64).sqrt()
+    }
+}
+
+/// The [`FrontSampling`] of `points` seen from `viewpoint`, or `None` when fewer than 4 points
+/// are finite and different from the viewpoint (or the viewpoint is not finite).
 ///
 /// ```
-/// use pitsil_core::{gamma::auto_gamma, DVec3};
-/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
-/// assert!(auto_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
+/// use pitsil_core::{gamma::front_sampling, DVec3};
+/// // A 100 x 100 grid of spacing 0.01 seen face-on from 10 units: δ ≈ 0.001 rad.
+/// let pts: Vec<DVec3> = (0..10_000)
+///     .map(|i| DVec3::new((i % 100) as f64 * 0.01, (i / 100) as f64 * 0.01, 0.0))
+///     .collect();
+/// let s = front_sampling(&pts, DVec3::new(0.5, 0.5, 10.0)).unwrap();
+/// assert!(s.front_points > 9_000, "{s:?}");
+/// assert!((s.spacing() / 1e-3 - 1.0).abs() < 0.1, "{s:?}");
+/// assert_eq!(front_sampling(&pts[..3], DVec3::ZERO), None);
 /// ```
-pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
+pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSampling> {
     if !viewpoint.is_finite() {
-        return GAMMA_FALLBACK;
+        return None;
     }
     // Relative vectors, their mean direction.
     let mut mean = DVec3::ZERO;
@@ -279,7 +307,7 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
         }
     }
     if count < 4 {
-        return GAMMA_FALLBACK;
+        return None;
     }
     let axis = if mean.length() > 1e-3 * count as f64 {
         mean.normalize()
@@ -356,8 +384,41 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
         front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
         start = end;
     }
-    let delta = (solid_angle / front.max(1) as f64).sqrt();
-    let g = -AUTO_K * delta.powf(AUTO_EXPONENT);
+    Some(FrontSampling {
+        solid_angle,
+        front_points: front,
+        points: dirs.len(),
+    })
+}
+
+/// The automatic γv for `points` seen from `viewpoint` (always in [[`GAMMA_MIN`], [`GAMMA_MAX`]]).
+///
+/// See the module documentation for the derivation. Points equal to the viewpoint and
+/// non-finite points are ignored; with fewer than 4 usable points the result is
+/// [`GAMMA_FALLBACK`].
+///
+/// ```
+/// use pitsil_core::{gamma::auto_gamma, DVec3};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// assert!(auto_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
+/// ```
+pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
+    match front_sampling(points, viewpoint) {
+        Some(s) => gamma_of_sampling(&s),
+        None => GAMMA_FALLBACK,
+    }
+}
+
+/// The automatic γv of a [`FrontSampling`] (the formula of the module documentation).
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling};
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000 };
+/// let g = gamma_of_sampling(&s);
+/// assert!(g < -1e-5 && g > -1e-3, "{g}");
+/// ```
+pub fn gamma_of_sampling(s: &FrontSampling) -> f64 {
+    let g = -AUTO_K * s.spacing().powf(AUTO_EXPONENT);
     if g.is_finite() {
         g.clamp(GAMMA_MIN, GAMMA_MAX)
     } else {
