@@ -7,6 +7,11 @@ use pitsil_core::DVec3;
 use std::path::{Path, PathBuf};
 
 /// A benchmark mesh: a short name and its file under the data directory.
+///
+/// ```
+/// let m = pitsil_benches::accuracy::Model { name: "cube", file: "cube.off" };
+/// assert_eq!(m.name, "cube");
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Model {
     /// Short name used in the tables.
@@ -16,6 +21,12 @@ pub struct Model {
 }
 
 /// The meshes (with faces) of `shared/data` used by the accuracy benchmarks, smallest first.
+///
+/// ```
+/// let m = pitsil_benches::accuracy::models();
+/// assert_eq!(m.len(), 10);
+/// assert_eq!(m[0].name, "maxplanck-10k");
+/// ```
 pub fn models() -> Vec<Model> {
     [
         ("maxplanck-10k", "extra/maxplanck_remeshed10k.obj"),
@@ -35,6 +46,11 @@ pub fn models() -> Vec<Model> {
 }
 
 /// The data directory: `$PITSIL_DATA`, else `shared/data` beside the workspace checkout.
+///
+/// ```
+/// let d = pitsil_benches::accuracy::data_dir();
+/// assert!(std::env::var("PITSIL_DATA").is_ok() || d.ends_with("shared/data"));
+/// ```
 pub fn data_dir() -> PathBuf {
     if let Ok(d) = std::env::var("PITSIL_DATA") {
         return PathBuf::from(d);
@@ -43,10 +59,20 @@ pub fn data_dir() -> PathBuf {
 }
 
 /// Distance of the viewpoints from the bounding-box centre, in bounding-box diagonals.
+///
+/// ```
+/// assert_eq!(pitsil_benches::accuracy::VIEW_DISTANCE, 2.5);
+/// ```
 pub const VIEW_DISTANCE: f64 = 2.5;
 
 /// The named view directions (in the file's own coordinates): front `+z`, side `+x`, top `+y`
 /// and a 3/4 view `(1, 0.6, 1)` (45° azimuth, ~23° elevation).
+///
+/// ```
+/// let d = pitsil_benches::accuracy::view_directions();
+/// assert_eq!(d[0], ("front", pitsil_core::DVec3::Z));
+/// assert!(d.iter().all(|(_, v)| (v.length() - 1.0).abs() < 1e-12));
+/// ```
 pub fn view_directions() -> Vec<(&'static str, DVec3)> {
     vec![
         ("front", DVec3::Z),
@@ -57,6 +83,13 @@ pub fn view_directions() -> Vec<(&'static str, DVec3)> {
 }
 
 /// The viewpoints of `points`: bbox centre + [`VIEW_DISTANCE`] · diagonal · direction.
+///
+/// ```
+/// use pitsil_core::DVec3;
+/// let v = pitsil_benches::accuracy::views(&[DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0)]);
+/// // Centre (1, 0, 0), diagonal 2: the front view is 5 units along +z.
+/// assert_eq!(v[0], ("front", DVec3::new(1.0, 0.0, 5.0)));
+/// ```
 pub fn views(points: &[DVec3]) -> Vec<(&'static str, DVec3)> {
     let (c, diag) = centre_and_diagonal(points);
     view_directions()
@@ -67,6 +100,11 @@ pub fn views(points: &[DVec3]) -> Vec<(&'static str, DVec3)> {
 
 /// Distances of the extended viewpoints from the bounding-box centre, in diagonals: near, the
 /// standard [`VIEW_DISTANCE`], far.
+///
+/// ```
+/// use pitsil_benches::accuracy::{EXTENDED_DISTANCES, VIEW_DISTANCE};
+/// assert!(EXTENDED_DISTANCES.contains(&VIEW_DISTANCE));
+/// ```
 pub const EXTENDED_DISTANCES: [f64; 3] = [1.5, VIEW_DISTANCE, 5.0];
 
 /// The 26 extended view directions: the unit vectors towards the faces, edges and corners of
@@ -180,6 +218,12 @@ pub fn best_on_grid(f1: impl Fn(f64) -> f64, start: f64) -> (f64, f64, usize) {
 }
 
 /// Bounding-box centre and diagonal length of `points`.
+///
+/// ```
+/// use pitsil_core::DVec3;
+/// let (c, d) = pitsil_benches::accuracy::centre_and_diagonal(&[DVec3::ZERO, DVec3::new(3.0, 4.0, 0.0)]);
+/// assert_eq!((c, d), (DVec3::new(1.5, 2.0, 0.0), 5.0));
+/// ```
 pub fn centre_and_diagonal(points: &[DVec3]) -> (DVec3, f64) {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
@@ -191,6 +235,11 @@ pub fn centre_and_diagonal(points: &[DVec3]) -> (DVec3, f64) {
 }
 
 /// Precision, recall and F1 of a predicted visible set against the ground truth.
+///
+/// ```
+/// let s = pitsil_benches::accuracy::Scores::default();
+/// assert_eq!(s.f1, 0.0);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Scores {
     /// Fraction of predicted-visible points that are truly visible.
@@ -205,6 +254,12 @@ pub struct Scores {
 
 impl Scores {
     /// Scores of the visible index set `predicted` (any order) against `truth`.
+    ///
+    /// ```
+    /// use pitsil_benches::accuracy::Scores;
+    /// let s = Scores::of(&[0, 1], &[true, false, true, false]);
+    /// assert_eq!((s.precision, s.recall, s.predicted_fraction), (0.5, 0.5, 0.5));
+    /// ```
     pub fn of(predicted: &[u32], truth: &[bool]) -> Self {
         let mut mask = vec![false; truth.len()];
         for &i in predicted {
@@ -238,6 +293,14 @@ impl Scores {
 
 /// The seeded random subsample of `points` keeping each point with probability `fraction`
 /// (order-independent draws from [`pitsil_core::rng::uniform`]).
+///
+/// ```
+/// use pitsil_core::DVec3;
+/// let pts: Vec<DVec3> = (0..1000).map(|i| DVec3::splat(i as f64)).collect();
+/// let q = pitsil_benches::accuracy::subsample(&pts, 0.25, 1);
+/// assert!(q.len() > 200 && q.len() < 300);
+/// assert_eq!(q, pitsil_benches::accuracy::subsample(&pts, 0.25, 1));
+/// ```
 pub fn subsample(points: &[DVec3], fraction: f64, seed: u64) -> Vec<DVec3> {
     points
         .iter()
@@ -248,6 +311,15 @@ pub fn subsample(points: &[DVec3], fraction: f64, seed: u64) -> Vec<DVec3> {
 }
 
 /// The indices kept by [`subsample`] for a cloud of `n` points, ascending.
+///
+/// ```
+/// use pitsil_benches::accuracy::{subsample, subsample_indices};
+/// use pitsil_core::DVec3;
+/// let pts: Vec<DVec3> = (0..500).map(|i| DVec3::splat(i as f64)).collect();
+/// let idx = subsample_indices(pts.len(), 0.5, 3);
+/// let same: Vec<DVec3> = idx.iter().map(|&i| pts[i]).collect();
+/// assert_eq!(same, subsample(&pts, 0.5, 3));
+/// ```
 pub fn subsample_indices(n: usize, fraction: f64, seed: u64) -> Vec<usize> {
     (0..n)
         .filter(|&i| pitsil_core::rng::uniform(seed, i as u64) < fraction)
@@ -256,6 +328,16 @@ pub fn subsample_indices(n: usize, fraction: f64, seed: u64) -> Vec<usize> {
 
 /// Replaces the text between `<!-- NAME:begin -->` and `<!-- NAME:end -->` in the markdown file
 /// `path` with `body` (appending the section when absent).
+///
+/// ```
+/// use pitsil_benches::accuracy::replace_section;
+/// let path = std::env::temp_dir().join(format!("pitsil-replace-section-{}.md", std::process::id()));
+/// std::fs::write(&path, "# T\n\n<!-- s:begin -->\nold\n<!-- s:end -->\ntail\n").unwrap();
+/// replace_section(&path, "s", "new").unwrap();
+/// let text = std::fs::read_to_string(&path).unwrap();
+/// assert!(text.contains("<!-- s:begin -->\nnew\n<!-- s:end -->\ntail"));
+/// std::fs::remove_file(&path).unwrap();
+/// ```
 pub fn replace_section(path: &Path, name: &str, body: &str) -> std::io::Result<()> {
     let begin = format!("<!-- {name}:begin -->");
     let end = format!("<!-- {name}:end -->");

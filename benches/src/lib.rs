@@ -16,6 +16,13 @@ use pitsil_core::DVec3;
 use pitsil_core::rng::SplitMix64;
 
 /// `n` points uniform in `[1,3]^3` inverted with γ = −1e−5 about the origin, plus the origin.
+///
+/// ```
+/// let pts = pitsil_benches::thin_shell(100, 3);
+/// // The last point is the origin, the others are inverted into a shell near radius 1.
+/// assert_eq!(pts[100], pitsil_core::DVec3::ZERO);
+/// assert!(pts[..100].iter().all(|p| (p.length() - 1.0).abs() < 1e-4));
+/// ```
 pub fn thin_shell(n: usize, seed: u64) -> Vec<DVec3> {
     let mut r = SplitMix64(seed);
     let mut v: Vec<DVec3> = (0..n)
@@ -33,6 +40,11 @@ pub fn thin_shell(n: usize, seed: u64) -> Vec<DVec3> {
 }
 
 /// `n` points uniform on the unit sphere.
+///
+/// ```
+/// let pts = pitsil_benches::sphere(100, 1);
+/// assert!(pts.iter().all(|p| (p.length() - 1.0).abs() < 1e-12));
+/// ```
 pub fn sphere(n: usize, seed: u64) -> Vec<DVec3> {
     let mut r = SplitMix64(seed);
     (0..n)
@@ -51,6 +63,11 @@ pub fn sphere(n: usize, seed: u64) -> Vec<DVec3> {
 }
 
 /// `n` points uniform in the cube `[-1, 1]^3`.
+///
+/// ```
+/// let pts = pitsil_benches::cube(100, 1);
+/// assert!(pts.iter().all(|p| p.abs().max_element() <= 1.0));
+/// ```
 pub fn cube(n: usize, seed: u64) -> Vec<DVec3> {
     let mut r = SplitMix64(seed);
     (0..n)

@@ -18,6 +18,17 @@ use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 /// A triangle mesh: vertex positions and triangles as vertex-index triples.
+///
+/// ```
+/// use pitsil_benches::mesh::Mesh;
+/// use pitsil_core::DVec3;
+/// // A tetrahedron.
+/// let m = Mesh {
+///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+///     triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+/// };
+/// assert_eq!(m.bbox(), (DVec3::ZERO, DVec3::ONE));
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
     /// Vertex positions.
@@ -27,6 +38,11 @@ pub struct Mesh {
 }
 
 /// What [`Mesh::cleaned`] removed.
+///
+/// ```
+/// let s = pitsil_benches::mesh::CleanStats::default();
+/// assert_eq!(s.welded + s.unreferenced + s.degenerate_triangles, 0);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct CleanStats {
     /// Vertices merged into an earlier exact duplicate.
@@ -39,6 +55,17 @@ pub struct CleanStats {
 
 impl Mesh {
     /// Axis-aligned bounding box `(min, max)` of the vertices.
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_core::DVec3;
+    /// // A tetrahedron.
+    /// let m = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+    ///     triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    /// };
+    /// assert_eq!(m.bbox(), (DVec3::ZERO, DVec3::ONE));
+    /// ```
     pub fn bbox(&self) -> (DVec3, DVec3) {
         let mut lo = DVec3::splat(f64::INFINITY);
         let mut hi = DVec3::splat(f64::NEG_INFINITY);
@@ -52,6 +79,19 @@ impl Mesh {
     /// Area-weighted vertex normals (unit length; zero for isolated vertices), oriented by the
     /// face winding and flipped as a whole when the enclosed signed volume is negative (so they
     /// point outward on a consistently wound closed mesh, whichever winding the file uses).
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_core::DVec3;
+    /// // A tetrahedron.
+    /// let m = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+    ///     triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    /// };
+    /// let n = m.vertex_normals();
+    /// // Outward: the corner at the origin points towards −(1, 1, 1).
+    /// assert!(n[0].dot(DVec3::ONE) < 0.0 && (n[0].length() - 1.0).abs() < 1e-12);
+    /// ```
     pub fn vertex_normals(&self) -> Vec<DVec3> {
         let mut n = vec![DVec3::ZERO; self.vertices.len()];
         let mut volume = 0.0;
@@ -70,6 +110,19 @@ impl Mesh {
     /// The umbrella operator at each vertex: mean of its triangle neighbours (each triangle
     /// contributes its two other corners) minus the vertex. Its component along the outward
     /// normal is negative on convex and positive on concave surface.
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_core::DVec3;
+    /// // A tetrahedron.
+    /// let m = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::Z],
+    ///     triangles: vec![[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    /// };
+    /// let (u, n) = (m.umbrella(), m.vertex_normals());
+    /// // Convex corners: the umbrella points inward.
+    /// assert!((0..4).all(|i| u[i].dot(n[i]) < 0.0));
+    /// ```
     pub fn umbrella(&self) -> Vec<DVec3> {
         let mut sum = vec![DVec3::ZERO; self.vertices.len()];
         let mut cnt = vec![0u32; self.vertices.len()];
@@ -88,6 +141,19 @@ impl Mesh {
     }
 
     /// Welds exact duplicate vertices, drops unreferenced vertices and degenerate triangles.
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_core::DVec3;
+    /// // Vertex 3 duplicates vertex 0; vertex 4 is referenced by no triangle.
+    /// let m = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::ZERO, DVec3::Z],
+    ///     triangles: vec![[0, 1, 2], [3, 2, 1]],
+    /// };
+    /// let (clean, stats) = m.cleaned();
+    /// assert_eq!(clean.vertices.len(), 3);
+    /// assert_eq!((stats.welded, stats.unreferenced), (1, 1));
+    /// ```
     pub fn cleaned(&self) -> (Mesh, CleanStats) {
         let mut stats = CleanStats::default();
         // Weld: first occurrence of each exact position (bit pattern, with -0 == 0) wins.
@@ -145,6 +211,15 @@ impl Mesh {
 }
 
 /// Loads a mesh from `path` (format from the extension; `.gz` is decompressed first).
+///
+/// ```
+/// let path = std::env::temp_dir().join(format!("pitsil-load-{}.off", std::process::id()));
+/// std::fs::write(&path, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n").unwrap();
+/// let m = pitsil_benches::mesh::load(&path).unwrap();
+/// assert_eq!((m.vertices.len(), m.triangles.len()), (3, 1));
+/// std::fs::remove_file(&path).unwrap();
+/// assert!(pitsil_benches::mesh::load(std::path::Path::new("missing.off")).is_err());
+/// ```
 pub fn load(path: &Path) -> Result<Mesh, String> {
     let name = path
         .file_name()

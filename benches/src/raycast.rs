@@ -23,9 +23,17 @@ use pitsil_core::DVec3;
 use rayon::prelude::*;
 
 /// Largest number of triangles in a leaf.
+///
+/// ```
+/// assert!(pitsil_benches::raycast::LEAF_SIZE >= 1);
+/// ```
 pub const LEAF_SIZE: usize = 4;
 
 /// Hits at `t ≥ 1 − T_EPS` along the segment from the viewpoint to a vertex are ignored.
+///
+/// ```
+/// assert!(pitsil_benches::raycast::T_EPS < 1e-3);
+/// ```
 pub const T_EPS: f64 = 1e-6;
 
 /// One BVH node: a box and either two children (`count == 0`, left child at `index`, right
@@ -39,6 +47,19 @@ struct Node {
 }
 
 /// A BVH over a mesh's triangles for any-hit segment queries.
+///
+/// ```
+/// use pitsil_benches::mesh::Mesh;
+/// use pitsil_benches::raycast::Bvh;
+/// use pitsil_core::DVec3;
+/// // A unit square in the plane z = 0.
+/// let square = Mesh {
+///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+///     triangles: vec![[0, 1, 2], [0, 2, 3]],
+/// };
+/// let bvh = Bvh::new(&square);
+/// assert!(bvh.occluded(DVec3::new(0.5, 0.5, 1.0), DVec3::new(0.0, 0.0, -2.0), 1.0, u32::MAX));
+/// ```
 pub struct Bvh {
     nodes: Vec<Node>,
     /// Triangle corners, in leaf order.
@@ -49,6 +70,20 @@ pub struct Bvh {
 
 impl Bvh {
     /// Builds the hierarchy over `mesh`'s triangles.
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_benches::raycast::Bvh;
+    /// use pitsil_core::DVec3;
+    /// // A unit square in the plane z = 0.
+    /// let square = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+    ///     triangles: vec![[0, 1, 2], [0, 2, 3]],
+    /// };
+    /// let bvh = Bvh::new(&square);
+    /// // A segment beside the square hits nothing.
+    /// assert!(!bvh.occluded(DVec3::new(2.0, 0.5, 1.0), DVec3::new(0.0, 0.0, -2.0), 1.0, u32::MAX));
+    /// ```
     pub fn new(mesh: &Mesh) -> Self {
         let n = mesh.triangles.len();
         let corners = |t: &[u32; 3]| t.map(|i| mesh.vertices[i as usize]);
@@ -120,12 +155,44 @@ impl Bvh {
 
     /// Does the segment `origin + t·dir`, `0 < t < t_max`, hit a triangle not incident to
     /// vertex `skip` (pass `u32::MAX` to skip none)?
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_benches::raycast::Bvh;
+    /// use pitsil_core::DVec3;
+    /// // A unit square in the plane z = 0.
+    /// let square = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+    ///     triangles: vec![[0, 1, 2], [0, 2, 3]],
+    /// };
+    /// let bvh = Bvh::new(&square);
+    /// let (o, d) = (DVec3::new(0.5, 0.5, 1.0), DVec3::new(0.0, 0.0, -2.0));
+    /// assert!(bvh.occluded(o, d, 1.0, u32::MAX));
+    /// // The segment stops before the square.
+    /// assert!(!bvh.occluded(o, d, 0.4, u32::MAX));
+    /// ```
     pub fn occluded(&self, origin: DVec3, dir: DVec3, t_max: f64, skip: u32) -> bool {
         self.occluded_except(origin, dir, t_max, |ids| ids.contains(&skip))
     }
 
     /// Does the segment `origin + t·dir`, `0 < t < t_max`, hit a triangle (given by its vertex
     /// indices) for which `skip` is false?
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_benches::raycast::Bvh;
+    /// use pitsil_core::DVec3;
+    /// // A unit square in the plane z = 0.
+    /// let square = Mesh {
+    ///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+    ///     triangles: vec![[0, 1, 2], [0, 2, 3]],
+    /// };
+    /// let bvh = Bvh::new(&square);
+    /// let (o, d) = (DVec3::new(0.25, 0.1, 1.0), DVec3::new(0.0, 0.0, -2.0));
+    /// assert!(bvh.occluded_except(o, d, 1.0, |_| false));
+    /// // Skipping the triangle it crosses.
+    /// assert!(!bvh.occluded_except(o, d, 1.0, |ids| *ids == [0, 1, 2]));
+    /// ```
     pub fn occluded_except(
         &self,
         origin: DVec3,
@@ -180,6 +247,15 @@ fn slab_hit(lo: DVec3, hi: DVec3, origin: DVec3, inv: DVec3, t_max: f64) -> bool
 
 /// Möller–Trumbore: the parameter `t` at which `origin + t·dir` meets the triangle (edges
 /// included), or `None` when it misses or is parallel to the triangle's plane.
+///
+/// ```
+/// use pitsil_benches::raycast::ray_triangle;
+/// use pitsil_core::DVec3;
+/// let tri = [DVec3::ZERO, DVec3::X, DVec3::Y];
+/// let t = ray_triangle(DVec3::new(0.2, 0.2, 1.0), DVec3::new(0.0, 0.0, -1.0), &tri);
+/// assert!((t.unwrap() - 1.0).abs() < 1e-12);
+/// assert_eq!(ray_triangle(DVec3::new(2.0, 2.0, 1.0), DVec3::new(0.0, 0.0, -1.0), &tri), None);
+/// ```
 #[inline]
 pub fn ray_triangle(origin: DVec3, dir: DVec3, tri: &[DVec3; 3]) -> Option<f64> {
     let e1 = tri[1] - tri[0];
@@ -205,6 +281,20 @@ pub fn ray_triangle(origin: DVec3, dir: DVec3, tri: &[DVec3; 3]) -> Option<f64> 
 
 /// Ground-truth visibility of every vertex of `mesh` from `viewpoint` (see the module docs),
 /// computed in parallel.
+///
+/// ```
+/// use pitsil_benches::mesh::Mesh;
+/// use pitsil_benches::raycast::{ground_truth, Bvh};
+/// use pitsil_core::DVec3;
+/// // A unit square in the plane z = 0.
+/// let square = Mesh {
+///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+///     triangles: vec![[0, 1, 2], [0, 2, 3]],
+/// };
+/// let bvh = Bvh::new(&square);
+/// // Every corner is visible from above, none is hidden.
+/// assert_eq!(ground_truth(&square, &bvh, DVec3::new(0.5, 0.5, 3.0)), vec![true; 4]);
+/// ```
 pub fn ground_truth(mesh: &Mesh, bvh: &Bvh, viewpoint: DVec3) -> Vec<bool> {
     mesh.vertices
         .par_iter()
@@ -217,6 +307,22 @@ pub fn ground_truth(mesh: &Mesh, bvh: &Bvh, viewpoint: DVec3) -> Vec<bool> {
 /// segment from the viewpoint to its clean source point hits no triangle before
 /// `t = 1 − T_EPS`, ignoring its own triangle. For a noisy sample this is the visibility the
 /// scanned surface point would have had, whatever the noise did to it. Computed in parallel.
+///
+/// ```
+/// use pitsil_benches::mesh::Mesh;
+/// use pitsil_benches::raycast::{sample_ground_truth, Bvh};
+/// use pitsil_benches::sampling::{sample_surface, Noise};
+/// use pitsil_core::DVec3;
+/// // A unit square in the plane z = 0.
+/// let square = Mesh {
+///     vertices: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y],
+///     triangles: vec![[0, 1, 2], [0, 2, 3]],
+/// };
+/// let bvh = Bvh::new(&square);
+/// let s = sample_surface(&square, 100, 1, Noise::Normal(0.01));
+/// // The clean samples lie on the square: all visible from either side.
+/// assert!(sample_ground_truth(&square, &bvh, &s, DVec3::new(0.5, 0.5, -3.0)).iter().all(|&v| v));
+/// ```
 pub fn sample_ground_truth(mesh: &Mesh, bvh: &Bvh, sample: &SurfaceSample, viewpoint: DVec3) -> Vec<bool> {
     sample
         .clean

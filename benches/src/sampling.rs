@@ -32,6 +32,11 @@ use pitsil_core::rng::uniform;
 use pitsil_core::DVec3;
 
 /// Noise added to surface samples; `σ` is a fraction of the bounding-box diagonal.
+///
+/// ```
+/// use pitsil_benches::sampling::Noise;
+/// assert_eq!(Noise::Normal(0.001).sigma(), 0.001);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Noise {
     /// No noise.
@@ -44,6 +49,12 @@ pub enum Noise {
 
 impl Noise {
     /// `σ` as a fraction of the diagonal (0 for [`Noise::None`]).
+    ///
+    /// ```
+    /// use pitsil_benches::sampling::Noise;
+    /// assert_eq!(Noise::None.sigma(), 0.0);
+    /// assert_eq!(Noise::Isotropic(0.02).sigma(), 0.02);
+    /// ```
     pub fn sigma(self) -> f64 {
         match self {
             Noise::None => 0.0,
@@ -52,6 +63,12 @@ impl Noise {
     }
 
     /// Short label for tables: `clean`, `normal 0.02%`, `iso 0.02%`.
+    ///
+    /// ```
+    /// use pitsil_benches::sampling::Noise;
+    /// assert_eq!(Noise::Normal(0.0002).label(), "normal 0.020%");
+    /// assert_eq!(Noise::None.label(), "clean");
+    /// ```
     pub fn label(self) -> String {
         match self {
             Noise::None => "clean".into(),
@@ -79,6 +96,11 @@ pub fn parse_noise(s: &str) -> Option<Noise> {
 }
 
 /// The value of the benchmarks' `--noise` option (exits with status 2 when it is malformed).
+///
+/// ```
+/// use pitsil_benches::sampling::{noise_arg, Noise};
+/// assert_eq!(noise_arg(Some(&"normal:0.0002".to_string())), Noise::Normal(0.0002));
+/// ```
 pub fn noise_arg(arg: Option<&String>) -> Noise {
     match arg.and_then(|s| parse_noise(s)) {
         Some(n) => n,
@@ -90,6 +112,11 @@ pub fn noise_arg(arg: Option<&String>) -> Noise {
 }
 
 /// A surface sample: the (possibly noisy) points, their clean source points and triangles.
+///
+/// ```
+/// let s = pitsil_benches::sampling::SurfaceSample::default();
+/// assert!(s.points.is_empty() && s.clean.is_empty() && s.triangle.is_empty());
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct SurfaceSample {
     /// The sampled points, noise included.
@@ -113,6 +140,17 @@ fn gaussian_pair(u1: f64, u2: f64) -> (f64, f64) {
 /// `n` points sampled uniformly by area from `mesh`'s triangles, with `noise`, seeded.
 ///
 /// A mesh without triangles of positive area gives an empty sample.
+///
+/// ```
+/// use pitsil_benches::mesh::Mesh;
+/// use pitsil_benches::sampling::{sample_surface, Noise};
+/// use pitsil_core::DVec3;
+/// let tri = Mesh { vertices: vec![DVec3::ZERO, DVec3::X, DVec3::Y], triangles: vec![[0, 1, 2]] };
+/// let s = sample_surface(&tri, 500, 1, Noise::None);
+/// assert!(s.points.iter().all(|p| p.z == 0.0 && p.x + p.y <= 1.0 + 1e-12));
+/// assert_eq!(s.points, s.clean);
+/// assert!(sample_surface(&Mesh::default(), 10, 1, Noise::None).points.is_empty());
+/// ```
 pub fn sample_surface(mesh: &Mesh, n: usize, seed: u64, noise: Noise) -> SurfaceSample {
     let corners = |t: &[u32; 3]| t.map(|i| mesh.vertices[i as usize]);
     let mut cumulative = Vec::with_capacity(mesh.triangles.len());

@@ -49,6 +49,20 @@ fn a_sixteenth_preview_keeps_about_the_full_fraction() {
             let preview = reduce_preview(&pts, eye, &o, 16).unwrap();
             assert_eq!(preview.subsample.len(), pts.len().div_ceil(16));
             let ratio = preview.kept_fraction() / full_fraction;
+            let sub: Vec<DVec3> = preview.subsample.iter().map(|&i| pts[i as usize]).collect();
+            println!(
+                "  γv full {:.3e} sub {:.3e}, ρ full {:.3} sub {:.3}, vis {}/{} pits {:?}/{:?} sils {:?}/{:?}",
+                full.gamma_v,
+                preview.reduction.gamma_v,
+                pitsil_core::noise::noise_ratio(&pts),
+                pitsil_core::noise::noise_ratio(&sub),
+                full.visible_count() as f64 / pts.len() as f64,
+                preview.reduction.visible_count() as f64 / sub.len() as f64,
+                full.pit_kept,
+                preview.reduction.pit_kept,
+                full.sil_kept,
+                preview.reduction.sil_kept,
+            );
             println!(
                 "{model} view {az},{el}: full keeps {:.4} of {} points, the 1/16 preview {:.4} of {} (ratio {ratio:.3})",
                 full_fraction,

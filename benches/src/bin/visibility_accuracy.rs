@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p pitsil-benches --bin visibility_accuracy -- [--models a,b] [--no-write] [--dump DIR]
-//!     [--noise normal:S|iso:S --points N] [--extended [--csv FILE [--full-grid]]]
+//!     [--noise normal:S|iso:S --points N] [--extended [--fraction F] [--csv FILE [--full-grid]]]
 //! ```
 //!
 //! `--noise` replaces each mesh's vertices by `N` (default 1,000,000) points sampled by area
@@ -20,14 +20,14 @@
 //! view's ground truth (`NAME.VIEW.gt`, one byte per point) for offline analysis.
 
 use pitsil_benches::accuracy::{
-    best_on_grid, centre_and_diagonal, dense_gamma_grid, data_dir, extended_views, models, replace_section, views,
-    Scores, EXTENDED_DISTANCES, VIEW_DISTANCE,
+    best_on_grid, centre_and_diagonal, data_dir, dense_gamma_grid, extended_views, models, replace_section,
+    subsample_indices, views, Scores, EXTENDED_DISTANCES, VIEW_DISTANCE,
 };
 use pitsil_benches::mesh::{load, CleanStats};
 use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
 use pitsil_benches::sampling::{noise_arg, sample_surface, Noise};
 use pitsil_core::gamma::{auto_gamma, front_sampling, FrontSampling};
-use pitsil_core::{hpr, Inversion};
+use pitsil_core::{hpr, DVec3, Inversion};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -59,6 +59,7 @@ fn main() {
     let mut extended = false;
     let mut csv: Option<PathBuf> = None;
     let mut full_grid = false;
+    let mut fraction = 1.0;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -70,6 +71,7 @@ fn main() {
             "--extended" => extended = true,
             "--csv" => csv = it.next().map(PathBuf::from),
             "--full-grid" => full_grid = true,
+            "--fraction" => fraction = it.next().and_then(|s| s.parse().ok()).expect("--fraction F"),
             other => {
                 eprintln!("unknown argument {other:?}");
                 std::process::exit(2);
@@ -81,7 +83,15 @@ fn main() {
     }
     let dir = data_dir();
     if extended {
-        run_extended(only.as_deref(), noise, points, write, csv.as_deref(), full_grid);
+        run_extended(
+            only.as_deref(),
+            noise,
+            points,
+            write,
+            csv.as_deref(),
+            full_grid,
+            fraction,
+        );
         return;
     }
     let mut rows = Vec::new();
@@ -354,9 +364,13 @@ fn run_extended(
     write: bool,
     csv: Option<&std::path::Path>,
     full_grid: bool,
+    fraction: f64,
 ) {
     let mut cases: Vec<Case> = Vec::new();
     let mut model_names = Vec::new();
+    if let Some(path) = csv {
+        std::fs::write(path, "").expect("write --csv");
+    }
     for model in models() {
         if let Some(o) = only {
             if !o.iter().any(|m| model.name.starts_with(m.as_str())) {
@@ -373,16 +387,26 @@ fn run_extended(
         };
         let bvh = Bvh::new(&mesh);
         let sample = (noise != Noise::None).then(|| sample_surface(&mesh, points, 2, noise));
-        let cloud = sample.as_ref().map_or(&mesh.vertices, |s| &s.points);
+        let keep = subsample_indices(
+            sample.as_ref().map_or(mesh.vertices.len(), |s| s.points.len()),
+            fraction,
+            1,
+        );
+        let cloud: Vec<DVec3> = {
+            let all = sample.as_ref().map_or(&mesh.vertices, |s| &s.points);
+            keep.iter().map(|&i| all[i]).collect()
+        };
+        let cloud = &cloud;
         let views = extended_views(&mesh.vertices);
         let mut done: Vec<Case> = views
             .par_iter()
             .map(|(view, c)| {
                 let c = *c;
-                let gt = match &sample {
+                let gt_all = match &sample {
                     Some(s) => sample_ground_truth(&mesh, &bvh, s, c),
                     None => ground_truth(&mesh, &bvh, c),
                 };
+                let gt: Vec<bool> = keep.iter().map(|&i| gt_all[i]).collect();
                 let score = |g: f64| {
                     hpr(cloud, c, Inversion::Exponential { gamma: g })
                         .map(|v| Scores::of(&v, &gt))
@@ -424,35 +448,17 @@ fn run_extended(
             done.len(),
             t0.elapsed().as_secs_f64()
         );
+        if let Some(path) = csv {
+            let mut f = std::fs::OpenOptions::new()
+                .create(true)
+                .append(true)
+                .open(path)
+                .expect("open --csv");
+            std::io::Write::write_all(&mut f, csv_rows(&done, cases.is_empty()).as_bytes())
+                .expect("write --csv");
+        }
         model_names.push(model.name.to_string());
         cases.append(&mut done);
-    }
-    if let Some(path) = csv {
-        let mut out = String::from(
-            "model,view,auto_gamma,auto_precision,auto_recall,auto_f1,best_gamma,best_f1,\
-             solid_angle,front_points,points,depth_range,curve\n",
-        );
-        for c in &cases {
-            let (omega, nf, n) = c
-                .sampling
-                .map_or((f64::NAN, 0, 0), |s| (s.solid_angle, s.front_points, s.points));
-            let curve: Vec<String> = c.curve.iter().map(|f| format!("{f:.4}")).collect();
-            let _ = writeln!(
-                out,
-                "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{}",
-                c.model,
-                c.view,
-                c.auto_gamma,
-                c.auto.precision,
-                c.auto.recall,
-                c.auto.f1,
-                c.best_gamma,
-                c.best_f1,
-                c.depth_range,
-                curve.join(";")
-            );
-        }
-        std::fs::write(path, out).expect("write --csv");
     }
     let md = render_extended(&cases, &model_names, noise, points);
     println!("{md}");
@@ -507,7 +513,11 @@ fn render_extended(cases: &[Case], model_names: &[String], noise: Noise, points:
         }
         let gap = |c: &Case| c.auto.f1 - c.best_f1;
         let met = mine.iter().filter(|c| gap(c) >= -TARGET).count();
-        let worst = mine.iter().copied().min_by(|a, b| gap(a).total_cmp(&gap(b))).expect("non-empty");
+        let worst = mine
+            .iter()
+            .copied()
+            .min_by(|a, b| gap(a).total_cmp(&gap(b)))
+            .expect("non-empty");
         let n = mine.len() as f64;
         let _ = writeln!(
             s,
@@ -529,4 +539,36 @@ fn render_extended(cases: &[Case], model_names: &[String], noise: Noise, points:
         "\nTarget met on {all_met} of {all} model/viewpoint cases; worst auto − best fixed: {all_worst:+.3}."
     );
     s
+}
+
+/// The `--csv` rows of `cases`, with the header when `header`.
+fn csv_rows(cases: &[Case], header: bool) -> String {
+    let mut out = String::new();
+    if header {
+        out.push_str(
+            "model,view,auto_gamma,auto_precision,auto_recall,auto_f1,best_gamma,best_f1,\
+             solid_angle,front_points,points,depth_range,curve\n",
+        );
+    }
+    for c in cases {
+        let (omega, nf, n) = c
+            .sampling
+            .map_or((f64::NAN, 0, 0), |s| (s.solid_angle, s.front_points, s.points));
+        let curve: Vec<String> = c.curve.iter().map(|f| format!("{f:.4}")).collect();
+        let _ = writeln!(
+            out,
+            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{}",
+            c.model,
+            c.view,
+            c.auto_gamma,
+            c.auto.precision,
+            c.auto.recall,
+            c.auto.f1,
+            c.best_gamma,
+            c.best_f1,
+            c.depth_range,
+            curve.join(";")
+        );
+    }
+    out
 }

@@ -34,19 +34,40 @@
 //!    `1 + α·h_θ` of the cell's nearest one (`h_θ` the cell's angular size, `α =`
 //!    [`FRONT_SLOPE`], i.e. surfaces up to ~63° from facing the viewer count as front). This count
 //!    `n_f` follows the ray-cast visible count within ~20% on the benchmark meshes.
-//! 4. The front angular spacing is `δ = √(Ω / n_f)` and
+//! 4. The front angular spacing is `δ = √(Ω / n_f)`, the log-depth range is
+//!    `D = ln(r_max / r_min)` over all points, and
 //!
-//!    `γv = −K · δ^{5/3}`, with `K =` [`AUTO_K`] `= 7`,
+//!    `γv = −K · δ^{5/3} · D^{−2/3}`, with `K =` [`AUTO_K`] `= 2.7`,
 //!
-//!    clamped to [[`GAMMA_MIN`], [`GAMMA_MAX`]].
+//!    `D` clamped to [[`DEPTH_RANGE_MIN`], [`DEPTH_RANGE_MAX`]] (the range the fit covers) and
+//!    γv clamped to [[`GAMMA_MIN`], [`GAMMA_MAX`]].
 //!
-//! `K` and the exponent were fitted on a dense γ sweep (17 values, −1e−6…−1e−2) of visibility F1
-//! against ray-cast ground truth: 10 meshes (10k–437k vertices) × 4 views, plus a random quarter
-//! of each (80 cases; `benches/ACCURACY.md`). Every exponent from ~1.45 to ~1.85 admits a `K`
-//! putting all 80 cases within 0.02 F1 of the best of the sweep {−1e−5, −3e−5, −1e−4, −3e−4,
-//! −1e−3}; 5/3 is near the middle, and `K ∈ [5.9, 8.0]` works for it. Dividing by the log-depth
-//! range `ln(r_max/r_min)` (suggested by `Δ` above) did not improve the fit: the depth gaps that
-//! matter are local (rims, thin parts), not the overall range.
+//! **Why `D`.** Both error mechanisms above scale like `1/r` when the same cloud is seen from
+//! farther away: the leak bound `|γ| ≳ δ²/(8Δ)` has `δ ∝ 1/r` and `Δ ∝ 1/r`, the concavity bound
+//! (radius below `|γ|·r` dropped) is `|γ| ∝ 1/r` for a fixed shape. `δ^{5/3}` alone falls like
+//! `r^{−5/3}`, too strong near the cloud and too weak far from it (at 1.5 diagonals it keeps
+//! only 70–80% of the visible points of the maxplanck and rocker meshes, at 5 diagonals it leaks
+//! on the rocker arm's thin parts). `D ∝ 1/r` too, and it measures the depth gaps `Δ` of the leak
+//! bound where the view looks along a long axis (large `D`, deep gaps: a weaker γ suffices) or
+//! across a flat part (small `D`, shallow gaps behind thin parts: a stronger γ is needed), so
+//! `D^{−2/3}` restores the `1/r` scaling and keeps the density exponent 5/3 (`D` does not depend
+//! on the sampling).
+//!
+//! **Fit.** `K` and the exponents were fitted on the F1 of the dense γ grid `−10^(−6+k/4)`,
+//! `k = 0…16`, against ray-cast ground truth, from 78 viewpoints per mesh (the 26 directions to
+//! the faces, edges and corners of a cube, at 1.5, 2.5 and 5 bounding-box diagonals), on 9 meshes
+//! (10k–134k vertices) and a random quarter of each: 1404 cases
+//! (`visibility_accuracy --extended --full-grid --csv`, `--fraction 0.25`; `benches/ACCURACY.md`).
+//! Over the exponents of `δ` (1.25–2), `Ω` (−1–0) and `D` (−1–1), the best counts of cases within
+//! 0.02 F1 of the grid's best lie at a `δ` exponent of 1.5–1.75 and a `D` exponent of −1/3 to
+//! −5/6; `(5/3, −2/3)` with `K = 2.7` is among them (1358 of 1404 with F1 interpolated on the
+//! grid) and needs no `Ω` term; `K ∈ [2.6, 2.8]` gives nearly the same count. `δ^{5/3}` alone is
+//! best at 1267 of 1404.
+//!
+//! A global estimate of this kind does not capture everything: from some viewpoints (the
+//! maxplanck bust from below and nefertiti from behind, at 1.5 diagonals) the best γ is 3–5 times
+//! off what `δ` and `D` predict, and those views stay below the 0.02 target
+//! (`benches/ACCURACY.md`, "Visibility accuracy from 78 viewpoints").
 //!
 //! The cost is O(n log n) (a few sorts of `n` cell keys); the result is deterministic and
 //! invariant to the order of the points.
@@ -73,7 +94,8 @@
 //! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.15` (`ε*/σ ≥ 1/(2K) ≈ 3.3`),
 //!
 //! applied as one factor on all pit levels (set by the weakest one, so the levels keep their
-//! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`). `ρ` is measured by local quadric
+//! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`, [`REFERENCE_K`]: the value of
+//! `K·D^{−2/3}` at the standard benchmark views). `ρ` is measured by local quadric
 //! fits of 16 nearest neighbours (a plane fit reads the curvature of coarse clean meshes as
 //! noise). On the 10 clean benchmark meshes and their random quarters `K·δ/ρ` stays above the
 //! first pit level's 3e−3 (smallest: armadillo-15k, ~3.5e−3), so clean clouds are unchanged; on
@@ -115,11 +137,25 @@ use crate::noise::noise_ratio;
 use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
-/// The constant `K` of `γv = −K·δ^{5/3}`.
-pub const AUTO_K: f64 = 7.0;
+/// The constant `K` of `γv = −K·δ^{5/3}·D^{−2/3}`.
+pub const AUTO_K: f64 = 2.7;
 
-/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}`.
+/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}·D^{−2/3}`.
 pub const AUTO_EXPONENT: f64 = 5.0 / 3.0;
+
+/// The exponent of the log-depth range `D` in `γv = −K·δ^{5/3}·D^{−2/3}`.
+pub const DEPTH_EXPONENT: f64 = 2.0 / 3.0;
+
+/// Smallest log-depth range `D` used by the formula (smaller ranges are raised to it).
+pub const DEPTH_RANGE_MIN: f64 = 0.05;
+
+/// Largest log-depth range `D` used by the formula (larger ranges are lowered to it).
+pub const DEPTH_RANGE_MAX: f64 = 1.0;
+
+/// `K·D^{−2/3}` at the benchmark's standard views (`D ≈ 0.24`): the constant that turns an
+/// automatic γv back into the front spacing it stands for, `δ = (|γv| / 7)^{3/5}`, in the noise
+/// cap of the pit exponents.
+pub const REFERENCE_K: f64 = 7.0;
 
 /// Most negative γv that [`auto_gamma`] returns.
 pub const GAMMA_MIN: f64 = -1e-1;
@@ -143,7 +179,7 @@ pub const NOISE_PIT_K: f64 = 0.15;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
 /// noise-to-spacing ratio `rho` whose automatic γv is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
-/// `δ = (|γv|/K_γ)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
+/// `δ = (|γv|/`[`REFERENCE_K`]`)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
 /// documentation).
 ///
 /// ```
@@ -155,7 +191,7 @@ pub const NOISE_PIT_K: f64 = 0.15;
 /// assert!(s > 0.03 && s < 0.15, "{s}");
 /// ```
 pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
-    let delta = (gamma_v.abs() / AUTO_K).powf(1.0 / AUTO_EXPONENT);
+    let delta = (gamma_v.abs() / REFERENCE_K).powf(1.0 / AUTO_EXPONENT);
     let cap = NOISE_PIT_K * delta / rho;
     if cap.is_finite() && cap < weakest_pit.abs() {
         cap / weakest_pit.abs()
@@ -262,6 +298,8 @@ pub struct FrontSampling {
     pub front_points: usize,
     /// Points used (finite and different from the viewpoint).
     pub points: usize,
+    /// Log-depth range `D = ln(r_max / r_min)` of the distances from the viewpoint.
+    pub depth_range: f64,
 }
 
 impl FrontSampling {
@@ -269,7 +307,7 @@ impl FrontSampling {
     ///
     /// ```
     /// use pitsil_core::gamma::FrontSampling;
-    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000 };
+    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
     /// assert!((s.spacing() - 0.002).abs() < 1e-12);
     /// ```
     pub fn spacing(&self) -> f64 {
@@ -327,6 +365,9 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
         })
         .collect();
     let n = dirs.len() as f64;
+    let (r_min, r_max) = dirs
+        .iter()
+        .fold((f64::INFINITY, 0f64), |(lo, hi), d| (lo.min(d.r), hi.max(d.r)));
 
     // Initial cell size from the cone the cloud fills (solid angle 2π(1 − cos θmax)), refined so
     // that occupied cells hold POINTS_PER_CELL points on average.
@@ -388,6 +429,7 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
         solid_angle,
         front_points: front,
         points: dirs.len(),
+        depth_range: (r_max / r_min).ln(),
     })
 }
 
@@ -413,12 +455,13 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
 ///
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling};
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000 };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
 /// let g = gamma_of_sampling(&s);
 /// assert!(g < -1e-5 && g > -1e-3, "{g}");
 /// ```
 pub fn gamma_of_sampling(s: &FrontSampling) -> f64 {
-    let g = -AUTO_K * s.spacing().powf(AUTO_EXPONENT);
+    let depth = s.depth_range.clamp(DEPTH_RANGE_MIN, DEPTH_RANGE_MAX);
+    let g = -AUTO_K * s.spacing().powf(AUTO_EXPONENT) * depth.powf(-DEPTH_EXPONENT);
     if g.is_finite() {
         g.clamp(GAMMA_MIN, GAMMA_MAX)
     } else {
@@ -462,7 +505,10 @@ mod tests {
             .collect();
         let g = auto_gamma(&pts, DVec3::ZERO);
         // Ω = 4π over ~5000 front points: δ ≈ 0.05.
-        let expect = -AUTO_K * (4.0 * std::f64::consts::PI / 5000.0).sqrt().powf(AUTO_EXPONENT);
+        // Depths 3–3.06: D is raised to DEPTH_RANGE_MIN.
+        let expect = -AUTO_K
+            * (4.0 * std::f64::consts::PI / 5000.0).sqrt().powf(AUTO_EXPONENT)
+            * DEPTH_RANGE_MIN.powf(-DEPTH_EXPONENT);
         assert!((g / expect - 1.0).abs() < 0.3, "{g} vs {expect}");
         pts.reverse();
         assert_eq!(g, auto_gamma(&pts, DVec3::ZERO));
