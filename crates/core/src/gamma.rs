@@ -37,7 +37,7 @@
 //! 4. The front angular spacing is `δ = √(Ω / n_f)`, the log-depth range is
 //!    `D = ln(r_max / r_min)` over all points, and
 //!
-//!    `γv = −K · δ^{5/3} · D^{−2/3}`, with `K =` [`AUTO_K`] `= 2.7`,
+//!    `γv = −K · δ^{5/3} · D^{−1/2}`, with `K =` [`AUTO_K`] `= 3.2`,
 //!
 //!    `D` clamped to [[`DEPTH_RANGE_MIN`], [`DEPTH_RANGE_MAX`]] (the range the fit covers) and
 //!    γv clamped to [[`GAMMA_MIN`], [`GAMMA_MAX`]].
@@ -50,8 +50,8 @@
 //! on the rocker arm's thin parts). `D ∝ 1/r` too, and it measures the depth gaps `Δ` of the leak
 //! bound where the view looks along a long axis (large `D`, deep gaps: a weaker γ suffices) or
 //! across a flat part (small `D`, shallow gaps behind thin parts: a stronger γ is needed), so
-//! `D^{−2/3}` restores the `1/r` scaling and keeps the density exponent 5/3 (`D` does not depend
-//! on the sampling).
+//! `D^{−1/2}` brings the distance scaling to `r^{−7/6}`, near `1/r`, and keeps the density
+//! exponent 5/3 (`D` does not depend on the sampling).
 //!
 //! **Fit.** `K` and the exponents were fitted on the F1 of the dense γ grid `−10^(−6+k/4)`,
 //! `k = 0…16`, against ray-cast ground truth, from 78 viewpoints per mesh (the 26 directions to
@@ -60,9 +60,10 @@
 //! (`visibility_accuracy --extended --full-grid --csv`, `--fraction 0.25`; `benches/ACCURACY.md`).
 //! Over the exponents of `δ` (1.25–2), `Ω` (−1–0) and `D` (−1–1), the best counts of cases within
 //! 0.02 F1 of the grid's best lie at a `δ` exponent of 1.5–1.75 and a `D` exponent of −1/3 to
-//! −5/6; `(5/3, −2/3)` with `K = 2.7` is among them (1358 of 1404 with F1 interpolated on the
-//! grid) and needs no `Ω` term; `K ∈ [2.6, 2.8]` gives nearly the same count. `δ^{5/3}` alone is
-//! best at 1267 of 1404.
+//! −5/6, with no gain from an `Ω` term. With `δ^{5/3}`: `D^{−1/2}`, `K = 3.2` puts 1354 of the
+//! 1404 cases within 0.02 (F1 interpolated on the grid; worst −0.075) and every standard view of
+//! the full meshes; `D^{−2/3}` reaches 1358 (`K = 2.7`) but misses two standard views; `K` from
+//! 3.0 to 3.4 gives 1339–1356. `δ^{5/3}` alone reaches 1267 at best.
 //!
 //! A global estimate of this kind does not capture everything: from some viewpoints (the
 //! maxplanck bust from below and nefertiti from behind, at 1.5 diagonals) the best γ is 3–5 times
@@ -95,7 +96,7 @@
 //!
 //! applied as one factor on all pit levels (set by the weakest one, so the levels keep their
 //! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`, [`REFERENCE_K`]: the value of
-//! `K·D^{−2/3}` at the standard benchmark views). `ρ` is measured by local quadric
+//! `K·D^{−1/2}` at the standard benchmark views). `ρ` is measured by local quadric
 //! fits of 16 nearest neighbours (a plane fit reads the curvature of coarse clean meshes as
 //! noise). On the 10 clean benchmark meshes and their random quarters `K·δ/ρ` stays above the
 //! first pit level's 3e−3 (smallest: armadillo-15k, ~3.5e−3), so clean clouds are unchanged; on
@@ -137,14 +138,14 @@ use crate::noise::noise_ratio;
 use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
-/// The constant `K` of `γv = −K·δ^{5/3}·D^{−2/3}`.
-pub const AUTO_K: f64 = 2.7;
+/// The constant `K` of `γv = −K·δ^{5/3}·D^{−1/2}`.
+pub const AUTO_K: f64 = 3.2;
 
-/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}·D^{−2/3}`.
+/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}·D^{−1/2}`.
 pub const AUTO_EXPONENT: f64 = 5.0 / 3.0;
 
-/// The exponent of the log-depth range `D` in `γv = −K·δ^{5/3}·D^{−2/3}`.
-pub const DEPTH_EXPONENT: f64 = 2.0 / 3.0;
+/// The exponent of the log-depth range `D` in `γv = −K·δ^{5/3}·D^{−1/2}`.
+pub const DEPTH_EXPONENT: f64 = 0.5;
 
 /// Smallest log-depth range `D` used by the formula (smaller ranges are raised to it).
 pub const DEPTH_RANGE_MIN: f64 = 0.05;
@@ -152,7 +153,7 @@ pub const DEPTH_RANGE_MIN: f64 = 0.05;
 /// Largest log-depth range `D` used by the formula (larger ranges are lowered to it).
 pub const DEPTH_RANGE_MAX: f64 = 1.0;
 
-/// `K·D^{−2/3}` at the benchmark's standard views (`D ≈ 0.24`): the constant that turns an
+/// `K·D^{−1/2}` at the benchmark's standard views (`D ≈ 0.2`): the constant that turns an
 /// automatic γv back into the front spacing it stands for, `δ = (|γv| / 7)^{3/5}`, in the noise
 /// cap of the pit exponents.
 pub const REFERENCE_K: f64 = 7.0;
