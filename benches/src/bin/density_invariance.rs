@@ -294,7 +294,7 @@ fn main() {
             kmax = kmax.max(a.kept).max(b.kept);
             let pct = |x: f64| format!("{:.1}%", 100.0 * x);
             let line = format!(
-                "| {} | {view} | {:.3} / {:.3} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% | {:.2} / {:.2} | {:.0}% / {:.0}% |",
+                "| {} | {view} | {:.3} / {:.3} | {:.2e} | {:.2e} | {} | {} | {:+.0}% | {} / {} | {} / {} | {} / {} | {} | {} | {} | {:+.0}% | {} | {} |",
                 model.name,
                 rho,
                 noise_ratio(&quarter),
@@ -313,10 +313,8 @@ fn main() {
                 pct(pa.kept),
                 pct(pb.kept),
                 100.0 * pchange,
-                sh.sil_facing,
-                sh.vis_facing,
-                100.0 * sh.pit_concave,
-                100.0 * sh.vis_concave
+                shape_cell(sh.sil_facing, sh.vis_facing, ""),
+                shape_cell(100.0 * sh.pit_concave, 100.0 * sh.vis_concave, "%"),
             );
             eprintln!("{line}");
             let _ = writeln!(md, "{line}");
@@ -334,5 +332,16 @@ fn main() {
         let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("ACCURACY.md");
         replace_section(&path, section, &md).expect("write ACCURACY.md");
         eprintln!("wrote {}", path.display());
+    }
+}
+
+/// A shape-check cell `a / b` (`–` when the cloud has no mesh normals: noisy samples).
+fn shape_cell(a: f64, b: f64, unit: &str) -> String {
+    if a.is_nan() || b.is_nan() {
+        "–".into()
+    } else if unit.is_empty() {
+        format!("{a:.2} / {b:.2}")
+    } else {
+        format!("{a:.0}{unit} / {b:.0}{unit}")
     }
 }

@@ -92,18 +92,20 @@
 //! level once noise dominates makes the noise pits of any two densities of one scan alike, so
 //! the pit exponents are capped:
 //!
-//! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.15` (`ε*/σ ≥ 1/(2K) ≈ 3.3`),
+//! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.1` (`ε*/σ ≥ 1/(2K) = 5`),
 //!
 //! applied as one factor on all pit levels (set by the weakest one, so the levels keep their
 //! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`, [`REFERENCE_K`]: the value of
 //! `K·D^{−1/2}` at the standard benchmark views). `ρ` is measured by local quadric
 //! fits of 16 nearest neighbours (a plane fit reads the curvature of coarse clean meshes as
-//! noise). On the 10 clean benchmark meshes and their random quarters `K·δ/ρ` stays above the
-//! first pit level's 3e−3 (smallest: armadillo-15k, ~3.5e−3), so clean clouds are unchanged; on
-//! the noisy 1M-point dragon (`ρ` = 0.20) the pit exponents shrink ~12-fold and its 16x subsample
-//! (`ρ` = 0.064) is not capped. γv itself is
-//! //! not changed by noise: on the noisy samples a larger `|γv|` lowers recall (noise dips are
-//! dropped from `V`) more than it gains precision.
+//! noise). With `K = 0.15` (3.3σ) the 16x sparser subsample of the noisy 1M-point armadillo
+//! (`ρ` = 0.072) would keep 30.6%, above the paper's range; with `K = 0.1` it keeps 27.4% and the dense
+//! cloud 23.4%. On clean meshes the cap binds mildly: `K·δ/ρ` is at least 2.1e−3 against the
+//! first level's 3e−3 (armadillo-15k, elephant-20k, nefertiti-50k and the dragons from some of
+//! the standard views), so their pits shrink by at most 30%; on the noisy 1M-point dragon
+//! (`ρ` = 0.20) the pit exponents shrink ~17-fold. γv itself is not changed by noise: on the noisy
+//! samples a larger `|γv|` lowers recall (noise dips are dropped from `V`) more than it gains
+//! precision.
 //!
 //! ```
 //! use pitsil_core::{gamma::auto_gamma, DVec3};
@@ -175,8 +177,8 @@ pub const POINTS_PER_CELL: f64 = 16.0;
 pub const FRONT_SLOPE: f64 = 2.0;
 
 /// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ`: no pit level drops
-/// a point for lying less than `1/(2K) ≈ 3.3 σ` behind its neighbours.
-pub const NOISE_PIT_K: f64 = 0.15;
+/// a point for lying less than `1/(2K) = 5 σ` behind its neighbours.
+pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
 /// noise-to-spacing ratio `rho` whose automatic γv is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
@@ -186,7 +188,7 @@ pub const NOISE_PIT_K: f64 = 0.15;
 /// ```
 /// use pitsil_core::gamma::pit_noise_scale;
 /// // A clean cloud (ρ ≈ 0.02) keeps its pit exponents.
-/// assert_eq!(pit_noise_scale(0.02, -2e-5, -3e-3), 1.0);
+/// assert_eq!(pit_noise_scale(0.02, -1e-4, -3e-3), 1.0);
 /// // A dense noisy scan (ρ = 0.2) gets them an order of magnitude weaker.
 /// let s = pit_noise_scale(0.2, -1.2e-5, -3e-3);
 /// assert!(s > 0.03 && s < 0.15, "{s}");
