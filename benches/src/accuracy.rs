@@ -45,6 +45,28 @@ pub fn models() -> Vec<Model> {
     .collect()
 }
 
+/// The [`models`] whose names start with one of `only` (all with `None`), each with its
+/// cleaned mesh ([`crate::mesh::Mesh::cleaned`]), loaded one at a time; a file that does not
+/// load is skipped with a message on stderr.
+///
+/// ```
+/// use pitsil_benches::accuracy::cleaned_models;
+/// let none = ["no-such-model".to_string()];
+/// assert_eq!(cleaned_models(Some(&none)).count(), 0);
+/// ```
+pub fn cleaned_models(only: Option<&[String]>) -> impl Iterator<Item = (Model, crate::mesh::Mesh)> + '_ {
+    models()
+        .into_iter()
+        .filter(move |model| only.is_none_or(|o| o.iter().any(|m| model.name.starts_with(m.as_str()))))
+        .filter_map(|model| match crate::mesh::load(&data_dir().join(model.file)) {
+            Ok(m) => Some((model, m.cleaned().0)),
+            Err(e) => {
+                eprintln!("skipping {}: {e}", model.name);
+                None
+            }
+        })
+}
+
 /// The data directory: `$PITSIL_DATA`, else `shared/data` beside the workspace checkout.
 ///
 /// ```

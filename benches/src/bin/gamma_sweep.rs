@@ -9,8 +9,7 @@
 //! (4 per decade) and for the automatic γ. `--fraction F` first keeps a seeded random fraction
 //! `F` of the vertices (the ground truth is computed on the full mesh and restricted to them).
 
-use pitsil_benches::accuracy::{data_dir, models, subsample_indices, views, Scores};
-use pitsil_benches::mesh::load;
+use pitsil_benches::accuracy::{cleaned_models, dense_gamma_grid, subsample_indices, views, Scores};
 use pitsil_benches::raycast::{ground_truth, Bvh};
 use pitsil_core::gamma::auto_gamma;
 use pitsil_core::{hpr, Inversion};
@@ -32,19 +31,7 @@ fn main() {
         }
     }
     println!("model,view,n,auto_gamma,gamma,precision,recall,f1");
-    for model in models() {
-        if let Some(o) = &only {
-            if !o.iter().any(|m| model.name.starts_with(m.as_str())) {
-                continue;
-            }
-        }
-        let mesh = match load(&data_dir().join(model.file)) {
-            Ok(m) => m.cleaned().0,
-            Err(e) => {
-                eprintln!("skipping {}: {e}", model.name);
-                continue;
-            }
-        };
+    for (model, mesh) in cleaned_models(only.as_deref()) {
         let bvh = Bvh::new(&mesh);
         let keep = subsample_indices(mesh.vertices.len(), fraction, 1);
         let points: Vec<_> = keep.iter().map(|&i| mesh.vertices[i]).collect();
@@ -52,7 +39,7 @@ fn main() {
             let gt_all = ground_truth(&mesh, &bvh, c);
             let gt: Vec<bool> = keep.iter().map(|&i| gt_all[i]).collect();
             let g_auto = auto_gamma(&points, c);
-            let mut gammas: Vec<f64> = (0..=16).map(|k| -(10f64.powf(-6.0 + k as f64 / 4.0))).collect();
+            let mut gammas = dense_gamma_grid();
             gammas.push(g_auto);
             let rows: Vec<String> = gammas
                 .par_iter()

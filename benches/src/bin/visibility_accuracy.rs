@@ -20,8 +20,8 @@
 //! view's ground truth (`NAME.VIEW.gt`, one byte per point) for offline analysis.
 
 use pitsil_benches::accuracy::{
-    best_on_grid, centre_and_diagonal, data_dir, dense_gamma_grid, extended_views, models, replace_section,
-    subsample_indices, views, Scores, EXTENDED_DISTANCES, VIEW_DISTANCE,
+    best_on_grid, centre_and_diagonal, cleaned_models, data_dir, dense_gamma_grid, extended_views, models,
+    replace_section, subsample_indices, views, Scores, EXTENDED_DISTANCES, VIEW_DISTANCE,
 };
 use pitsil_benches::mesh::{load, CleanStats};
 use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
@@ -371,20 +371,8 @@ fn run_extended(
     if let Some(path) = csv {
         std::fs::write(path, "").expect("write --csv");
     }
-    for model in models() {
-        if let Some(o) = only {
-            if !o.iter().any(|m| model.name.starts_with(m.as_str())) {
-                continue;
-            }
-        }
+    for (model, mesh) in cleaned_models(only) {
         let t0 = Instant::now();
-        let mesh = match load(&data_dir().join(model.file)) {
-            Ok(m) => m.cleaned().0,
-            Err(e) => {
-                eprintln!("skipping {}: {e}", model.name);
-                continue;
-            }
-        };
         let bvh = Bvh::new(&mesh);
         let sample = (noise != Noise::None).then(|| sample_surface(&mesh, points, 2, noise));
         let keep = subsample_indices(
