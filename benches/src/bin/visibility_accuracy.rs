@@ -206,6 +206,11 @@ fn main() {
             ),
             1,
         );
+        md = md.replacen(
+            "Command: `cargo run --release -p pitsil-benches --bin visibility_accuracy`\n\n",
+            "",
+            1,
+        );
         "noisy_visibility_accuracy"
     };
     println!("{md}");
