@@ -34,19 +34,41 @@
 //!    `1 + α·h_θ` of the cell's nearest one (`h_θ` the cell's angular size, `α =`
 //!    [`FRONT_SLOPE`], i.e. surfaces up to ~63° from facing the viewer count as front). This count
 //!    `n_f` follows the ray-cast visible count within ~20% on the benchmark meshes.
-//! 4. The front angular spacing is `δ = √(Ω / n_f)` and
+//! 4. The front angular spacing is `δ = √(Ω / n_f)`, the log-depth range is
+//!    `D = ln(r_max / r_min)` over all points, and
 //!
-//!    `γv = −K · δ^{5/3}`, with `K =` [`AUTO_K`] `= 7`,
+//!    `γv = −K · δ^{5/3} · D^{−1/2}`, with `K =` [`AUTO_K`] `= 3.2`,
 //!
-//!    clamped to [[`GAMMA_MIN`], [`GAMMA_MAX`]].
+//!    `D` clamped to [[`DEPTH_RANGE_MIN`], [`DEPTH_RANGE_MAX`]] (the range the fit covers) and
+//!    γv clamped to [[`GAMMA_MIN`], [`GAMMA_MAX`]].
 //!
-//! `K` and the exponent were fitted on a dense γ sweep (17 values, −1e−6…−1e−2) of visibility F1
-//! against ray-cast ground truth: 10 meshes (10k–437k vertices) × 4 views, plus a random quarter
-//! of each (80 cases; `benches/ACCURACY.md`). Every exponent from ~1.45 to ~1.85 admits a `K`
-//! putting all 80 cases within 0.02 F1 of the best of the sweep {−1e−5, −3e−5, −1e−4, −3e−4,
-//! −1e−3}; 5/3 is near the middle, and `K ∈ [5.9, 8.0]` works for it. Dividing by the log-depth
-//! range `ln(r_max/r_min)` (suggested by `Δ` above) did not improve the fit: the depth gaps that
-//! matter are local (rims, thin parts), not the overall range.
+//! **Why `D`.** Both error mechanisms above scale like `1/r` when the same cloud is seen from
+//! farther away: the leak bound `|γ| ≳ δ²/(8Δ)` has `δ ∝ 1/r` and `Δ ∝ 1/r`, the concavity bound
+//! (radius below `|γ|·r` dropped) is `|γ| ∝ 1/r` for a fixed shape. `δ^{5/3}` alone falls like
+//! `r^{−5/3}`, too strong near the cloud and too weak far from it (at 1.5 diagonals it keeps
+//! only 70–80% of the visible points of the maxplanck and rocker meshes, at 5 diagonals it leaks
+//! on the rocker arm's thin parts). `D ∝ 1/r` too, and it measures the depth gaps `Δ` of the leak
+//! bound where the view looks along a long axis (large `D`, deep gaps: a weaker γ suffices) or
+//! across a flat part (small `D`, shallow gaps behind thin parts: a stronger γ is needed), so
+//! `D^{−1/2}` brings the distance scaling to `r^{−7/6}`, near `1/r`, and keeps the density
+//! exponent 5/3 (`D` does not depend on the sampling).
+//!
+//! **Fit.** `K` and the exponents were fitted on the F1 of the dense γ grid `−10^(−6+k/4)`,
+//! `k = 0…16`, against ray-cast ground truth, from 78 viewpoints per mesh (the 26 directions to
+//! the faces, edges and corners of a cube, at 1.5, 2.5 and 5 bounding-box diagonals), on 9 meshes
+//! (10k–134k vertices) and a random quarter of each: 1404 cases
+//! (`visibility_accuracy --extended --full-grid --csv`, `--fraction 0.25`; `benches/ACCURACY.md`).
+//! Over the exponents of `δ` (1.25–2), `Ω` (−1–0) and `D` (−1–1), the best counts of cases within
+//! 0.02 F1 of the grid's best lie at a `δ` exponent of 1.5–1.75 and a `D` exponent of −1/3 to
+//! −5/6, with no gain from an `Ω` term. With `δ^{5/3}`: `D^{−1/2}`, `K = 3.2` puts 1354 of the
+//! 1404 cases within 0.02 (F1 interpolated on the grid; worst −0.075) and every standard view of
+//! the full meshes; `D^{−2/3}` reaches 1358 (`K = 2.7`) but misses two standard views; `K` from
+//! 3.0 to 3.4 gives 1339–1356. `δ^{5/3}` alone reaches 1267 at best.
+//!
+//! A global estimate of this kind does not capture everything: from some viewpoints (the
+//! maxplanck bust from below and nefertiti from behind, at 1.5 diagonals) the best γ is 3–5 times
+//! off what `δ` and `D` predict, and those views stay below the 0.02 target
+//! (`benches/ACCURACY.md`, "Visibility accuracy from 78 viewpoints").
 //!
 //! The cost is O(n log n) (a few sorts of `n` cell keys); the result is deterministic and
 //! invariant to the order of the points.
@@ -70,17 +92,20 @@
 //! level once noise dominates makes the noise pits of any two densities of one scan alike, so
 //! the pit exponents are capped:
 //!
-//! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.15` (`ε*/σ ≥ 1/(2K) ≈ 3.3`),
+//! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.1` (`ε*/σ ≥ 1/(2K) = 5`),
 //!
 //! applied as one factor on all pit levels (set by the weakest one, so the levels keep their
-//! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`). `ρ` is measured by local quadric
+//! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`, [`REFERENCE_K`]: the value of
+//! `K·D^{−1/2}` at the standard benchmark views). `ρ` is measured by local quadric
 //! fits of 16 nearest neighbours (a plane fit reads the curvature of coarse clean meshes as
-//! noise). On the 10 clean benchmark meshes and their random quarters `K·δ/ρ` stays above the
-//! first pit level's 3e−3 (smallest: armadillo-15k, ~3.5e−3), so clean clouds are unchanged; on
-//! the noisy 1M-point dragon (`ρ` = 0.20) the pit exponents shrink ~12-fold and its 16x subsample
-//! (`ρ` = 0.064) is not capped. γv itself is
-//! //! not changed by noise: on the noisy samples a larger `|γv|` lowers recall (noise dips are
-//! dropped from `V`) more than it gains precision.
+//! noise). With `K = 0.15` (3.3σ) the 16x sparser subsample of the noisy 1M-point armadillo
+//! (`ρ` = 0.072) would keep 30.6%, above the paper's range; with `K = 0.1` it keeps 27.4% and the dense
+//! cloud 23.4%. On clean meshes the cap binds mildly: `K·δ/ρ` is at least 2.1e−3 against the
+//! first level's 3e−3 (armadillo-15k, elephant-20k, nefertiti-50k and the dragons from some of
+//! the standard views), so their pits shrink by at most 30%; on the noisy 1M-point dragon
+//! (`ρ` = 0.20) the pit exponents shrink ~17-fold. γv itself is not changed by noise: on the noisy
+//! samples a larger `|γv|` lowers recall (noise dips are dropped from `V`) more than it gains
+//! precision.
 //!
 //! ```
 //! use pitsil_core::{gamma::auto_gamma, DVec3};
@@ -115,11 +140,25 @@ use crate::noise::noise_ratio;
 use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
-/// The constant `K` of `γv = −K·δ^{5/3}`.
-pub const AUTO_K: f64 = 7.0;
+/// The constant `K` of `γv = −K·δ^{5/3}·D^{−1/2}`.
+pub const AUTO_K: f64 = 3.2;
 
-/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}`.
+/// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}·D^{−1/2}`.
 pub const AUTO_EXPONENT: f64 = 5.0 / 3.0;
+
+/// The exponent of the log-depth range `D` in `γv = −K·δ^{5/3}·D^{−1/2}`.
+pub const DEPTH_EXPONENT: f64 = 0.5;
+
+/// Smallest log-depth range `D` used by the formula (smaller ranges are raised to it).
+pub const DEPTH_RANGE_MIN: f64 = 0.05;
+
+/// Largest log-depth range `D` used by the formula (larger ranges are lowered to it).
+pub const DEPTH_RANGE_MAX: f64 = 1.0;
+
+/// `K·D^{−1/2}` at the benchmark's standard views (`D ≈ 0.2`): the constant that turns an
+/// automatic γv back into the front spacing it stands for, `δ = (|γv| / 7)^{3/5}`, in the noise
+/// cap of the pit exponents.
+pub const REFERENCE_K: f64 = 7.0;
 
 /// Most negative γv that [`auto_gamma`] returns.
 pub const GAMMA_MIN: f64 = -1e-1;
@@ -138,24 +177,24 @@ pub const POINTS_PER_CELL: f64 = 16.0;
 pub const FRONT_SLOPE: f64 = 2.0;
 
 /// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ`: no pit level drops
-/// a point for lying less than `1/(2K) ≈ 3.3 σ` behind its neighbours.
-pub const NOISE_PIT_K: f64 = 0.15;
+/// a point for lying less than `1/(2K) = 5 σ` behind its neighbours.
+pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
 /// noise-to-spacing ratio `rho` whose automatic γv is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
-/// `δ = (|γv|/K_γ)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
+/// `δ = (|γv|/`[`REFERENCE_K`]`)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
 /// documentation).
 ///
 /// ```
 /// use pitsil_core::gamma::pit_noise_scale;
 /// // A clean cloud (ρ ≈ 0.02) keeps its pit exponents.
-/// assert_eq!(pit_noise_scale(0.02, -2e-5, -3e-3), 1.0);
+/// assert_eq!(pit_noise_scale(0.02, -1e-4, -3e-3), 1.0);
 /// // A dense noisy scan (ρ = 0.2) gets them an order of magnitude weaker.
 /// let s = pit_noise_scale(0.2, -1.2e-5, -3e-3);
 /// assert!(s > 0.03 && s < 0.15, "{s}");
 /// ```
 pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
-    let delta = (gamma_v.abs() / AUTO_K).powf(1.0 / AUTO_EXPONENT);
+    let delta = (gamma_v.abs() / REFERENCE_K).powf(1.0 / AUTO_EXPONENT);
     let cap = NOISE_PIT_K * delta / rho;
     if cap.is_finite() && cap < weakest_pit.abs() {
         cap / weakest_pit.abs()
@@ -252,20 +291,50 @@ fn cell_key(d: &Dir, h: f64) -> u64 {
     ((d.face as u64) << 56) | (i << 28) | j
 }
 
-/// The automatic γv for `points` seen from `viewpoint` (always in [[`GAMMA_MIN`], [`GAMMA_MAX`]]).
-///
-/// See the module documentation for the derivation. Points equal to the viewpoint and
-/// non-finite points are ignored; with fewer than 4 usable points the result is
-/// [`GAMMA_FALLBACK`].
+/// How densely the front surface of a cloud samples the directions seen from a viewpoint: the
+/// measurements [`auto_gamma`] is computed from (steps 1–3 of the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrontSampling {
+    /// Solid angle `Ω` covered by the directions to the points (steradians).
+    pub solid_angle: f64,
+    /// Points in the front layer of their direction cell, `n_f`.
+    pub front_points: usize,
+    /// Points used (finite and different from the viewpoint).
+    pub points: usize,
+    /// Log-depth range `D = ln(r_max / r_min)` of the distances from the viewpoint.
+    pub depth_range: f64,
+}
+
+impl FrontSampling {
+    /// The front angular spacing `δ = √(Ω / n_f)` (radians).
+    ///
+    /// ```
+    /// use pitsil_core::gamma::FrontSampling;
+    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
+    /// assert!((s.spacing() - 0.002).abs() < 1e-12);
+    /// ```
+    pub fn spacing(&self) -> f64 {
+        (self.solid_angle / self.front_points.max(1) as f64).sqrt()
+    }
+}
+
+/// The [`FrontSampling`] of `points` seen from `viewpoint`, or `None` when fewer than 4 points
+/// are finite and different from the viewpoint (or the viewpoint is not finite).
 ///
 /// ```
-/// use pitsil_core::{gamma::auto_gamma, DVec3};
-/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
-/// assert!(auto_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
+/// use pitsil_core::{gamma::front_sampling, DVec3};
+/// // A 100 x 100 grid of spacing 0.01 seen face-on from 10 units: δ ≈ 0.001 rad.
+/// let pts: Vec<DVec3> = (0..10_000)
+///     .map(|i| DVec3::new((i % 100) as f64 * 0.01, (i / 100) as f64 * 0.01, 0.0))
+///     .collect();
+/// let s = front_sampling(&pts, DVec3::new(0.5, 0.5, 10.0)).unwrap();
+/// assert!(s.front_points > 9_000, "{s:?}");
+/// assert!((s.spacing() / 1e-3 - 1.0).abs() < 0.1, "{s:?}");
+/// assert_eq!(front_sampling(&pts[..3], DVec3::ZERO), None);
 /// ```
-pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
+pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSampling> {
     if !viewpoint.is_finite() {
-        return GAMMA_FALLBACK;
+        return None;
     }
     // Relative vectors, their mean direction.
     let mut mean = DVec3::ZERO;
@@ -279,7 +348,7 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
         }
     }
     if count < 4 {
-        return GAMMA_FALLBACK;
+        return None;
     }
     let axis = if mean.length() > 1e-3 * count as f64 {
         mean.normalize()
@@ -299,6 +368,9 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
         })
         .collect();
     let n = dirs.len() as f64;
+    let (r_min, r_max) = dirs
+        .iter()
+        .fold((f64::INFINITY, 0f64), |(lo, hi), d| (lo.min(d.r), hi.max(d.r)));
 
     // Initial cell size from the cone the cloud fills (solid angle 2π(1 − cos θmax)), refined so
     // that occupied cells hold POINTS_PER_CELL points on average.
@@ -356,8 +428,43 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
         front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
         start = end;
     }
-    let delta = (solid_angle / front.max(1) as f64).sqrt();
-    let g = -AUTO_K * delta.powf(AUTO_EXPONENT);
+    Some(FrontSampling {
+        solid_angle,
+        front_points: front,
+        points: dirs.len(),
+        depth_range: (r_max / r_min).ln(),
+    })
+}
+
+/// The automatic γv for `points` seen from `viewpoint` (always in [[`GAMMA_MIN`], [`GAMMA_MAX`]]).
+///
+/// See the module documentation for the derivation. Points equal to the viewpoint and
+/// non-finite points are ignored; with fewer than 4 usable points the result is
+/// [`GAMMA_FALLBACK`].
+///
+/// ```
+/// use pitsil_core::{gamma::auto_gamma, DVec3};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// assert!(auto_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
+/// ```
+pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
+    match front_sampling(points, viewpoint) {
+        Some(s) => gamma_of_sampling(&s),
+        None => GAMMA_FALLBACK,
+    }
+}
+
+/// The automatic γv of a [`FrontSampling`] (the formula of the module documentation).
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling};
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
+/// let g = gamma_of_sampling(&s);
+/// assert!(g < -1e-5 && g > -1e-3, "{g}");
+/// ```
+pub fn gamma_of_sampling(s: &FrontSampling) -> f64 {
+    let depth = s.depth_range.clamp(DEPTH_RANGE_MIN, DEPTH_RANGE_MAX);
+    let g = -AUTO_K * s.spacing().powf(AUTO_EXPONENT) * depth.powf(-DEPTH_EXPONENT);
     if g.is_finite() {
         g.clamp(GAMMA_MIN, GAMMA_MAX)
     } else {
@@ -401,7 +508,10 @@ mod tests {
             .collect();
         let g = auto_gamma(&pts, DVec3::ZERO);
         // Ω = 4π over ~5000 front points: δ ≈ 0.05.
-        let expect = -AUTO_K * (4.0 * std::f64::consts::PI / 5000.0).sqrt().powf(AUTO_EXPONENT);
+        // Depths 3–3.06: D is raised to DEPTH_RANGE_MIN.
+        let expect = -AUTO_K
+            * (4.0 * std::f64::consts::PI / 5000.0).sqrt().powf(AUTO_EXPONENT)
+            * DEPTH_RANGE_MIN.powf(-DEPTH_EXPONENT);
         assert!((g / expect - 1.0).abs() < 0.3, "{g} vs {expect}");
         pts.reverse();
         assert_eq!(g, auto_gamma(&pts, DVec3::ZERO));
