@@ -5,20 +5,33 @@
 use pitsil_core::progressive::reduce_preview;
 use pitsil_core::{DVec3, ReduceOptions};
 
-/// The generic (not range) shared models, and whether the 25% bound is asserted on them.
-/// Two are only reported. `open3d_frag_115.ply` (a TSDF fragment: marching-cubes vertices whose
-/// sub-spacing roughness the noise estimate reads as clean, ρ ≈ 0.02): its full cloud keeps
-/// 17–58%, nearly all of it pits of the two strongest levels, which its 1/16 subsample does not
-/// resolve (it keeps 1–16%). `libe57_bunnyDouble.e57`: from the elevated view 210,35 its preview
-/// keeps 0.73 of the full fraction (0.76 for the same bunny as `stanford_bun_zipper.ply`): the
-/// preview has fewer pits (concavities finer than its spacing) and more silhouette points.
-const MODELS: [(&str, bool); 5] = [
-    ("stanford_bun_zipper.ply", true),
-    ("cyberware_horse.ply", true),
-    ("stanford_dragon_vrip_res2.ply.gz", true),
-    ("open3d_frag_115.ply", false),
-    ("libe57_bunnyDouble.e57", false),
+/// The generic (not range) shared models.
+const MODELS: [&str; 5] = [
+    "stanford_bun_zipper.ply",
+    "cyberware_horse.ply",
+    "stanford_dragon_vrip_res2.ply.gz",
+    "open3d_frag_115.ply",
+    "libe57_bunnyDouble.e57",
 ];
+
+/// Where the 25% bound is only reported, not asserted (`None`: every view of the model).
+/// `open3d_frag_115.ply` (a TSDF fragment: marching-cubes vertices whose sub-spacing roughness
+/// the noise estimate reads as clean, ρ ≈ 0.02): its full cloud keeps 17–58%, nearly all of it
+/// pits of the two strongest levels, which its 1/16 subsample does not resolve (it keeps 1–16%).
+/// `libe57_bunnyDouble.e57` from the elevated view 210,35: its preview keeps 0.73 of the full
+/// fraction (0.76 for the same bunny as `stanford_bun_zipper.ply`): the preview has fewer pits
+/// (concavities finer than its spacing) and more silhouette points. Its other views are asserted.
+const REPORTED_ONLY: [(&str, Option<(f64, f64)>); 2] = [
+    ("open3d_frag_115.ply", None),
+    ("libe57_bunnyDouble.e57", Some((210.0, 35.0))),
+];
+
+/// Whether the bound is asserted for `model` from the view `(azimuth, elevation)`.
+fn asserted(model: &str, view: (f64, f64)) -> bool {
+    !REPORTED_ONLY
+        .iter()
+        .any(|&(m, v)| m == model && v.is_none_or(|v| v == view))
+}
 
 /// `--view AZ,EL,1.5` of the CLI: around the bounding-box centre at 1.5 diagonals, azimuth 0 and
 /// elevation 0 looking from +Z, azimuth 90 from +X, elevation 90 from +Y.
@@ -43,7 +56,7 @@ fn a_sixteenth_preview_keeps_about_the_full_fraction() {
     };
     let o = ReduceOptions::default();
     let mut misses = Vec::new();
-    for (model, asserted) in MODELS {
+    for model in MODELS {
         let pts = pitsil_tests::load_points(&data.join(model));
         for (az, el) in [(0.0, 0.0), (90.0, 0.0), (210.0, 35.0)] {
             let eye = view(&pts, az, el);
@@ -73,7 +86,7 @@ fn a_sixteenth_preview_keeps_about_the_full_fraction() {
                 preview.kept_fraction(),
                 preview.subsample.len()
             );
-            if asserted && (ratio - 1.0).abs() > 0.25 {
+            if asserted(model, (az, el)) && (ratio - 1.0).abs() > 0.25 {
                 misses.push(format!("{model} view {az},{el}: ratio {ratio:.3}"));
             }
         }
