@@ -319,6 +319,30 @@ pub fn job_gamma(gamma_v: f64, options: &ReduceOptions, job: CascadeJob) -> f64 
     }
 }
 
+/// [`job_gamma`], with the check a silhouette level needs: its TPO exponent must lie in (0, 1)
+/// (a large `|γv|` with a small divisor leaves it), else [`OperatorError::BadParameter`].
+///
+/// ```
+/// use pitsil_core::reduce::{checked_job_gamma, CascadeJob};
+/// let o = pitsil_core::ReduceOptions::paper();
+/// assert_eq!(checked_job_gamma(-1e-5, &o, CascadeJob::Sil(0)), Ok(1e-5));
+/// assert!(checked_job_gamma(-2.0, &o, CascadeJob::Sil(0)).is_err());
+/// ```
+pub fn checked_job_gamma(
+    gamma_v: f64,
+    options: &ReduceOptions,
+    job: CascadeJob,
+) -> Result<f64, OperatorError> {
+    let g = job_gamma(gamma_v, options, job);
+    match job {
+        CascadeJob::Sil(j) if !(g > 0.0 && g < 1.0) => Err(OperatorError::BadParameter(format!(
+            "silhouette level {} gives TPO gamma {g}, outside (0, 1)",
+            j + 1
+        ))),
+        _ => Ok(g),
+    }
+}
+
 /// The γv that `options` asks for on these points.
 ///
 /// ```
@@ -391,18 +415,12 @@ pub fn run_job(
 ) -> Result<Vec<u32>, OperatorError> {
     // The pit exponents as `reduce` uses them: capped for a noisy cloud with the automatic γv.
     let options = &crate::gamma::noise_aware_options(points, options, gamma_v);
-    let g = job_gamma(gamma_v, options, job);
+    let g = checked_job_gamma(gamma_v, options, job)?;
     let inversion = Inversion::Exponential { gamma: g };
     let mut order = direction_order(points, viewpoint);
     match job {
         CascadeJob::Pit(_) => ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order)),
-        CascadeJob::Sil(j) => {
-            if !(g > 0.0 && g < 1.0) {
-                return Err(OperatorError::BadParameter(format!(
-                    "silhouette level {} gives TPO gamma {g}, outside (0, 1)",
-                    j + 1
-                )));
-            }
+        CascadeJob::Sil(_) => {
             // The silhouette hulls read V only (every point in range mode).
             order.retain(|&i| visible.get(i as usize) == Some(&true));
             ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order))
@@ -472,21 +490,19 @@ fn combine_with(
         selected: vec![false; n],
         ..Default::default()
     };
-    let visible_ref = &visible;
-    let jobs_ref = &jobs;
     // Per range: how many points each job's level counts, and how many of them it keeps.
     let tallies = crate::parallel::for_chunks3(
         (&mut out.pit_level, &mut out.sil_level, &mut out.selected),
         options.parallel,
         |start, pit, sil, selected| {
-            let mut tally = vec![[0usize; 2]; jobs_ref.len()];
+            let mut tally = vec![[0usize; 2]; jobs.len()];
             for k in 0..pit.len() {
                 let i = start + k;
-                if !visible_ref[i] {
+                if !visible[i] {
                     continue;
                 }
                 let draw = uniform(options.seed, i as u64);
-                for (jk, job) in jobs_ref.iter().enumerate() {
+                for (jk, job) in jobs.iter().enumerate() {
                     if in_set(jk, i) {
                         continue;
                     }

@@ -13,7 +13,7 @@
 use pitsil_core::hull::direction_order;
 use pitsil_core::inversion::LogPolar;
 use pitsil_core::operators::{OperatorContext, OperatorError};
-use pitsil_core::reduce::{job_gamma, CascadeJob};
+use pitsil_core::reduce::{checked_job_gamma, CascadeJob};
 use pitsil_core::{DVec3, ReduceOptions};
 
 /// The points of a cloud seen from one viewpoint, in direction order. The buffers are reused
@@ -243,22 +243,10 @@ impl ViewRays {
         options: &ReduceOptions,
         job: CascadeJob,
     ) -> Result<Vec<u32>, OperatorError> {
-        let g = job_gamma(gamma_v, options, job);
+        let g = checked_job_gamma(gamma_v, options, job)?;
         match job {
-            CascadeJob::Pit(_) => self.hull(ctx, g, None),
-            CascadeJob::Sil(j) => {
-                if !(g > 0.0 && g < 1.0) {
-                    return Err(OperatorError::BadParameter(format!(
-                        "silhouette level {} gives TPO gamma {g}, outside (0, 1)",
-                        j + 1
-                    )));
-                }
-                if options.range {
-                    self.hull(ctx, g, None)
-                } else {
-                    self.hull(ctx, g, Some(visible))
-                }
-            }
+            CascadeJob::Sil(_) if !options.range => self.hull(ctx, g, Some(visible)),
+            _ => self.hull(ctx, g, None),
         }
     }
 }

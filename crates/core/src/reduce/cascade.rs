@@ -10,8 +10,8 @@
 
 use super::distinct::Distinct;
 use super::{
-    cascade_jobs, combine_with, job_gamma, CascadeJob, Control, ReduceError, ReduceOptions, Reduction,
-    SetMembers,
+    cascade_jobs, checked_job_gamma, combine_with, CascadeJob, Control, ReduceError, ReduceOptions,
+    Reduction, SetMembers,
 };
 use crate::hull::direction_order_with;
 use crate::inversion::LogPolar;
@@ -116,19 +116,11 @@ pub(crate) fn run(
         })
     };
     let job = |v: Option<&[u32]>, job: CascadeJob| -> HullSet {
-        let g = job_gamma(gamma_v, options, job);
+        let g = checked_job_gamma(gamma_v, options, job)?;
         match job {
             CascadeJob::Pit(_) => hull(g, None),
-            CascadeJob::Sil(j) => {
-                if !(g > 0.0 && g < 1.0) {
-                    return Err(OperatorError::BadParameter(format!(
-                        "silhouette level {} gives TPO gamma {g}, outside (0, 1)",
-                        j + 1
-                    )));
-                }
-                // In range mode V is every point, so this is TPO of P.
-                hull(g, v)
-            }
+            // In range mode V is every point, so this is TPO of P.
+            CascadeJob::Sil(_) => hull(g, v),
         }
     };
     let v_then_sils = |sils: &[CascadeJob]| -> Result<(Option<Vec<u32>>, Vec<HullSet>), OperatorError> {
