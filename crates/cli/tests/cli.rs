@@ -1984,22 +1984,27 @@ fn turntable_frames_are_the_reductions_of_their_viewpoints() {
     let d = tmp();
     let out = d.path().join("spin.png");
     let frames = 4;
-    let r = pitsil(&[
-        "turntable",
-        &s(&bunny()),
-        "-o",
-        &s(&out),
-        "--frames",
-        "4",
-        "--elevation",
-        "15",
-        "--size",
-        "96",
-        "--seed",
-        "3",
-        "--json",
-        "-q",
-    ]);
+    // The turntable of this test, written to `out`.
+    let spin = |out: &Path| -> Vec<String> {
+        let args = [
+            "--frames",
+            "4",
+            "--elevation",
+            "15",
+            "--size",
+            "96",
+            "--seed",
+            "3",
+            "-q",
+        ];
+        ["turntable".into(), s(&bunny()), "-o".into(), s(out)]
+            .into_iter()
+            .chain(args.map(String::from))
+            .collect()
+    };
+    let mut with_json = spin(&out);
+    with_json.push("--json".into());
+    let r = pitsil(&with_json);
     assert_ok(&r);
     let bytes = fs::read(&out).unwrap();
     let chunks = png_chunks(&bytes);
@@ -2053,25 +2058,7 @@ fn turntable_frames_are_the_reductions_of_their_viewpoints() {
     }
     // The same bytes on one thread.
     let one = d.path().join("one.png");
-    let r = pitsil_env(
-        &[
-            "turntable",
-            &s(&bunny()),
-            "-o",
-            &s(&one),
-            "--frames",
-            "4",
-            "--elevation",
-            "15",
-            "--size",
-            "96",
-            "--seed",
-            "3",
-            "-q",
-        ],
-        "RAYON_NUM_THREADS",
-        "1",
-    );
+    let r = pitsil_env(&spin(&one), "RAYON_NUM_THREADS", "1");
     assert_ok(&r);
     assert_eq!(fs::read(&one).unwrap(), bytes);
 }

@@ -179,14 +179,19 @@ fn parallel_equals_sequential_and_the_pieces_equal_the_whole() {
     let seq = pitsil_core::reduce(&pts, c, &o.clone().with_parallel(false)).unwrap();
     assert_eq!(par, seq);
     // The per-level pieces used by the web demo's workers give the same result.
+    assert_eq!(from_pieces(&pts, c, par.gamma_v, &o), par);
+}
+
+/// The reduction put together from its pieces as the web demo's workers compute them: V, each
+/// job's hull set ([`run_job`]), then [`combine`].
+fn from_pieces(pts: &[DVec3], c: DVec3, g: f64, o: &ReduceOptions) -> pitsil_core::Reduction {
     let mut ctx = OperatorContext::new();
-    let g = par.gamma_v;
-    let v = visible_mask(&mut ctx, &pts, c, g, &o).unwrap();
-    let sets: Vec<Vec<u32>> = cascade_jobs(&o)
+    let v = visible_mask(&mut ctx, pts, c, g, o).unwrap();
+    let sets: Vec<Vec<u32>> = cascade_jobs(o)
         .into_iter()
-        .map(|j| run_job(&mut ctx, &pts, c, g, &v, &o, j).unwrap())
+        .map(|j| run_job(&mut ctx, pts, c, g, &v, o, j).unwrap())
         .collect();
-    assert_eq!(combine(&o, g, v, &sets), par);
+    combine(o, g, v, &sets)
 }
 
 #[test]
@@ -207,13 +212,7 @@ fn the_pieces_equal_the_whole_on_a_noisy_cloud() {
         o,
         "the test cloud must be noisy enough for the cap"
     );
-    let mut ctx = OperatorContext::new();
-    let v = visible_mask(&mut ctx, &pts, c, g, &o).unwrap();
-    let sets: Vec<Vec<u32>> = cascade_jobs(&o)
-        .into_iter()
-        .map(|j| run_job(&mut ctx, &pts, c, g, &v, &o, j).unwrap())
-        .collect();
-    assert_eq!(combine(&o, g, v, &sets), whole);
+    assert_eq!(from_pieces(&pts, c, g, &o), whole);
 }
 
 #[test]
