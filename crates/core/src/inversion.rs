@@ -79,7 +79,8 @@ pub fn invert_point(p: DVec3, center: DVec3, inversion: Inversion) -> DVec3 {
 /// A point as seen from a centre: the unit direction of `p − C` and the logarithm of its
 /// length, the parts of the exponential inversion that do not depend on γ. Computed once, they
 /// give the image for every γ ([`LogPolar::image`]) exactly as [`invert_point`] does.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
 pub struct LogPolar {
     /// Unit direction from the centre (zero for the centre itself).
     pub dir: DVec3,

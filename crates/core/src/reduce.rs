@@ -444,31 +444,31 @@ pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: 
 }
 
 /// Which of a few sets of indices below `len` hold each index: one bit per set, the bits of an
-/// index side by side (one cache line serves every set).
+/// index side by side (one byte per index for up to 8 sets: the cascade's 6 hulls).
 pub(crate) struct SetMembers {
-    words: usize,
-    bits: Vec<u64>,
+    bytes: usize,
+    bits: Vec<u8>,
 }
 
 impl SetMembers {
     /// The members of each of `sets` (indices at or above `len` are ignored).
     pub(crate) fn new<'a>(len: usize, sets: impl ExactSizeIterator<Item = &'a [u32]>) -> Self {
-        let words = sets.len().div_ceil(64).max(1);
-        let mut bits = vec![0u64; len * words];
+        let bytes = sets.len().div_ceil(8).max(1);
+        let mut bits = vec![0u8; len * bytes];
         for (j, set) in sets.enumerate() {
             for &i in set {
-                if let Some(w) = bits.get_mut(i as usize * words + j / 64) {
-                    *w |= 1 << (j % 64);
+                if let Some(b) = bits.get_mut(i as usize * bytes + j / 8) {
+                    *b |= 1 << (j % 8);
                 }
             }
         }
-        SetMembers { words, bits }
+        SetMembers { bytes, bits }
     }
 
     /// Whether set `j` holds index `i`.
     #[inline]
     pub(crate) fn contains(&self, j: usize, i: usize) -> bool {
-        self.bits[i * self.words + j / 64] >> (j % 64) & 1 != 0
+        self.bits[i * self.bytes + j / 8] >> (j % 8) & 1 != 0
     }
 }
 

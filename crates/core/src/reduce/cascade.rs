@@ -50,17 +50,34 @@ pub(crate) struct ViewRays {
 }
 
 impl ViewRays {
+    /// `Distinct::table_slots(n)` words of memory that [`ViewRays::fill`] fills later, lent to
+    /// [`Distinct::of`] for its hash table (so that the table does not touch fresh pages).
+    pub fn table_scratch(&mut self, n: usize) -> &mut [u64] {
+        let words = Distinct::table_slots(n);
+        let per_ray = std::mem::size_of::<LogPolar>() / std::mem::size_of::<u64>();
+        self.rays.clear();
+        // Room for the rays of every point, so that the fill does not move them.
+        self.rays.reserve(n.max(words.div_ceil(per_ray)));
+        self.rays.resize(words.div_ceil(per_ray), LogPolar::default());
+        &mut bytemuck::cast_slice_mut(&mut self.rays)[..words]
+    }
+
     /// Refills `self` for `viewpoint` (the buffers are reused), the per-point work on the
-    /// thread pool when `parallel`.
+    /// thread pool when `parallel`. The direction order of the input points keeps the first
+    /// occurrence of each distinct point: the sort is stable and first occurrences come in the
+    /// order of the distinct points, so this is the direction order of the distinct points.
     pub fn fill(&mut self, points: &[DVec3], distinct: &Distinct, viewpoint: DVec3, parallel: bool) {
-        let pts = distinct.points(points);
-        self.order = direction_order_with(pts, viewpoint, parallel);
+        self.order = direction_order_with(points, viewpoint, parallel);
+        self.order.retain(|&i| distinct.is_first(i as usize));
+        for i in &mut self.order {
+            *i = distinct.of_input(*i as usize);
+        }
         let order = &self.order;
         parallel::map_into(&mut self.rays, order.len(), parallel, |k| {
-            LogPolar::of(pts[order[k] as usize], viewpoint)
+            LogPolar::of(points[distinct.first_input(order[k])], viewpoint)
         });
         self.position_of_distinct.clear();
-        self.position_of_distinct.resize(pts.len(), 0);
+        self.position_of_distinct.resize(order.len(), 0);
         for (k, &d) in self.order.iter().enumerate() {
             self.position_of_distinct[d as usize] = k as u32;
         }

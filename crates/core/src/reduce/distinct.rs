@@ -10,11 +10,9 @@
 use crate::rng::mix64;
 use glam::DVec3;
 
-/// The distinct points of a cloud and which one each input point is.
+/// Which distinct point each input point is (the input points themselves stay where they are).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Distinct {
-    /// The distinct points, in the order of their first occurrence (empty for the identity).
-    points: Vec<DVec3>,
     /// Distinct point of each input point (empty when all points are distinct: the identity).
     of_input: Vec<u32>,
     /// Input index of each distinct point's first occurrence (empty for the identity).
@@ -31,16 +29,31 @@ fn key(p: DVec3) -> [u64; 3] {
 }
 
 impl Distinct {
-    /// Merges the exact duplicates of `points` (one pass over a hash table of twice their
-    /// number of slots). A slot holds a distinct point's index and 32 more bits of its hash, so
-    /// that a probe loads a point's coordinates only when those bits match: on a cloud without
-    /// duplicates, almost never.
-    pub fn of(points: &[DVec3]) -> Self {
+    /// Slots of the hash table [`Distinct::of`] uses for `n` points: twice their number,
+    /// rounded up to a power of two.
+    pub fn table_slots(n: usize) -> usize {
+        (2 * n).next_power_of_two().max(16)
+    }
+
+    /// Merges the exact duplicates of `points` (one pass over a hash table of
+    /// [`Distinct::table_slots`] slots, in `scratch` when it is that long: the caller lends
+    /// memory it fills later instead of this touching fresh pages). A slot holds a distinct
+    /// point's index and 32 more bits of its hash, so that a probe loads a point's coordinates
+    /// only when those bits match: on a cloud without duplicates, almost never.
+    pub fn of(points: &[DVec3], scratch: &mut [u64]) -> Self {
         const EMPTY: u64 = u64::MAX;
         let n = points.len();
-        let slots = (2 * n).next_power_of_two().max(16);
+        let slots = Self::table_slots(n);
         let mask = slots - 1;
-        let mut table = vec![EMPTY; slots];
+        let mut own = Vec::new();
+        let table = match scratch.get_mut(..slots) {
+            Some(t) => t,
+            None => {
+                own.resize(slots, 0);
+                &mut own[..]
+            }
+        };
+        table.fill(EMPTY);
         let mut first: Vec<u32> = Vec::with_capacity(n);
         let mut of_input: Vec<u32> = Vec::with_capacity(n);
         for (i, &p) in points.iter().enumerate() {
@@ -64,24 +77,16 @@ impl Distinct {
             };
             of_input.push(d);
         }
-        drop(table);
         if first.len() == n {
             return Distinct::default();
         }
-        Distinct {
-            points: first.iter().map(|&i| points[i as usize]).collect(),
-            of_input,
-            first,
-        }
+        Distinct { of_input, first }
     }
 
-    /// The distinct points of `input` (the cloud this was made of).
-    pub fn points<'a>(&'a self, input: &'a [DVec3]) -> &'a [DVec3] {
-        if self.first.is_empty() {
-            input
-        } else {
-            &self.points
-        }
+    /// Whether input point `i` is the first occurrence of its distinct point.
+    #[inline]
+    pub fn is_first(&self, i: usize) -> bool {
+        self.first.is_empty() || self.first[self.of_input[i] as usize] as usize == i
     }
 
     /// The distinct point of input point `i`.
@@ -117,13 +122,17 @@ mod tests {
             DVec3::new(3.0, 4.0, 5.0),
             DVec3::new(3.0, 4.0, 5.000001),
         ];
-        let d = Distinct::of(&pts);
-        assert_eq!(d.points(&pts), &[pts[0], pts[1], pts[4]]);
-        let of: Vec<u32> = (0..5).map(|i| d.of_input(i)).collect();
-        assert_eq!(of, vec![0, 1, 0, 1, 2]);
-        assert_eq!(d.first_input(2), 4);
-        let all = Distinct::of(&pts[..2]);
+        // With the table in lent memory and in its own.
+        for lent in [Distinct::table_slots(pts.len()), 0] {
+            let d = Distinct::of(&pts, &mut vec![7; lent]);
+            let of: Vec<u32> = (0..5).map(|i| d.of_input(i)).collect();
+            assert_eq!(of, vec![0, 1, 0, 1, 2]);
+            let first: Vec<bool> = (0..5).map(|i| d.is_first(i)).collect();
+            assert_eq!(first, vec![true, true, false, false, true]);
+            assert_eq!(d.first_input(2), 4);
+        }
+        let all = Distinct::of(&pts[..2], &mut []);
         assert_eq!((all.of_input(1), all.first_input(1)), (1, 1));
-        assert_eq!(all.points(&pts[..2]).len(), 2);
+        assert!(all.is_first(1));
     }
 }

@@ -48,16 +48,18 @@ impl<'a> CloudReducer<'a> {
     /// first bad point).
     pub fn new(points: &'a [DVec3]) -> Self {
         let finite = check_finite(points);
+        let mut rays = ViewRays::default();
+        let distinct = if finite.is_ok() {
+            Distinct::of(points, rays.table_scratch(points.len()))
+        } else {
+            Distinct::default()
+        };
         CloudReducer {
             points,
             noise_ratio: None,
-            distinct: if finite.is_ok() {
-                Distinct::of(points)
-            } else {
-                Distinct::default()
-            },
+            distinct,
             finite,
-            rays: ViewRays::default(),
+            rays,
             workspaces: Workspaces::default(),
         }
     }
