@@ -2,13 +2,16 @@
 """The paper's default cascade (7 hulls) with pitsil vs the same cascade in numpy + scipy (qhull).
 
 Usage: python3 benches/scripts/compare_reduce.py [--pitsil target/release/pitsil] [--repeat 3]
-       [--model ../shared/data/extra/stanford_dragon_vrip.ply.gz] [--other OTHER_PITSIL]
+       [--model ../shared/data/extra/stanford_dragon_vrip.ply.gz] [--other OTHER_PITSIL] [--idle S]
 
 The model is converted once to a binary little-endian PLY (float64 x,y,z) so that parsers are not
 what is timed. Both sides use the paper's parameters: gamma_v = -1e-5, pit e = (0.01, 0.002, 0.001), the same
 three values for the silhouettes (TPO gamma = -gamma_v / s), tones (1, 0.5, 0.25). pitsil is timed as a whole process
 (`pitsil reduce ... --indices`; one untimed run writes `--labels` for the agreement check), with the default thread pool and with RAYON_NUM_THREADS=1; the
-reference is timed in-process (the hulls and set logic). It prints medians, the ratio, and how
+reference is timed in-process (the hulls and set logic). Each round starts with one untimed pitsil run (a warm-up: the
+first process after several idle seconds pays more for fresh memory); `--idle S` instead waits S
+seconds before each timed pitsil run (9 or more: every run pays that). The pitsil runs of a round
+take turns at going first. It prints medians, the ratio, and how
 well the two label sets agree (qhull is not exact, so a few near-degenerate points may differ).
 `--other` times a second pitsil binary (e.g. an older build) in the same interleaved runs, on 2
 threads, and checks that its `--indices` output is byte for byte the same. The ratio printed is
@@ -87,6 +90,8 @@ def main():
     ap.add_argument("--model", default=os.path.join(here, "../../../shared/data/extra/stanford_dragon_vrip.ply.gz"))
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--other", help="a second pitsil binary to time and compare")
+    ap.add_argument("--idle", type=float, default=0.0,
+                    help="seconds to wait before each pitsil run (9 or more: every run touches memory the host has taken back)")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="pitsil-reduce-")
     pts = read_ascii_ply(a.model)
@@ -108,9 +113,15 @@ def main():
         runs.append(("other, 2 threads", a.other, {}))
     times = {key: [] for key, _, _ in runs}
     ref = []
-    # Interleaved, so that both sides see the same load.
-    for _ in range(a.repeat):
-        for key, binary, env in runs:
+    # Interleaved, so that both sides see the same load. The first process after several idle
+    # seconds pays more for its fresh memory (the VM hands idle memory back to its host, see
+    # BENCHMARKS.md): one untimed run after the reference puts every timed run in the state of
+    # the one before it, as a benchmark tool's warm-up does; `--idle` measures the other state.
+    for r in range(a.repeat):
+        if a.idle == 0:
+            subprocess.run(cmd, capture_output=True)
+        for key, binary, env in runs[r % len(runs):] + runs[:r % len(runs)]:
+            time.sleep(a.idle)
             out = os.path.join(tmp, "sel-other.txt" if binary != a.pitsil else "sel.txt")
             run = [binary] + cmd[1:-2] + [out, "-q"]
             t = time.perf_counter()

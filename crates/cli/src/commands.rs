@@ -517,6 +517,14 @@ pub(crate) fn run_groups(
         for (j, c) in r.sil_counts.iter().enumerate() {
             l.sil_counts[j] += c;
         }
+        if g.members.is_none() && loaded.all_finite() {
+            // The group is the whole file, record for record.
+            l.visible = r.visible.iter().map(|&v| u8::from(v)).collect();
+            l.selected = r.selected.iter().map(|&v| u8::from(v)).collect();
+            l.pit_level = r.pit_level;
+            l.sil_level = r.sil_level;
+            continue;
+        }
         for i in 0..pts.len() {
             let local = match &g.members {
                 Some(m) => m[i],

@@ -40,6 +40,11 @@ impl Loaded {
         }
     }
 
+    /// Whether every record is a finite point (the points are the file's records, in order).
+    pub fn all_finite(&self) -> bool {
+        self.filtered.is_none()
+    }
+
     /// Maps indices of finite points to file indices (ascending stays ascending).
     pub fn to_file_indices(&self, v: &[u32]) -> Vec<u32> {
         v.iter().map(|&i| self.file_index(i)).collect()

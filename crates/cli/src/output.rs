@@ -183,14 +183,14 @@ pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
 
 /// Writes indices, one per line.
 pub fn write_indices(path: &Path, indices: &[u32]) -> Result<(), CliError> {
-    write_atomic(path, |w| {
-        let mut buf = itoa_buf();
-        for &i in indices {
-            w.write_all(fmt_u32(&mut buf, i))?;
-            w.write_all(b"\n")?;
-        }
-        Ok(())
-    })
+    // Formatted into one buffer, written at once.
+    let mut text = Vec::with_capacity(indices.len() * 8);
+    let mut buf = itoa_buf();
+    for &i in indices {
+        text.extend_from_slice(fmt_u32(&mut buf, i));
+        text.push(b'\n');
+    }
+    write_atomic(path, |w| w.write_all(&text))
 }
 
 fn itoa_buf() -> [u8; 10] {

@@ -440,7 +440,7 @@ pub fn run_job(
 /// ```
 pub fn combine(options: &ReduceOptions, gamma_v: f64, visible: Vec<bool>, sets: &[Vec<u32>]) -> Reduction {
     let members = SetMembers::new(visible.len(), sets.iter().map(Vec::as_slice));
-    combine_with(options, gamma_v, visible, |job, i| members.contains(job, i))
+    combine_with(options, gamma_v, visible, |i| members.row(i))
 }
 
 /// Which of a few sets of indices below `len` hold each index: one bit per set, the bits of an
@@ -465,21 +465,22 @@ impl SetMembers {
         SetMembers { bytes, bits }
     }
 
-    /// Whether set `j` holds index `i`.
+    /// The membership bits of index `i`: set `j` holds it when bit `j % 8` of byte `j / 8` is
+    /// set.
     #[inline]
-    pub(crate) fn contains(&self, j: usize, i: usize) -> bool {
-        self.bits[i * self.bytes + j / 8] >> (j % 8) & 1 != 0
+    pub(crate) fn row(&self, i: usize) -> &[u8] {
+        &self.bits[i * self.bytes..(i + 1) * self.bytes]
     }
 }
 
-/// [`combine`] with the sets given by `in_set(j, i)`: whether point `i` is in the hull set of
-/// job `j` (in [`cascade_jobs`] order). The points are combined in index ranges, on the thread
+/// [`combine`] with the sets given by `row(i)`: point `i`'s [`SetMembers::row`] (bit `j` for
+/// the hull set of job `j`, in [`cascade_jobs`] order). The points are combined in index ranges, on the thread
 /// pool when `options.parallel`, with the same result.
-fn combine_with(
+fn combine_with<'m>(
     options: &ReduceOptions,
     gamma_v: f64,
     visible: Vec<bool>,
-    in_set: impl Fn(usize, usize) -> bool + Sync + Send,
+    row: impl Fn(usize) -> &'m [u8] + Sync + Send,
 ) -> Reduction {
     let n = visible.len();
     let jobs = cascade_jobs(options);
@@ -502,8 +503,9 @@ fn combine_with(
                     continue;
                 }
                 let draw = uniform(options.seed, i as u64);
+                let bits = row(i);
                 for (jk, job) in jobs.iter().enumerate() {
-                    if in_set(jk, i) {
+                    if bits[jk / 8] >> (jk % 8) & 1 != 0 {
                         continue;
                     }
                     let (label, levels, j) = match *job {

@@ -13,7 +13,6 @@ use super::{
     cascade_jobs, checked_job_gamma, combine_with, CascadeJob, Control, ReduceError, ReduceOptions,
     Reduction, SetMembers,
 };
-use crate::hull::direction_order_with;
 use crate::inversion::LogPolar;
 use crate::operators::{OperatorContext, OperatorError};
 use crate::parallel::{self, join, workers};
@@ -41,12 +40,10 @@ impl Workspaces {
 pub(crate) struct ViewRays {
     /// Direction and log-distance of the distinct point at each position.
     rays: Vec<LogPolar>,
-    /// The distinct point at each position.
+    /// The first input point of the distinct point at each position.
     order: Vec<u32>,
     /// Position of each input point (of its distinct point).
     position: Vec<u32>,
-    /// Scratch: position of each distinct point.
-    position_of_distinct: Vec<u32>,
 }
 
 impl ViewRays {
@@ -62,36 +59,45 @@ impl ViewRays {
         &mut bytemuck::cast_slice_mut(&mut self.rays)[..words]
     }
 
-    /// Refills `self` for `viewpoint` (the buffers are reused), the per-point work on the
-    /// thread pool when `parallel`. The direction order of the input points keeps the first
-    /// occurrence of each distinct point: the sort is stable and first occurrences come in the
-    /// order of the distinct points, so this is the direction order of the distinct points.
-    pub fn fill(&mut self, points: &[DVec3], distinct: &Distinct, viewpoint: DVec3, parallel: bool) {
-        self.order = direction_order_with(points, viewpoint, parallel);
+    /// Refills `self` for `viewpoint` from `order`, the direction order of the input points
+    /// about it ([`direction_order_with`]; the buffers are reused), the per-point work on the
+    /// thread pool when `parallel`. The order keeps the first occurrence of each distinct point:
+    /// the sort is stable and first occurrences come in the order of the distinct points, so
+    /// this is the direction order of the distinct points.
+    pub fn fill(
+        &mut self,
+        points: &[DVec3],
+        distinct: &Distinct,
+        viewpoint: DVec3,
+        order: Vec<u32>,
+        parallel: bool,
+    ) {
+        self.order = order;
         self.order.retain(|&i| distinct.is_first(i as usize));
-        for i in &mut self.order {
-            *i = distinct.of_input(*i as usize);
-        }
         let order = &self.order;
         parallel::map_into(&mut self.rays, order.len(), parallel, |k| {
-            LogPolar::of(points[distinct.first_input(order[k])], viewpoint)
+            LogPolar::of(points[order[k] as usize], viewpoint)
         });
-        self.position_of_distinct.clear();
-        self.position_of_distinct.resize(order.len(), 0);
-        for (k, &d) in self.order.iter().enumerate() {
-            self.position_of_distinct[d as usize] = k as u32;
+        self.position.clear();
+        self.position.resize(points.len(), 0);
+        for (k, &i) in order.iter().enumerate() {
+            self.position[i as usize] = k as u32;
         }
-        let position_of_distinct = &self.position_of_distinct;
-        parallel::map_into(&mut self.position, points.len(), parallel, |i| {
-            position_of_distinct[distinct.of_input(i) as usize]
-        });
+        if order.len() < points.len() {
+            // The duplicates take their first occurrence's position.
+            for i in 0..points.len() {
+                if !distinct.is_first(i) {
+                    self.position[i] = self.position[distinct.first_input(distinct.of_input(i))];
+                }
+            }
+        }
     }
 
     /// An error about position `k` names the first input point there.
-    fn input_error(&self, e: OperatorError, distinct: &Distinct) -> ReduceError {
+    fn input_error(&self, e: OperatorError) -> ReduceError {
         match e {
             OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
-                index: distinct.first_input(self.order[index]),
+                index: self.order[index] as usize,
             }
             .into(),
             OperatorError::Hull(HullError::Cancelled) => ReduceError::Cancelled,
@@ -107,7 +113,6 @@ type HullSet = Result<Vec<u32>, OperatorError>;
 /// `viewpoint`), with γv already resolved.
 pub(crate) fn run(
     points_len: usize,
-    distinct: &Distinct,
     rays: &ViewRays,
     gamma_v: f64,
     options: &ReduceOptions,
@@ -169,7 +174,7 @@ pub(crate) fn run(
         };
         (pit_sets, rest)
     };
-    let (v, sil_sets) = rest.map_err(|e| rays.input_error(e, distinct))?;
+    let (v, sil_sets) = rest.map_err(|e| rays.input_error(e))?;
     let mut in_v = vec![v.is_none(); n];
     for &k in v.iter().flatten() {
         in_v[k as usize] = true;
@@ -180,11 +185,11 @@ pub(crate) fn run(
         .into_iter()
         .chain(sil_sets)
         .collect::<Result<Vec<Vec<u32>>, _>>()
-        .map_err(|e| rays.input_error(e, distinct))?;
+        .map_err(|e| rays.input_error(e))?;
     debug_assert_eq!(visible.len(), points_len);
     let members = SetMembers::new(n, sets.iter().map(Vec::as_slice));
-    Ok(combine_with(options, gamma_v, visible, |j, i| {
-        members.contains(j, rays.position[i] as usize)
+    Ok(combine_with(options, gamma_v, visible, |i| {
+        members.row(rays.position[i] as usize)
     }))
 }
 

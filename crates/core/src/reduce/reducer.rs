@@ -3,14 +3,16 @@
 use super::cascade::{self, ViewRays, Workspaces};
 use super::distinct::Distinct;
 use super::{check_finite, resolve_gamma, Control, ReduceError, ReduceOptions, Reduction};
+use crate::hull::direction_order_with;
 use crate::operators::OperatorError;
+use crate::parallel::join;
 use glam::DVec3;
 
 /// A cloud held for reductions from successive viewpoints, each result identical to
 /// [`crate::reduce()`]'s from that viewpoint.
 ///
 /// What does not depend on the view is done once: the finiteness check and the merging of
-/// exact duplicates. What does is done in memory kept from the previous view: the direction
+/// exact duplicates (at the first reduction, beside its direction order). What does is done in memory kept from the previous view: the direction
 /// order and log-distances of the points, and every worker's hull workspace (images, faces,
 /// insertion order), whose pages then stay mapped. The reducer holds about as much memory
 /// between views as one reduction needs at its peak; drop it to free that.
@@ -36,7 +38,8 @@ use glam::DVec3;
 pub struct CloudReducer<'a> {
     points: &'a [DVec3],
     finite: Result<(), ReduceError>,
-    distinct: Distinct,
+    /// The exact duplicates, merged at the first reduction.
+    distinct: Option<Distinct>,
     rays: ViewRays,
     workspaces: Workspaces,
     /// The cloud's noise-to-spacing ratio, measured at the first reduction that needs it.
@@ -47,19 +50,12 @@ impl<'a> CloudReducer<'a> {
     /// A reducer for `points` (all finite, else every reduction returns the error for the
     /// first bad point).
     pub fn new(points: &'a [DVec3]) -> Self {
-        let finite = check_finite(points);
-        let mut rays = ViewRays::default();
-        let distinct = if finite.is_ok() {
-            Distinct::of(points, rays.table_scratch(points.len()))
-        } else {
-            Distinct::default()
-        };
         CloudReducer {
             points,
             noise_ratio: None,
-            distinct,
-            finite,
-            rays,
+            distinct: None,
+            finite: check_finite(points),
+            rays: ViewRays::default(),
             workspaces: Workspaces::default(),
         }
     }
@@ -94,15 +90,35 @@ impl<'a> CloudReducer<'a> {
         if control.cancel.is_some_and(|c| c.is_cancelled()) {
             return Err(ReduceError::Cancelled);
         }
-        let gamma_v = resolve_gamma(self.points, viewpoint, options);
-        let (points, cached) = (self.points, &mut self.noise_ratio);
+        let (points, parallel) = (self.points, options.parallel);
+        // γv, the direction order and (at the first view) the merging of duplicates do not
+        // depend on one another: they run side by side.
+        let (gamma_v, (order, merged)) = match self.distinct {
+            Some(_) => join(
+                || resolve_gamma(points, viewpoint, options),
+                || (direction_order_with(points, viewpoint, parallel), None),
+            ),
+            None => {
+                let scratch = self.rays.table_scratch(points.len());
+                join(
+                    || resolve_gamma(points, viewpoint, options),
+                    || {
+                        let (d, o) = join(
+                            || Distinct::of(points, scratch),
+                            || direction_order_with(points, viewpoint, parallel),
+                        );
+                        (o, Some(d))
+                    },
+                )
+            }
+        };
+        let distinct = self.distinct.get_or_insert_with(|| merged.unwrap_or_default());
+        let cached = &mut self.noise_ratio;
         let rho = || *cached.get_or_insert_with(|| crate::noise::noise_ratio(points));
         let options = &crate::gamma::noise_aware_options_with(rho, options, gamma_v);
-        self.rays
-            .fill(self.points, &self.distinct, viewpoint, options.parallel);
+        self.rays.fill(points, distinct, viewpoint, order, parallel);
         cascade::run(
-            self.points.len(),
-            &self.distinct,
+            points.len(),
             &self.rays,
             gamma_v,
             options,
