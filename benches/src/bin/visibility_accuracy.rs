@@ -357,6 +357,8 @@ struct Case {
     sampling: Option<FrontSampling>,
     /// `ln(r_max / r_min)` of the distances from the viewpoint.
     depth_range: f64,
+    /// The cloud's noise-to-spacing ratio ([`pitsil_core::noise::noise_ratio`]).
+    noise_ratio: f64,
     /// F1 on every value of the dense grid (`--full-grid` only).
     curve: Vec<f64>,
 }
@@ -390,6 +392,7 @@ fn run_extended(
             keep.iter().map(|&i| all[i]).collect()
         };
         let cloud = &cloud;
+        let noise_ratio = pitsil_core::noise::noise_ratio(cloud);
         let views = extended_views(&mesh.vertices);
         let mut done: Vec<Case> = views
             .par_iter()
@@ -420,6 +423,7 @@ fn run_extended(
                 Case {
                     sampling: front_sampling(cloud, c),
                     depth_range: (hi / lo).ln(),
+                    noise_ratio,
                     curve,
                     model: model.name.to_string(),
                     view: view.clone(),
@@ -540,7 +544,7 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
     if header {
         out.push_str(
             "model,view,auto_gamma,auto_precision,auto_recall,auto_f1,best_gamma,best_f1,\
-             solid_angle,front_points,points,depth_range,curve\n",
+             solid_angle,front_points,points,depth_range,noise_ratio,curve\n",
         );
     }
     for c in cases {
@@ -550,7 +554,7 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
         let curve: Vec<String> = c.curve.iter().map(|f| format!("{f:.4}")).collect();
         let _ = writeln!(
             out,
-            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{}",
+            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{:.5},{}",
             c.model,
             c.view,
             c.auto_gamma,
@@ -560,6 +564,7 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
             c.best_gamma,
             c.best_f1,
             c.depth_range,
+            c.noise_ratio,
             curve.join(";")
         );
     }
