@@ -18,15 +18,23 @@ pub(crate) fn workers() -> usize {
     1
 }
 
-/// `(a(), b())`, the two on different threads when the pool has more than one.
+/// `(a(), b())`, the two on different threads when `parallel` and the pool has more than one.
 #[cfg(feature = "parallel")]
-pub(crate) fn join<A: Send, B: Send>(a: impl FnOnce() -> A + Send, b: impl FnOnce() -> B + Send) -> (A, B) {
-    rayon::join(a, b)
+pub(crate) fn join<A: Send, B: Send>(
+    parallel: bool,
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    if parallel {
+        rayon::join(a, b)
+    } else {
+        (a(), b())
+    }
 }
 
-/// `(a(), b())`, the two on different threads when the pool has more than one.
+/// `(a(), b())`, one after the other.
 #[cfg(not(feature = "parallel"))]
-pub(crate) fn join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+pub(crate) fn join<A, B>(_parallel: bool, a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
     (a(), b())
 }
 

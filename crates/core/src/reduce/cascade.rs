@@ -60,7 +60,7 @@ impl ViewRays {
     }
 
     /// Refills `self` for `viewpoint` from `order`, the direction order of the input points
-    /// about it ([`direction_order_with`]; the buffers are reused), the per-point work on the
+    /// about it ([`crate::hull::direction_order_with`]; the buffers are reused), the per-point work on the
     /// thread pool when `parallel`. The order keeps the first occurrence of each distinct point:
     /// the sort is stable and first occurrences come in the order of the distinct points, so
     /// this is the direction order of the distinct points.
@@ -165,7 +165,11 @@ pub(crate) fn run(
         jobs.iter().partition(|j| matches!(j, CascadeJob::Pit(_)));
     // The pit hulls do not need V: in parallel they start at once, beside V's hull.
     let (pit_sets, rest) = if options.parallel && workers() > 1 {
-        join(|| run_jobs(&pits, true, &|j| job(None, j)), || v_then_sils(&sils))
+        join(
+            true,
+            || run_jobs(&pits, true, &|j| job(None, j)),
+            || v_then_sils(&sils),
+        )
     } else {
         let rest = v_then_sils(&sils);
         let pit_sets = match rest {

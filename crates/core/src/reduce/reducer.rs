@@ -95,15 +95,18 @@ impl<'a> CloudReducer<'a> {
         // depend on one another: they run side by side.
         let (gamma_v, (order, merged)) = match self.distinct {
             Some(_) => join(
+                parallel,
                 || resolve_gamma(points, viewpoint, options),
                 || (direction_order_with(points, viewpoint, parallel), None),
             ),
             None => {
                 let scratch = self.rays.table_scratch(points.len());
                 join(
+                    parallel,
                     || resolve_gamma(points, viewpoint, options),
                     || {
                         let (d, o) = join(
+                            parallel,
                             || Distinct::of(points, scratch),
                             || direction_order_with(points, viewpoint, parallel),
                         );
