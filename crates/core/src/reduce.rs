@@ -474,8 +474,8 @@ impl SetMembers {
 }
 
 /// [`combine`] with the sets given by `row(i)`: point `i`'s [`SetMembers::row`] (bit `j` for
-/// the hull set of job `j`, in [`cascade_jobs`] order). The points are combined in index ranges, on the thread
-/// pool when `options.parallel`, with the same result.
+/// the hull set of job `j`, in [`cascade_jobs`] order). The points are combined in index
+/// ranges, on the thread pool when `options.parallel`, with the same result.
 fn combine_with<'m>(
     options: &ReduceOptions,
     gamma_v: f64,

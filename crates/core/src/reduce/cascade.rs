@@ -60,10 +60,10 @@ impl ViewRays {
     }
 
     /// Refills `self` for `viewpoint` from `order`, the direction order of the input points
-    /// about it ([`crate::hull::direction_order_with`]; the buffers are reused), the per-point work on the
-    /// thread pool when `parallel`. The order keeps the first occurrence of each distinct point:
-    /// the sort is stable and first occurrences come in the order of the distinct points, so
-    /// this is the direction order of the distinct points.
+    /// about it ([`crate::hull::direction_order_with`]; the buffers are reused), the per-point
+    /// work on the thread pool when `parallel`. The order keeps the first occurrence of each
+    /// distinct point: the sort is stable and first occurrences come in the order of the distinct
+    /// points, so this is the direction order of the distinct points.
     pub fn fill(
         &mut self,
         points: &[DVec3],
@@ -84,11 +84,10 @@ impl ViewRays {
             self.position[i as usize] = k as u32;
         }
         if order.len() < points.len() {
-            // The duplicates take their first occurrence's position.
+            // The duplicates take their first occurrence's position (set above, as is every
+            // first occurrence's own).
             for i in 0..points.len() {
-                if !distinct.is_first(i) {
-                    self.position[i] = self.position[distinct.first_input(distinct.of_input(i))];
-                }
+                self.position[i] = self.position[distinct.first_input(distinct.of_input(i))];
             }
         }
     }

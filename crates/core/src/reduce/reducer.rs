@@ -12,9 +12,9 @@ use glam::DVec3;
 /// [`crate::reduce()`]'s from that viewpoint.
 ///
 /// What does not depend on the view is done once: the finiteness check and the merging of
-/// exact duplicates (at the first reduction, beside its direction order). What does is done in memory kept from the previous view: the direction
-/// order and log-distances of the points, and every worker's hull workspace (images, faces,
-/// insertion order), whose pages then stay mapped. The reducer holds about as much memory
+/// exact duplicates (at the first reduction, beside its direction order). What does is done in
+/// memory kept from the previous view: the direction order and log-distances of the points, and
+/// every worker's hull workspace (images, faces, insertion order), whose pages then stay mapped. The reducer holds about as much memory
 /// between views as one reduction needs at its peak; drop it to free that.
 ///
 /// ```
@@ -93,28 +93,21 @@ impl<'a> CloudReducer<'a> {
         let (points, parallel) = (self.points, options.parallel);
         // γv, the direction order and (at the first view) the merging of duplicates do not
         // depend on one another: they run side by side.
-        let (gamma_v, (order, merged)) = match self.distinct {
-            Some(_) => join(
-                parallel,
-                || resolve_gamma(points, viewpoint, options),
-                || (direction_order_with(points, viewpoint, parallel), None),
-            ),
-            None => {
-                let scratch = self.rays.table_scratch(points.len());
+        let scratch = match self.distinct {
+            None => Some(self.rays.table_scratch(points.len())),
+            Some(_) => None,
+        };
+        let (gamma_v, (merged, order)) = join(
+            parallel,
+            || resolve_gamma(points, viewpoint, options),
+            || {
                 join(
                     parallel,
-                    || resolve_gamma(points, viewpoint, options),
-                    || {
-                        let (d, o) = join(
-                            parallel,
-                            || Distinct::of(points, scratch),
-                            || direction_order_with(points, viewpoint, parallel),
-                        );
-                        (o, Some(d))
-                    },
+                    || scratch.map(|s| Distinct::of(points, s)),
+                    || direction_order_with(points, viewpoint, parallel),
                 )
-            }
-        };
+            },
+        );
         let distinct = self.distinct.get_or_insert_with(|| merged.unwrap_or_default());
         let cached = &mut self.noise_ratio;
         let rho = || *cached.get_or_insert_with(|| crate::noise::noise_ratio(points));
