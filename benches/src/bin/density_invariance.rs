@@ -188,11 +188,17 @@ fn main() {
         100.0 * MAX_CHANGE
     );
     }
+    // The sparse cloud: a quarter of a clean mesh's vertices, or the preview subsample.
+    let q = if noise == Noise::None {
+        "¼".to_string()
+    } else {
+        format!("1/{factor}")
+    };
     let _ = writeln!(
         md,
-        "| model | view | ρ full / ¼ | γv full | γv ¼ | kept full | kept ¼ | change | vis full / ¼ | pit1 full / ¼ | \
-         sil1 full / ¼ | target | paper kept full | paper kept ¼ | paper change | sil1 / V median \\|n·v\\| | \
-         pit1 / V concave |\n\
+        "| model | view | ρ full / {q} | γv full | γv {q} | kept full | kept {q} | change | vis full / {q} | \
+         pit1 full / {q} | sil1 full / {q} | target | paper kept full | paper kept {q} | paper change | \
+         sil1 / V median \\|n·v\\| | pit1 / V concave |\n\
          |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|"
     );
     let (mut met, mut total, mut worst) = (0, 0, 0.0f64);

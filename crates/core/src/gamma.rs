@@ -95,7 +95,8 @@
 //! `|γp| ≤ K·δ/ρ`, `K =` [`NOISE_PIT_K`] `= 0.1` (`ε*/σ ≥ 1/(2K) = 5`),
 //!
 //! applied as one factor on all pit levels (set by the weakest one, so the levels keep their
-//! ratios); `δ` is recovered from γv (`δ = (|γv|/7)^{3/5}`, [`REFERENCE_K`]: the value of
+//! ratios); `δ` is recovered from the density γ (`δ = (|γv|·w/7)^{3/5}`, `w` the noise
+//! divisor of the next section, [`REFERENCE_K`]: the value of
 //! `K·D^{−1/2}` at the standard benchmark views). `ρ` is measured by local quadric
 //! fits of 16 nearest neighbours (a plane fit reads the curvature of coarse clean meshes as
 //! noise). With `K = 0.15` (3.3σ) the 16x sparser subsample of the noisy 1M-point armadillo
@@ -103,9 +104,31 @@
 //! cloud 23.4%. On clean meshes the cap binds mildly: `K·δ/ρ` is at least 2.1e−3 against the
 //! first level's 3e−3 (armadillo-15k, elephant-20k, nefertiti-50k and the dragons from some of
 //! the standard views), so their pits shrink by at most 30%; on the noisy 1M-point dragon
-//! (`ρ` = 0.20) the pit exponents shrink ~17-fold. γv itself is not changed by noise: on the noisy
-//! samples a larger `|γv|` lowers recall (noise dips are dropped from `V`) more than it gains
-//! precision.
+//! (`ρ` = 0.20) the pit exponents shrink ~17-fold. The noise also weakens γv itself (next
+//! section); the cap is computed from the density γ, before that.
+//!
+//! # Noise: γv
+//!
+//! On noisy samples the best γ is weaker than the density formula above gives: noise dips are
+//! dropped from `V` (recall falls) before the leaks behind thin parts are stopped. With the noise
+//! part `ρ_n` of the noise ratio ([`crate::noise::NoiseScale::noise_part`]: the part of the
+//! residual that does not grow with the spacing, 0 on clean meshes), the automatic γv is
+//!
+//! `γv = γ_density / w(ρ_n)`, `w` = 1 up to `ρ_n = 0.05`, rising linearly to 1.4 at
+//! `ρ_n = 0.09`, 1.4 beyond ([`noise_weakening`], [`NOISE_GAMMA_RAMP`],
+//! [`NOISE_GAMMA_WEAKENING`]):
+//!
+//! the benchmark meshes sampled at 200k points with σ = 0.02% of the diagonal (`ρ_n` ≈ 0.1)
+//! and at 1M points (`ρ_n` ≈ 0.2) get γv 0.71 times the density value; clean meshes, and the
+//! scanned nefertiti bust (`ρ_n` = 0.047, whose best γ is not weaker), keep it. Fitted on the
+//! dense γ grid of the extended benchmark (`visibility_accuracy --extended --full-grid --csv`,
+//! F1 interpolated between grid values): on the 780 noisy 200k-point cases it puts 771 within
+//! 0.02 F1 of the best fixed γ against 751 without it (worst −0.028 against −0.046), the 780
+//! clean cases unchanged (767). A factor that keeps growing with `ρ_n` (`1 + A·ρ_n`) does no
+//! better at 200k and goes too far at 1M (the elephant's best γ is near the density value
+//! there); a uniform factor does no better than 0.7 (the smooth busts and the rocker arm want
+//! 0.6, the elephant and the dragons 1); without the floor, two more clean nefertiti views miss.
+//! The pit cap (previous section) undoes the factor to recover `δ`.
 //!
 //! ```
 //! use pitsil_core::{gamma::auto_gamma, DVec3};
@@ -136,7 +159,7 @@
 //! assert!(auto_gamma(&[DVec3::ONE; 10], DVec3::ONE) < 0.0);
 //! ```
 
-use crate::noise::noise_ratio;
+use crate::noise::NoiseScale;
 use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
@@ -176,12 +199,36 @@ pub const POINTS_PER_CELL: f64 = 16.0;
 /// cell's nearest point (`h_θ` the cell's angular size).
 pub const FRONT_SLOPE: f64 = 2.0;
 
+/// The noise parts `ρ_n` between which the noise weakening of the automatic γv ramps up
+/// (none below the first, [`NOISE_GAMMA_WEAKENING`] above the second).
+pub const NOISE_GAMMA_RAMP: (f64, f64) = (0.05, 0.09);
+
+/// The largest divisor of the automatic γv for noise (see the module documentation).
+pub const NOISE_GAMMA_WEAKENING: f64 = 1.4;
+
+/// The divisor of the automatic γv for the noise of `noise`: 1 up to `ρ_n = 0.05`, rising
+/// linearly to [`NOISE_GAMMA_WEAKENING`] at `ρ_n = 0.09` ([`NOISE_GAMMA_RAMP`]), constant beyond
+/// (see the module documentation).
+///
+/// ```
+/// use pitsil_core::{gamma::noise_weakening, noise::NoiseScale};
+/// assert_eq!(noise_weakening(&NoiseScale { ratio: 0.03, coarse_ratio: 0.01 }), 1.0);
+/// assert_eq!(noise_weakening(&NoiseScale { ratio: 0.2, coarse_ratio: 0.06 }), 1.4);
+/// let w = noise_weakening(&NoiseScale { ratio: 0.07, coarse_ratio: 0.02 });
+/// assert!((w - 1.2).abs() < 1e-12, "{w}");
+/// ```
+pub fn noise_weakening(noise: &NoiseScale) -> f64 {
+    let (lo, hi) = NOISE_GAMMA_RAMP;
+    let t = ((noise.noise_part() - lo) / (hi - lo)).clamp(0.0, 1.0);
+    1.0 + (NOISE_GAMMA_WEAKENING - 1.0) * t
+}
+
 /// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ`: no pit level drops
 /// a point for lying less than `1/(2K) = 5 σ` behind its neighbours.
 pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
-/// noise-to-spacing ratio `rho` whose automatic γv is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
+/// noise-to-spacing ratio `rho` whose density γ ([`density_gamma`]) is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
 /// `δ = (|γv|/`[`REFERENCE_K`]`)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
 /// documentation).
 ///
@@ -203,10 +250,10 @@ pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
     }
 }
 
-/// `options` with noise-aware pit levels when γv is automatic (`gamma_v` the value it gave):
-/// every pit exponent is multiplied by [`pit_noise_scale`] (the divisors are divided by it),
-/// `ρ` measured on `points` by [`crate::noise::noise_ratio`]. A fixed γv (the paper's literal
-/// cascade) is left alone, and so are clean clouds.
+/// `options` with noise-aware pit levels when γv is automatic (`gamma_v` the value
+/// [`auto_gamma`] gave): every pit exponent is multiplied by [`pit_noise_scale`] (the divisors
+/// are divided by it), with `ρ` and the density γ from [`NoiseScale::of`]`(points)`. A fixed γv
+/// (the paper's literal cascade) is left alone, and so are clean clouds.
 ///
 /// ```
 /// use pitsil_core::{gamma::noise_aware_options, DVec3, ReduceOptions};
@@ -215,21 +262,23 @@ pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
 /// assert_eq!(noise_aware_options(&flat, &o, -1e-4), o);
 /// ```
 pub fn noise_aware_options(points: &[DVec3], options: &ReduceOptions, gamma_v: f64) -> ReduceOptions {
-    noise_aware_options_with(|| noise_ratio(points), options, gamma_v)
+    noise_aware_options_with(|| NoiseScale::of(points), options, gamma_v)
 }
 
-/// [`noise_aware_options`] with `ρ` from `rho`, called only when it is needed (automatic γv
-/// and at least one pit level), so that a caller holding one cloud measures it once.
+/// [`noise_aware_options`] with the cloud's [`NoiseScale`] from `noise`, called only when it is
+/// needed (automatic γv and at least one pit level), so that a caller holding one cloud
+/// measures it once.
 ///
 /// ```
-/// use pitsil_core::{gamma::noise_aware_options_with, ReduceOptions};
+/// use pitsil_core::{gamma::noise_aware_options_with, noise::NoiseScale, ReduceOptions};
 /// let o = ReduceOptions::default();
-/// assert_eq!(noise_aware_options_with(|| 0.0, &o, -1e-4), o);
-/// assert_ne!(noise_aware_options_with(|| 0.2, &o, -1.2e-5), o);
+/// assert_eq!(noise_aware_options_with(NoiseScale::default, &o, -1e-4), o);
+/// let noisy = NoiseScale { ratio: 0.2, coarse_ratio: 0.06 };
+/// assert_ne!(noise_aware_options_with(|| noisy, &o, -1.2e-5), o);
 /// assert_eq!(noise_aware_options_with(|| unreachable!(), &ReduceOptions::paper(), -1e-5), ReduceOptions::paper());
 /// ```
 pub fn noise_aware_options_with(
-    rho: impl FnOnce() -> f64,
+    noise: impl FnOnce() -> NoiseScale,
     options: &ReduceOptions,
     gamma_v: f64,
 ) -> ReduceOptions {
@@ -239,7 +288,10 @@ pub fn noise_aware_options_with(
     };
     if options.gamma_v == GammaChoice::Auto {
         let weakest = AUTO_PIT_GAMMA * 0.01 / weakest_e;
-        let scale = pit_noise_scale(rho(), gamma_v, weakest);
+        let noise = noise();
+        // The density γ behind γv (the noise weakening undone).
+        let density = gamma_v * noise_weakening(&noise);
+        let scale = pit_noise_scale(noise.ratio, density, weakest);
         if scale < 1.0 {
             for l in &mut out.pit_levels {
                 l.e /= scale;
@@ -443,11 +495,42 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
 /// [`GAMMA_FALLBACK`].
 ///
 /// ```
-/// use pitsil_core::{gamma::auto_gamma, DVec3};
+/// use pitsil_core::{gamma::{auto_gamma, density_gamma}, DVec3};
 /// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
-/// assert!(auto_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
+/// let eye = DVec3::new(5.0, 5.0, 5.0);
+/// assert!(auto_gamma(&pts, eye) < 0.0);
+/// // Too few points to measure any noise: the density formula's value.
+/// assert_eq!(auto_gamma(&pts, eye), density_gamma(&pts, eye));
 /// ```
 pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
+    auto_gamma_with(points, viewpoint, &NoiseScale::of(points))
+}
+
+/// [`auto_gamma`] with the cloud's [`NoiseScale`] already measured (it does not depend on the
+/// viewpoint).
+///
+/// ```
+/// use pitsil_core::{gamma::{auto_gamma_with, density_gamma}, noise::NoiseScale, DVec3};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let eye = DVec3::new(5.0, 5.0, 5.0);
+/// let noisy = NoiseScale { ratio: 0.2, coarse_ratio: 0.05 };
+/// let g = auto_gamma_with(&pts, eye, &noisy);
+/// assert!((g / density_gamma(&pts, eye) - 1.0 / 1.4).abs() < 1e-12);
+/// ```
+pub fn auto_gamma_with(points: &[DVec3], viewpoint: DVec3, noise: &NoiseScale) -> f64 {
+    let g = density_gamma(points, viewpoint) / noise_weakening(noise);
+    g.clamp(GAMMA_MIN, GAMMA_MAX)
+}
+
+/// γv from the front angular density alone, `−K·δ^{5/3}·D^{−1/2}` (the module documentation,
+/// "The estimate"), without the noise weakening.
+///
+/// ```
+/// use pitsil_core::{gamma::density_gamma, DVec3};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// assert!(density_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
+/// ```
+pub fn density_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
     match front_sampling(points, viewpoint) {
         Some(s) => gamma_of_sampling(&s),
         None => GAMMA_FALLBACK,
@@ -555,11 +638,16 @@ mod tests {
             assert!((0.08..=0.30).contains(&k), "dense {kd} sparse {ks}");
         }
         // The noise is seen on the dense cloud only, and its pit exponents are capped.
-        let rho = noise_ratio(&dense);
-        assert!(rho > 0.1, "{rho}");
+        let noise = NoiseScale::of(&dense);
+        assert!(noise.ratio > 0.1, "{noise:?}");
         let o = ReduceOptions::default();
         let capped = noise_aware_options(&dense, &o, auto_gamma(&dense, c));
         assert!(capped.pit_levels[0].e > 2.0 * o.pit_levels[0].e);
+        // It is noise (its residual does not grow with the spacing), and γv is weakened by it.
+        assert_eq!(noise.noise_part(), noise.ratio, "{noise:?}");
+        let weakened = auto_gamma(&dense, c) / density_gamma(&dense, c);
+        assert!((weakened - 1.0 / noise_weakening(&noise)).abs() < 1e-12);
+        assert_eq!(weakened, 1.0 / NOISE_GAMMA_WEAKENING, "{noise:?}");
     }
 
     #[test]
@@ -570,6 +658,8 @@ mod tests {
             let clean = bumpy_sphere(n, 0.0);
             let g = auto_gamma(&clean, c);
             assert_eq!(noise_aware_options(&clean, &o, g), o, "{n} points");
+            // Its residual is shape: γv is the density formula's.
+            assert_eq!(g, density_gamma(&clean, c), "{n} points");
         }
     }
 

@@ -9,7 +9,18 @@
 //! neighbourhood is a disc of `k` points). The estimate is the ratio of the medians,
 //! `ρ = median √λ₃ / median s`.
 //!
-//! Why the ratio matters is in [`crate::gamma`] (noise-aware pit exponents).
+//! Why the ratio matters is in [`crate::gamma`] (noise-aware pit exponents and γv).
+//!
+//! # Noise or shape: the residual at two scales
+//!
+//! On a clean surface the residual is the part of the shape a quadric does not fit, which grows
+//! quickly with the size of the neighbourhood; depth noise does not grow with it. [`NoiseScale`]
+//! measures `ρ` on the cloud and on a seeded 1/[`COARSE_FACTOR`] subsample (spacing about four
+//! times larger) and compares the two residuals in absolute terms, `g = 4·ρ_coarse / ρ`: about 1
+//! for noise, 8–18 on the clean benchmark meshes (their residual is shape), 1.0–3.0 on their
+//! noisy samples (σ = 0.02% of the diagonal at 200k and 1M points), 2.7 on a TSDF fragment and
+//! on a scanned bust whose vertices carry the scanner's noise. The noise part of `ρ` is
+//! `ρ_n = ρ·w`, `w` going from 1 at `g ≤ 4` to 0 at `g ≥ 7` ([`NOISE_GROWTH`]), linear in between.
 //!
 //! The cost is one pass over the points (a grid key and a hash look-up each) plus the sample's
 //! neighbourhoods; no allocation per point. The sample is drawn with [`crate::rng::uniform`]
@@ -181,6 +192,102 @@ fn quadric_residual(
         })
         .sum();
     (count > 6).then(|| (rss / (count - 6) as f64).sqrt() * scale)
+}
+
+/// One point in [`COARSE_FACTOR`] (seeded, by index) forms the coarse subsample of
+/// [`NoiseScale`].
+pub const COARSE_FACTOR: usize = 16;
+
+/// Growth `g` of the residual from the cloud to its coarse subsample below which `ρ` is all
+/// noise (`.0`) and above which it is all shape (`.1`), linear in between.
+pub const NOISE_GROWTH: (f64, f64) = (4.0, 7.0);
+
+/// Seed of the coarse subsample.
+const COARSE_SEED: u64 = 0x636f_6172_7365;
+
+/// The noise ratio of a cloud at its own spacing and at four times it (see the module
+/// documentation, "Noise or shape").
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, DVec3};
+/// use pitsil_core::rng::SplitMix64;
+/// // A 400 x 400 grid on a gently curved patch, clean and with depth noise of 0.3 spacings.
+/// let mut r = SplitMix64(3);
+/// let patch: Vec<DVec3> = (0..160_000)
+///     .map(|i| {
+///         let (x, y) = ((i % 400) as f64 / 400.0, (i / 400) as f64 / 400.0);
+///         DVec3::new(x, y, 0.3 * (4.0 * x).sin() * (3.0 * y).cos())
+///     })
+///     .collect();
+/// let clean = NoiseScale::of(&patch);
+/// assert_eq!(clean.noise_part(), 0.0);
+/// let noisy: Vec<DVec3> = patch
+///     .iter()
+///     .map(|p| *p + DVec3::Z * 0.3 / 400.0 * 3f64.sqrt() * (2.0 * r.next_f64() - 1.0))
+///     .collect();
+/// let noisy = NoiseScale::of(&noisy);
+/// assert!(noisy.growth() < 2.0, "{noisy:?}");
+/// assert_eq!(noisy.noise_part(), noisy.ratio);
+/// assert_eq!(NoiseScale::of(&[]), NoiseScale::default());
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct NoiseScale {
+    /// [`noise_ratio`] of the cloud.
+    pub ratio: f64,
+    /// [`noise_ratio`] of its coarse subsample (0 when it is too small to tell).
+    pub coarse_ratio: f64,
+}
+
+impl NoiseScale {
+    /// Both ratios of `points`.
+    pub fn of(points: &[DVec3]) -> Self {
+        let ratio = noise_ratio(points);
+        if ratio == 0.0 {
+            return NoiseScale::default();
+        }
+        let p = 1.0 / COARSE_FACTOR as f64;
+        let coarse: Vec<DVec3> = points
+            .iter()
+            .enumerate()
+            .filter(|&(i, _)| uniform(COARSE_SEED, i as u64) < p)
+            .map(|(_, &q)| q)
+            .collect();
+        NoiseScale {
+            ratio,
+            coarse_ratio: noise_ratio(&coarse),
+        }
+    }
+
+    /// The growth `g = 4·ρ_coarse / ρ` of the absolute residual with the spacing (infinite,
+    /// i.e. shape, when either ratio is 0).
+    ///
+    /// ```
+    /// let s = pitsil_core::noise::NoiseScale { ratio: 0.1, coarse_ratio: 0.05 };
+    /// assert_eq!(s.growth(), 2.0);
+    /// ```
+    pub fn growth(&self) -> f64 {
+        if self.ratio > 0.0 && self.coarse_ratio > 0.0 {
+            (COARSE_FACTOR as f64).sqrt() * self.coarse_ratio / self.ratio
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The noise part `ρ_n` of the ratio: all of it when the residual hardly grows with the
+    /// spacing, none of it when it grows like the shape of a clean surface.
+    ///
+    /// ```
+    /// use pitsil_core::noise::NoiseScale;
+    /// assert_eq!(NoiseScale { ratio: 0.2, coarse_ratio: 0.06 }.noise_part(), 0.2);
+    /// assert_eq!(NoiseScale { ratio: 0.03, coarse_ratio: 0.1 }.noise_part(), 0.0);
+    /// let half = NoiseScale { ratio: 0.1, coarse_ratio: 0.1375 }.noise_part();
+    /// assert!((half - 0.05).abs() < 1e-12, "{half}");
+    /// ```
+    pub fn noise_part(&self) -> f64 {
+        let (lo, hi) = NOISE_GROWTH;
+        let w = ((hi - self.growth()) / (hi - lo)).clamp(0.0, 1.0);
+        self.ratio * w
+    }
 }
 
 /// The noise-to-spacing ratio `ρ` of `points` (see the module documentation); 0 when there

@@ -18,9 +18,10 @@ mod reducer;
 pub use reducer::CloudReducer;
 
 use crate::cancel::CancelToken;
-use crate::gamma::auto_gamma;
+use crate::gamma::auto_gamma_with;
 use crate::hull::direction_order;
 use crate::inversion::Inversion;
+use crate::noise::NoiseScale;
 use crate::operators::{OperatorContext, OperatorError};
 use crate::rng::uniform;
 use crate::HullError;
@@ -350,9 +351,27 @@ pub fn checked_job_gamma(
 /// assert_eq!(g, -1e-5);
 /// ```
 pub fn resolve_gamma(points: &[DVec3], viewpoint: DVec3, options: &ReduceOptions) -> f64 {
+    resolve_gamma_with(points, viewpoint, options, || NoiseScale::of(points))
+}
+
+/// [`resolve_gamma`] with the cloud's [`NoiseScale`] from `noise`, called only for the
+/// automatic γv (so that a caller holding one cloud measures it once).
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, reduce::resolve_gamma_with, DVec3, ReduceOptions};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let paper = ReduceOptions::paper();
+/// assert_eq!(resolve_gamma_with(&pts, DVec3::splat(3.0), &paper, || unreachable!()), -1e-5);
+/// ```
+pub fn resolve_gamma_with(
+    points: &[DVec3],
+    viewpoint: DVec3,
+    options: &ReduceOptions,
+    noise: impl FnOnce() -> NoiseScale,
+) -> f64 {
     match options.gamma_v {
         GammaChoice::Fixed(g) => g,
-        GammaChoice::Auto => auto_gamma(points, viewpoint),
+        GammaChoice::Auto => auto_gamma_with(points, viewpoint, &noise()),
     }
 }
 

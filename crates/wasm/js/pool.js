@@ -34,7 +34,7 @@ export class Pool {
   #module;
   #slots;
   #positions = null;
-  #noiseRatio = null;
+  #noiseScale = null;
   #loaded = null;
   #queue = Promise.resolve();
   #nextId = 1;
@@ -94,11 +94,11 @@ export class Pool {
       slot.ready.catch(() => {});
     };
     const positions = this.#positions;
-    // A replacement worker is given the noise ratio its predecessor measured on these points.
-    const noiseRatio = this.#noiseRatio;
+    // A replacement worker is given the noise its predecessor measured on these points.
+    const noiseScale = this.#noiseScale;
     slot.ready = this.#module
       .then((module) => this.#post(slot, { op: 'init', module }))
-      .then(() => positions && this.#post(slot, { op: 'load', positions, noiseRatio }));
+      .then(() => positions && this.#post(slot, { op: 'load', positions, noiseScale }));
     slot.ready.catch(() => {});
     return slot;
   }
@@ -151,10 +151,10 @@ export class Pool {
     const positions = xyz.slice();
     this.#loaded = this.#enqueue(async () => {
       this.#positions = positions;
-      this.#noiseRatio = null;
+      this.#noiseScale = null;
       try {
         const r = await Promise.all(this.#slots.map((_, i) => this.#call(i, { op: 'load', positions })));
-        this.#noiseRatio = r[0].noiseRatio;
+        this.#noiseScale = r[0].noiseScale;
         return { count: r[0].count };
       } catch (e) {
         this.#positions = null;

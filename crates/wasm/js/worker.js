@@ -20,15 +20,15 @@ const ops = {
     await init(module);
     return {};
   },
-  load({ positions, noiseRatio = null }) {
+  load({ positions, noiseScale = null }) {
     if (cloud) cloud.free();
     cloud = null;
     cloud = cloudOf(positions);
-    // The automatic pit levels read the cloud's noise ratio: measured now, so that no view
+    // The automatic γv and pit levels read the cloud's noise: measured now, so that no view
     // waits for it, unless another worker measured it on the same points already.
-    if (noiseRatio === null) noiseRatio = cloud.noiseRatio();
-    else cloud.setNoiseRatio(noiseRatio);
-    return { count: cloud.length, noiseRatio };
+    if (noiseScale === null) noiseScale = cloud.noiseScale();
+    else cloud.setNoiseScale(noiseScale);
+    return { count: cloud.length, noiseScale };
   },
   gamma({ viewpoint: [x, y, z], options }) {
     return using([() => optionsOf(options)], (opts) => {

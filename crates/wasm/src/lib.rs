@@ -26,6 +26,7 @@
 //! encoding is bit 0 = visible (in `V`), bit 1 = in some pit level, bit 2 = in some silhouette
 //! level, bit 3 = selected.
 
+use pitsil_core::noise::NoiseScale;
 use pitsil_core::operators::OperatorContext;
 use pitsil_core::reduce::{self as core_reduce, CascadeJob};
 use pitsil_core::{DVec3, GammaChoice, Inversion, Level, ReduceOptions};
@@ -274,20 +275,20 @@ impl Reduction {
 }
 
 /// Points (xyz interleaved) with reusable hull buffers, the rays of the last view and the
-/// cloud's noise ratio once measured.
+/// cloud's noise once measured.
 #[wasm_bindgen]
 pub struct Cloud {
     points: Vec<DVec3>,
     ctx: OperatorContext,
     view: ViewRays,
-    noise_ratio: Option<f64>,
+    noise: Option<NoiseScale>,
     /// The first point with a non-finite coordinate, if any (no hull can take the cloud).
     non_finite: Option<usize>,
 }
 
-/// The noise ratio of `points`, from `cached` once measured.
-fn noise_of(points: &[DVec3], cached: &mut Option<f64>) -> f64 {
-    *cached.get_or_insert_with(|| pitsil_core::noise::noise_ratio(points))
+/// The noise of `points` at two scales, from `cached` once measured.
+fn noise_of(points: &[DVec3], cached: &mut Option<NoiseScale>) -> NoiseScale {
+    *cached.get_or_insert_with(|| NoiseScale::of(points))
 }
 
 fn chunks<T: Copy + Into<f64>>(positions: &[T]) -> Result<Vec<DVec3>, String> {
@@ -348,7 +349,7 @@ impl Cloud {
             points,
             ctx: OperatorContext::new(),
             view: ViewRays::default(),
-            noise_ratio: None,
+            noise: None,
         }
     }
 
@@ -357,17 +358,39 @@ impl Cloud {
         &self.points
     }
 
-    /// The cloud's noise-to-spacing ratio ([`pitsil_core::noise::noise_ratio`]), measured at
-    /// the first call.
+    /// The cloud's noise at two scales ([`NoiseScale::of`]), measured at the first call.
     ///
     /// ```
-    /// use pitsil_core::DVec3;
+    /// use pitsil_core::{noise::NoiseScale, DVec3};
     /// let pts: Vec<DVec3> = (0..1000).map(|i| DVec3::new((i % 40) as f64, (i / 40) as f64, 0.0)).collect();
     /// let mut c = pitsil_wasm::Cloud::from_points(pts.clone());
-    /// assert_eq!(c.noise(), pitsil_core::noise::noise_ratio(&pts));
+    /// assert_eq!(c.noise(), NoiseScale::of(&pts));
     /// ```
-    pub fn noise(&mut self) -> f64 {
-        noise_of(&self.points, &mut self.noise_ratio)
+    pub fn noise(&mut self) -> NoiseScale {
+        noise_of(&self.points, &mut self.noise)
+    }
+
+    /// Sets the cloud's noise from `[ratio, coarse_ratio]` ([`Cloud::noise_scale`] of another
+    /// cloud of the same points); errors unless that is two finite numbers, neither negative.
+    ///
+    /// ```
+    /// use pitsil_core::{noise::NoiseScale, DVec3};
+    /// let mut c = pitsil_wasm::Cloud::from_points(vec![DVec3::X; 10]);
+    /// c.set_noise(&[0.2, 0.05]).unwrap();
+    /// assert_eq!(c.noise(), NoiseScale { ratio: 0.2, coarse_ratio: 0.05 });
+    /// assert!(c.set_noise(&[0.2]).is_err());
+    /// assert!(c.set_noise(&[f64::NAN, 0.0]).is_err());
+    /// ```
+    pub fn set_noise(&mut self, scale: &[f64]) -> Result<(), String> {
+        match *scale {
+            [ratio, coarse_ratio] if [ratio, coarse_ratio].iter().all(|x| x.is_finite() && *x >= 0.0) => {
+                self.noise = Some(NoiseScale { ratio, coarse_ratio });
+                Ok(())
+            }
+            _ => Err(format!(
+                "a noise scale is [ratio, coarse ratio], two finite numbers not below 0, not {scale:?}"
+            )),
+        }
     }
 
     /// [`Cloud::prepare_view`] with Rust errors.
@@ -440,9 +463,9 @@ impl Cloud {
         }
         self.try_prepare_view(viewpoint)?;
         // The pit exponents as `reduce` uses them: capped for a noisy cloud with the automatic γv.
-        let (points, cached) = (&self.points, &mut self.noise_ratio);
-        let rho = || noise_of(points, cached);
-        let aware = pitsil_core::gamma::noise_aware_options_with(rho, &options.inner, gamma_v);
+        let (points, cached) = (&self.points, &mut self.noise);
+        let noise = || noise_of(points, cached);
+        let aware = pitsil_core::gamma::noise_aware_options_with(noise, &options.inner, gamma_v);
         self.view
             .job_set(&mut self.ctx, gamma_v, visible, &aware, job)
             .map_err(|e| e.to_string())
@@ -595,12 +618,14 @@ impl Cloud {
     /// Step 1 of a split reduction: the γv that `options` asks for from `(x, y, z)`.
     /// Throws when an option is out of range.
     #[wasm_bindgen(js_name = resolveGamma)]
-    pub fn resolve_gamma(&self, x: f64, y: f64, z: f64, options: &Options) -> Result<f64, JsError> {
+    pub fn resolve_gamma(&mut self, x: f64, y: f64, z: f64, options: &Options) -> Result<f64, JsError> {
         options.validate()?;
-        Ok(core_reduce::resolve_gamma(
-            &self.points,
+        let (points, cached) = (&self.points, &mut self.noise);
+        Ok(core_reduce::resolve_gamma_with(
+            points,
             DVec3::new(x, y, z),
             &options.inner,
+            || noise_of(points, cached),
         ))
     }
 
@@ -684,19 +709,21 @@ impl Cloud {
             .map_err(|m| JsError::new(&m))
     }
 
-    /// The cloud's noise-to-spacing ratio, which the automatic pit levels read: measured at
-    /// the first call (a worker calls it when the cloud is loaded, so that no view waits for it).
-    #[wasm_bindgen(js_name = noiseRatio)]
-    pub fn noise_ratio(&mut self) -> f64 {
-        self.noise()
+    /// The cloud's noise at two scales, which the automatic γv and pit levels read, as
+    /// `[ratio, coarse_ratio]` ([`NoiseScale`]): measured at the first call (a worker calls it
+    /// when the cloud is loaded, so that no view waits for it).
+    #[wasm_bindgen(js_name = noiseScale)]
+    pub fn noise_scale(&mut self) -> Vec<f64> {
+        let n = self.noise();
+        vec![n.ratio, n.coarse_ratio]
     }
 
-    /// Gives the cloud the noise ratio that [`Cloud::noise_ratio`] of another cloud of the same
+    /// Gives the cloud the noise that [`Cloud::noise_scale`] of another cloud of the same
     /// points returned (a worker that reloads a cloud another one measured), so that it is not
-    /// measured again. Any other value changes the automatic pit levels of [`Cloud::job_set`].
-    #[wasm_bindgen(js_name = setNoiseRatio)]
-    pub fn set_noise_ratio(&mut self, ratio: f64) {
-        self.noise_ratio = Some(ratio);
+    /// measured again. Any other value changes the automatic γv and pit levels.
+    #[wasm_bindgen(js_name = setNoiseScale)]
+    pub fn set_noise_scale(&mut self, scale: &[f64]) -> Result<(), JsError> {
+        self.set_noise(scale).map_err(|m| JsError::new(&m))
     }
 }
 
@@ -962,7 +989,10 @@ mod tests {
                 // In another worker, half of them given the noise ratio measured here.
                 let mut other = Cloud::from_points(pts.clone());
                 if k % 2 == 0 {
-                    other.set_noise_ratio(c.noise());
+                    {
+                        let n = c.noise();
+                        other.set_noise(&[n.ratio, n.coarse_ratio]).unwrap();
+                    }
                 }
                 assert_eq!(other.try_job_set(vp, g, &v, &o, k).unwrap(), set);
                 assert!(set.windows(2).all(|w| w[0] < w[1]));

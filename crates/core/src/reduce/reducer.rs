@@ -2,8 +2,9 @@
 
 use super::cascade::{self, ViewRays, Workspaces};
 use super::distinct::Distinct;
-use super::{check_finite, resolve_gamma, Control, ReduceError, ReduceOptions, Reduction};
+use super::{check_finite, resolve_gamma_with, Control, ReduceError, ReduceOptions, Reduction};
 use crate::hull::direction_order_with;
+use crate::noise::NoiseScale;
 use crate::operators::OperatorError;
 use crate::parallel::join;
 use glam::DVec3;
@@ -12,7 +13,7 @@ use glam::DVec3;
 /// [`crate::reduce()`]'s from that viewpoint.
 ///
 /// What does not depend on the view is done once: the finiteness check and the merging of
-/// exact duplicates (at the first reduction, beside its direction order). What does is done in
+/// exact duplicates (at the first reduction, beside its direction order), and the measurement of its noise. What does is done in
 /// memory kept from the previous view: the direction order and log-distances of the points, and
 /// every worker's hull workspace (images, faces, insertion order), whose pages then stay mapped. The reducer holds about as much memory
 /// between views as one reduction needs at its peak; drop it to free that.
@@ -42,8 +43,9 @@ pub struct CloudReducer<'a> {
     distinct: Option<Distinct>,
     rays: ViewRays,
     workspaces: Workspaces,
-    /// The cloud's noise-to-spacing ratio, measured at the first reduction that needs it.
-    noise_ratio: Option<f64>,
+    /// The cloud's noise at two scales, measured at the first reduction that needs it (the
+    /// automatic γv and pit levels read it).
+    noise: Option<NoiseScale>,
 }
 
 impl<'a> CloudReducer<'a> {
@@ -52,7 +54,7 @@ impl<'a> CloudReducer<'a> {
     pub fn new(points: &'a [DVec3]) -> Self {
         CloudReducer {
             points,
-            noise_ratio: None,
+            noise: None,
             distinct: None,
             finite: check_finite(points),
             rays: ViewRays::default(),
@@ -97,9 +99,14 @@ impl<'a> CloudReducer<'a> {
             None => Some(self.rays.table_scratch(points.len())),
             Some(_) => None,
         };
+        let cached = &mut self.noise;
         let (gamma_v, (merged, order)) = join(
             parallel,
-            || resolve_gamma(points, viewpoint, options),
+            || {
+                resolve_gamma_with(points, viewpoint, options, || {
+                    *cached.get_or_insert_with(|| NoiseScale::of(points))
+                })
+            },
             || {
                 join(
                     parallel,
@@ -109,9 +116,9 @@ impl<'a> CloudReducer<'a> {
             },
         );
         let distinct = self.distinct.get_or_insert_with(|| merged.unwrap_or_default());
-        let cached = &mut self.noise_ratio;
-        let rho = || *cached.get_or_insert_with(|| crate::noise::noise_ratio(points));
-        let options = &crate::gamma::noise_aware_options_with(rho, options, gamma_v);
+        let cached = &mut self.noise;
+        let noise = || *cached.get_or_insert_with(|| NoiseScale::of(points));
+        let options = &crate::gamma::noise_aware_options_with(noise, options, gamma_v);
         self.rays.fill(points, distinct, viewpoint, order, parallel);
         cascade::run(
             points.len(),

@@ -163,7 +163,9 @@ def auto_gamma(points: Any, viewpoint: Sequence[float]) -> float:
     """The automatic γv for ``points`` seen from ``viewpoint``.
 
     This is ``−3.2·δ^(5/3)·D^(−1/2)`` for the angular spacing δ of the front surface and the
-    log-depth range D of the cloud (D clamped to [0.05, 1], the result to [−0.1, −1e−6]), the value :func:`hpr` and :func:`reduce` use by default.
+    log-depth range D of the cloud (D clamped to [0.05, 1], the result to [−0.1, −1e−6]),
+    divided by up to 1.4 when the cloud's residual at its spacing is noise (``pitsil_core::gamma``,
+    "Noise: γv"): the value :func:`hpr` and :func:`reduce` use by default.
     """
     return _pitsil.auto_gamma(_as_array(points), _as_point(viewpoint, "viewpoint"))
 
