@@ -26,7 +26,7 @@ use pitsil_benches::accuracy::{
 use pitsil_benches::mesh::{load, CleanStats};
 use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
 use pitsil_benches::sampling::{noise_arg, sample_surface, Noise};
-use pitsil_core::gamma::{auto_gamma, front_sampling, FrontSampling};
+use pitsil_core::gamma::{auto_gamma, auto_gamma_with, front_sampling, FrontSampling};
 use pitsil_core::{hpr, DVec3, Inversion};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -357,8 +357,8 @@ struct Case {
     sampling: Option<FrontSampling>,
     /// `ln(r_max / r_min)` of the distances from the viewpoint.
     depth_range: f64,
-    /// The cloud's noise-to-spacing ratio ([`pitsil_core::noise::noise_ratio`]).
-    noise_ratio: f64,
+    /// The cloud's noise at two scales ([`pitsil_core::noise::NoiseScale`]).
+    noise: pitsil_core::noise::NoiseScale,
     /// F1 on every value of the dense grid (`--full-grid` only).
     curve: Vec<f64>,
 }
@@ -392,7 +392,7 @@ fn run_extended(
             keep.iter().map(|&i| all[i]).collect()
         };
         let cloud = &cloud;
-        let noise_ratio = pitsil_core::noise::noise_ratio(cloud);
+        let noise = pitsil_core::noise::NoiseScale::of(cloud);
         let views = extended_views(&mesh.vertices);
         let mut done: Vec<Case> = views
             .par_iter()
@@ -408,7 +408,7 @@ fn run_extended(
                         .map(|v| Scores::of(&v, &gt))
                         .unwrap_or_default()
                 };
-                let auto_gamma = auto_gamma(cloud, c);
+                let auto_gamma = auto_gamma_with(cloud, c, &noise);
                 let auto = score(auto_gamma);
                 let (best_gamma, best_f1, _) = best_on_grid(|g| score(g).f1, auto_gamma);
                 let curve = if full_grid {
@@ -423,7 +423,7 @@ fn run_extended(
                 Case {
                     sampling: front_sampling(cloud, c),
                     depth_range: (hi / lo).ln(),
-                    noise_ratio,
+                    noise,
                     curve,
                     model: model.name.to_string(),
                     view: view.clone(),
@@ -544,7 +544,7 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
     if header {
         out.push_str(
             "model,view,auto_gamma,auto_precision,auto_recall,auto_f1,best_gamma,best_f1,\
-             solid_angle,front_points,points,depth_range,noise_ratio,curve\n",
+             solid_angle,front_points,points,depth_range,noise_ratio,noise_part,curve\n",
         );
     }
     for c in cases {
@@ -554,7 +554,7 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
         let curve: Vec<String> = c.curve.iter().map(|f| format!("{f:.4}")).collect();
         let _ = writeln!(
             out,
-            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{:.5},{}",
+            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{:.5},{:.5},{}",
             c.model,
             c.view,
             c.auto_gamma,
@@ -564,7 +564,8 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
             c.best_gamma,
             c.best_f1,
             c.depth_range,
-            c.noise_ratio,
+            c.noise.ratio,
+            c.noise.noise_part(),
             curve.join(";")
         );
     }

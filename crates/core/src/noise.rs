@@ -19,7 +19,8 @@
 //! times larger) and compares the two residuals in absolute terms, `g = 4·ρ_coarse / ρ`: about 1
 //! for noise, 8–18 on the clean benchmark meshes (their residual is shape), 1.0–3.0 on their
 //! noisy samples (σ = 0.02% of the diagonal at 200k and 1M points), 2.7 on a TSDF fragment and
-//! on a scanned bust whose vertices carry the scanner's noise. The noise part of `ρ` is
+//! on a scanned bust whose vertices carry the scanner's noise (a cloud under ~16,000 points is
+//! too small for the test, [`COARSE_MIN_POINTS`], and counts as shape). The noise part of `ρ` is
 //! `ρ_n = ρ·w`, `w` going from 1 at `g ≤ 4` to 0 at `g ≥ 7` ([`NOISE_GROWTH`]), linear in between.
 //!
 //! The cost is one pass over the points (a grid key and a hash look-up each) plus the sample's
@@ -202,6 +203,12 @@ pub const COARSE_FACTOR: usize = 16;
 /// noise (`.0`) and above which it is all shape (`.1`), linear in between.
 pub const NOISE_GROWTH: (f64, f64) = (4.0, 7.0);
 
+/// Fewest points of the coarse subsample for [`NoiseScale`] to tell noise from shape (a cloud
+/// of about 16,000 points): below it, 16 neighbours of a few hundred points span much of the
+/// surface, and on the benchmark meshes reduced to 900–1,200 points the growth test read shape as
+/// noise.
+pub const COARSE_MIN_POINTS: usize = 1024;
+
 /// Seed of the coarse subsample.
 const COARSE_SEED: u64 = 0x636f_6172_7365;
 
@@ -228,13 +235,17 @@ const COARSE_SEED: u64 = 0x636f_6172_7365;
 /// let noisy = NoiseScale::of(&noisy);
 /// assert!(noisy.growth() < 2.0, "{noisy:?}");
 /// assert_eq!(noisy.noise_part(), noisy.ratio);
+/// // Under 16,000 points or so the coarse subsample is too small to tell: counted as shape.
+/// let few = NoiseScale::of(&patch[..8000]);
+/// assert_eq!((few.coarse_ratio, few.noise_part()), (0.0, 0.0));
 /// assert_eq!(NoiseScale::of(&[]), NoiseScale::default());
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct NoiseScale {
     /// [`noise_ratio`] of the cloud.
     pub ratio: f64,
-    /// [`noise_ratio`] of its coarse subsample (0 when it is too small to tell).
+    /// [`noise_ratio`] of its coarse subsample (0 when that has fewer than
+    /// [`COARSE_MIN_POINTS`] points: too few to tell, read as shape).
     pub coarse_ratio: f64,
 }
 
@@ -254,7 +265,11 @@ impl NoiseScale {
             .collect();
         NoiseScale {
             ratio,
-            coarse_ratio: noise_ratio(&coarse),
+            coarse_ratio: if coarse.len() >= COARSE_MIN_POINTS {
+                noise_ratio(&coarse)
+            } else {
+                0.0
+            },
         }
     }
 
