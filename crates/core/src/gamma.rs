@@ -126,8 +126,11 @@
 //! 0.02 F1 of the best fixed γ against 751 without it (worst −0.028 against −0.046), the 780
 //! clean cases unchanged (767). A factor that keeps growing with `ρ_n` (`1 + A·ρ_n`) does no
 //! better at 200k and goes too far at 1M (the elephant's best γ is near the density value
-//! there); a uniform factor does no better than 0.7 (the smooth busts and the rocker arm want
-//! 0.6, the elephant and the dragons 1); without the floor, two more clean nefertiti views miss.
+//! there). On these noisy samples, which all saturate the ramp, the best uniform factor (0.7)
+//! does as well; what the noise part adds is that clean clouds keep the density value (0.7 on the
+//! clean cases too would cost them). The best factor differs per mesh (the smooth busts and the
+//! rocker arm want 0.6, the elephant and the dragons 1), which a global estimate does not see;
+//! without the floor, two more clean nefertiti views miss.
 //! The pit cap (previous section) undoes the factor to recover `δ`.
 //!
 //! ```
