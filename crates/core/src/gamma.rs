@@ -231,8 +231,8 @@ pub fn noise_weakening(noise: &NoiseScale) -> f64 {
 pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
-/// noise-to-spacing ratio `rho` whose density γ ([`density_gamma`]) is `gamma_v`: `min(1, K·δ / (ρ·|γp|))` with
-/// `δ = (|γv|/`[`REFERENCE_K`]`)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
+/// noise-to-spacing ratio `rho` whose density γ ([`density_gamma`]) is `density`:
+/// `min(1, K·δ / (ρ·|γp|))` with `δ = (|density|/`[`REFERENCE_K`]`)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
 /// documentation).
 ///
 /// ```
@@ -243,8 +243,8 @@ pub const NOISE_PIT_K: f64 = 0.1;
 /// let s = pit_noise_scale(0.2, -1.2e-5, -3e-3);
 /// assert!(s > 0.03 && s < 0.15, "{s}");
 /// ```
-pub fn pit_noise_scale(rho: f64, gamma_v: f64, weakest_pit: f64) -> f64 {
-    let delta = (gamma_v.abs() / REFERENCE_K).powf(1.0 / AUTO_EXPONENT);
+pub fn pit_noise_scale(rho: f64, density: f64, weakest_pit: f64) -> f64 {
+    let delta = (density.abs() / REFERENCE_K).powf(1.0 / AUTO_EXPONENT);
     let cap = NOISE_PIT_K * delta / rho;
     if cap.is_finite() && cap < weakest_pit.abs() {
         cap / weakest_pit.abs()

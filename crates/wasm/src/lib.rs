@@ -540,9 +540,13 @@ impl Cloud {
             }
             (None, Some(radius)) => Inversion::SphericalFlip { radius },
             (Some(gamma), None) => Inversion::Exponential { gamma },
-            (None, None) => Inversion::Exponential {
-                gamma: pitsil_core::gamma::auto_gamma(&self.points, viewpoint),
-            },
+            (None, None) => {
+                // The noise the workers measured at load, when there is one.
+                let noise = self.noise.unwrap_or_else(|| NoiseScale::of(&self.points));
+                Inversion::Exponential {
+                    gamma: pitsil_core::gamma::auto_gamma_with(&self.points, viewpoint, &noise),
+                }
+            }
         };
         pitsil_core::hpr(&self.points, viewpoint, inversion).map_err(|e| e.to_string())
     }
@@ -986,13 +990,10 @@ mod tests {
             let mut sets = Vec::new();
             for k in 0..job_count(&o) {
                 let set = c.try_job_set(vp, g, &v, &o, k).unwrap();
-                // In another worker, half of them given the noise ratio measured here.
+                // In another worker, half of them given the noise measured here.
                 let mut other = Cloud::from_points(pts.clone());
                 if k % 2 == 0 {
-                    {
-                        let n = c.noise();
-                        other.set_noise(&[n.ratio, n.coarse_ratio]).unwrap();
-                    }
+                    other.set_noise(&c.noise_scale()).unwrap();
                 }
                 assert_eq!(other.try_job_set(vp, g, &v, &o, k).unwrap(), set);
                 assert!(set.windows(2).all(|w| w[0] < w[1]));

@@ -12,9 +12,10 @@ use glam::DVec3;
 /// A cloud held for reductions from successive viewpoints, each result identical to
 /// [`crate::reduce()`]'s from that viewpoint.
 ///
-/// What does not depend on the view is done once: the finiteness check and the merging of
-/// exact duplicates (at the first reduction, beside its direction order), and the measurement of its noise. What does is done in
-/// memory kept from the previous view: the direction order and log-distances of the points, and
+/// What does not depend on the view is done once: the finiteness check, the merging of exact
+/// duplicates (at the first reduction, beside its direction order) and the measurement of the
+/// cloud's noise (beside it too, with γv). What does is done in memory kept from the previous
+/// view: the direction order and log-distances of the points, and
 /// every worker's hull workspace (images, faces, insertion order), whose pages then stay mapped. The reducer holds about as much memory
 /// between views as one reduction needs at its peak; drop it to free that.
 ///
