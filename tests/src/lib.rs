@@ -12,32 +12,12 @@ pub fn repo_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// The shared data folder: `$PITSIL_DATA` when set, else `../shared/data` beside the
-/// repository. When it is missing this prints `skipped: shared data missing at …` and returns
-/// `None` (the test returns early), except under `CI=true`, where it panics with that path: a
-/// CI run must not pass without the data it claims to test.
+/// The shared data folder (see [`pitsil_test_data::shared_data`]).
 ///
 /// ```
-/// if let Some(dir) = pitsil_tests::shared_data() {
-///     assert!(dir.is_dir());
-/// }
+/// let _ = pitsil_tests::shared_data();
 /// ```
-pub fn shared_data() -> Option<PathBuf> {
-    let p = std::env::var_os("PITSIL_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo_root().join("../shared/data"));
-    if p.is_dir() {
-        Some(p)
-    } else if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "shared data missing at {} (CI=true: tests that need it fail)",
-            p.display()
-        );
-    } else {
-        eprintln!("skipped: shared data missing at {}", p.display());
-        None
-    }
-}
+pub use pitsil_test_data::shared_data;
 
 /// The finite points of a file.
 pub fn load_points(path: &Path) -> Vec<DVec3> {

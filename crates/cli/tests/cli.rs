@@ -99,26 +99,6 @@ fn bunny() -> PathBuf {
     repo_root().join("data").join("bunny.ply")
 }
 
-/// The shared test data (`$PITSIL_DATA` when set, else `../shared/data` beside the repository),
-/// or `None` after printing `skipped: shared data missing at …` when it is not there; under
-/// `CI=true` a missing folder fails the test instead.
-fn shared() -> Option<PathBuf> {
-    let p = std::env::var_os("PITSIL_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
-    if p.join("README.md").is_file() {
-        Some(p)
-    } else if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "shared data missing at {} (CI=true: tests that need it fail)",
-            p.display()
-        );
-    } else {
-        println!("skipped: shared data missing at {}", p.display());
-        None
-    }
-}
-
 fn tmp() -> tempfile::TempDir {
     tempfile::tempdir().expect("cannot create a temporary folder")
 }
@@ -662,7 +642,9 @@ fn info_json_counts() {
     assert_eq!(v["finite"], 35_947);
     assert_eq!(r.stdout.trim().lines().count(), 1);
 
-    let Some(sh) = shared() else { return };
+    let Some(sh) = pitsil_test_data::shared_data() else {
+        return;
+    };
     // README: organized 640x480 stereo frame, 209,280 valid (finite) pixels.
     let r = pitsil(&[
         "info",
@@ -980,7 +962,9 @@ const MALFORMED: [(&str, &str, bool); 10] = [
 
 #[test]
 fn edge_cases_load_or_fail_cleanly() {
-    let Some(sh) = shared() else { return };
+    let Some(sh) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let dir = sh.join("edge_cases");
     let mut names: Vec<String> = files_in(&dir);
     names.retain(|n| !n.starts_with('.'));

@@ -125,7 +125,9 @@ fn is_data_file(name: &str) -> bool {
 
 #[test]
 fn every_file_is_listed() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let mut missing = Vec::new();
     for sub in ["", "extra", "edge_cases"] {
         let Ok(entries) = std::fs::read_dir(dir.join(sub)) else {
@@ -155,7 +157,9 @@ fn every_file_is_listed() {
 
 #[test]
 fn files_load_with_readme_counts() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let mut bad = Vec::new();
     for &(rel, points, finite, cols) in LOADS {
         let compiled = built_in(rel);
@@ -198,7 +202,9 @@ fn files_load_with_readme_counts() {
 
 #[test]
 fn malformed_files_give_clear_errors() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     for &(rel, words) in FAILS {
         let path = dir.join(rel);
         let e = read(&path, &ReadOptions::default()).expect_err(rel);
@@ -215,7 +221,9 @@ fn malformed_files_give_clear_errors() {
 #[cfg(feature = "e57")]
 #[test]
 fn e57_scans() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let o = ReadOptions::default();
     let c = read(&dir.join("libe57_pumpAVisualReferenceImage.e57"), &o).unwrap();
     assert_eq!(c.scans.len(), 1);
@@ -254,7 +262,9 @@ fn e57_scans() {
 
 #[test]
 fn range_scans_have_sensors_and_grids() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let o = ReadOptions::default();
     let c = read(&dir.join("pcl_table_scene_mug_stereo_textured.pcd"), &o).unwrap();
     assert_eq!(c.grid, Some((640, 480)));
@@ -275,7 +285,9 @@ fn range_scans_have_sensors_and_grids() {
 #[test]
 #[allow(clippy::needless_range_loop)]
 fn ptx_transforms_and_sensors() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let o = ReadOptions::default();
     let c = read(&dir.join("edge_cases/pdal_complex-transform.ptx"), &o).unwrap();
     assert_eq!(c.grid, Some((2, 6)));
@@ -310,7 +322,9 @@ fn ptx_transforms_and_sensors() {
 
 #[test]
 fn edge_case_values() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let o = ReadOptions::default();
     let c = read(&dir.join("edge_cases/pdal_issue_2421.ply"), &o).unwrap();
     assert_eq!(c.positions[0], [1.23457, 12345.6789, 1234567890.12345]);

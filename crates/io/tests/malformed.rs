@@ -262,7 +262,9 @@ fn write_errors_leave_no_file() {
 /// Mutated real LAS, LAZ and E57 files: errors, never panics (the decoders are guarded).
 #[test]
 fn mutated_library_formats_never_panic() {
-    let Some(d) = common::data_dir() else { return };
+    let Some(d) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let files = [
         ("laspy_simple.las", Format::Las),
         ("laspy_simple.laz", Format::Laz),

@@ -57,7 +57,9 @@ fn every_third(n: usize) -> Vec<u32> {
 
 #[test]
 fn ply_binary_le_and_ascii() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let tmp = tempfile::tempdir().unwrap();
     for f in [
         "open3d_frag_115.ply",
@@ -119,7 +121,9 @@ fn ply_big_endian() {
     };
     check_roundtrip(&c, &tmp.path().join("as.ply"), &ascii, &[0, 1, 2]);
     // A real big-endian file.
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let c = read(&dir.join("extra/nefertiti.ply"), &ReadOptions::default()).unwrap();
     check_roundtrip(
         &c,
@@ -131,7 +135,9 @@ fn ply_big_endian() {
 
 #[test]
 fn xyz_and_csv() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let tmp = tempfile::tempdir().unwrap();
     let c = read(&dir.join("pmp_armadillo_low.xyz"), &ReadOptions::default()).unwrap();
     assert_eq!(c.attribute_names(), ["nx", "ny", "nz"]);
@@ -165,7 +171,9 @@ fn xyz_and_csv() {
 #[cfg(feature = "las")]
 #[test]
 fn las_and_laz() {
-    let Some(dir) = common::data_dir() else { return };
+    let Some(dir) = pitsil_test_data::shared_data() else {
+        return;
+    };
     let tmp = tempfile::tempdir().unwrap();
     for f in [
         "laspy_simple.las",
