@@ -18,13 +18,7 @@ const MODELS: [&str; 5] = [
 /// `open3d_frag_115.ply` (a TSDF fragment: marching-cubes vertices whose sub-spacing roughness
 /// the noise estimate reads as clean, ρ ≈ 0.02): its full cloud keeps 17–58%, nearly all of it
 /// pits of the two strongest levels, which its 1/16 subsample does not resolve (it keeps 1–16%).
-/// `libe57_bunnyDouble.e57` from the elevated view 210,35: its preview keeps 0.73 of the full
-/// fraction (0.76 for the same bunny as `stanford_bun_zipper.ply`): the preview has fewer pits
-/// (concavities finer than its spacing) and more silhouette points. Its other views are asserted.
-const REPORTED_ONLY: [(&str, Option<(f64, f64)>); 2] = [
-    ("open3d_frag_115.ply", None),
-    ("libe57_bunnyDouble.e57", Some((210.0, 35.0))),
-];
+const REPORTED_ONLY: [(&str, Option<(f64, f64)>); 1] = [("open3d_frag_115.ply", None)];
 
 /// Whether the bound is asserted for `model` from the view `(azimuth, elevation)`.
 fn asserted(model: &str, view: (f64, f64)) -> bool {

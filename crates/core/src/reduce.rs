@@ -288,8 +288,8 @@ pub fn cascade_jobs(options: &ReduceOptions) -> Vec<CascadeJob> {
 }
 
 /// Pit exponent of the level with divisor `e = 0.01` when γv is automatic: pit level `e` uses
-/// `γ = AUTO_PIT_GAMMA · 0.01 / e` (−3e−3, −1.5e−2, −3e−2 for the paper's divisors), or γv if that
-/// is stronger.
+/// `γ = AUTO_PIT_GAMMA · 0.01 / e` (−3e−3, −1.5e−2, −3e−2 for the paper's divisors), or
+/// [`PIT_GAMMA_MARGIN`]` · γv` if that is stronger.
 ///
 /// Why not `γv / e`: γv is tuned to the sampling density (it must hide back points between front
 /// samples, `crate::gamma`), but what a pit level removes — places whose radius of curvature,
@@ -300,8 +300,29 @@ pub fn cascade_jobs(options: &ReduceOptions) -> Vec<CascadeJob> {
 /// `γv / e` is used.
 pub const AUTO_PIT_GAMMA: f64 = -3e-3;
 
+/// With the automatic γv, every pit exponent is at least this many times γv.
+///
+/// A pit level is `V \ HPR_γp`: the visible points that a stronger inversion drops. An exponent
+/// at γv itself drops nothing, so where γv comes near [`AUTO_PIT_GAMMA`] (a sparse cloud, a near
+/// view: γv is about −2.5e−3 on a 1/16 preview of a 30k-point bunny) the first level would be
+/// nearly empty and the picture would lose its finest pits. At twice γv the level keeps a band of
+/// concavities; from the bunny's elevated view 210,35 its 1/16 preview then keeps 0.81 of the
+/// fraction the full cloud keeps instead of 0.73 (`tests/tests/progressive.rs`), while three times
+/// γv makes the horse's previews keep up to 1.29 of theirs. Clouds whose γv stays below
+/// `AUTO_PIT_GAMMA / 2` (every full benchmark mesh from every standard view) are unchanged.
+///
+/// ```
+/// use pitsil_core::reduce::{job_gamma, CascadeJob, PIT_GAMMA_MARGIN};
+/// let auto = pitsil_core::ReduceOptions::default();
+/// // A sparse cloud's γv of −2.5e−3: the first level at 2·γv, not at γv's neighbour −3e−3.
+/// let g = job_gamma(-2.5e-3, &auto, CascadeJob::Pit(0));
+/// assert!((g - PIT_GAMMA_MARGIN * -2.5e-3).abs() < 1e-15);
+/// ```
+pub const PIT_GAMMA_MARGIN: f64 = 2.0;
+
 /// The exponent of a job's inversion: for pits `γv/e_j` (fixed γv, the paper's Eq. 5) or
-/// `AUTO_PIT_GAMMA·0.01/e_j` (automatic γv, see [`AUTO_PIT_GAMMA`]); for silhouettes `−γv/s_j`.
+/// `AUTO_PIT_GAMMA·0.01/e_j` or `PIT_GAMMA_MARGIN·γv`, the stronger (automatic γv, see
+/// [`AUTO_PIT_GAMMA`] and [`PIT_GAMMA_MARGIN`]); for silhouettes `−γv/s_j`.
 ///
 /// ```
 /// use pitsil_core::reduce::{job_gamma, CascadeJob};
@@ -314,7 +335,9 @@ pub fn job_gamma(gamma_v: f64, options: &ReduceOptions, job: CascadeJob) -> f64 
     match job {
         CascadeJob::Pit(j) => match options.gamma_v {
             GammaChoice::Fixed(_) => gamma_v / options.pit_levels[j].e,
-            GammaChoice::Auto => (AUTO_PIT_GAMMA * 0.01 / options.pit_levels[j].e).min(gamma_v),
+            GammaChoice::Auto => {
+                (AUTO_PIT_GAMMA * 0.01 / options.pit_levels[j].e).min(PIT_GAMMA_MARGIN * gamma_v)
+            }
         },
         CascadeJob::Sil(j) => -gamma_v / options.sil_levels[j].e,
     }
