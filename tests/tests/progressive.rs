@@ -6,12 +6,13 @@ use pitsil_core::progressive::reduce_preview;
 use pitsil_core::{DVec3, ReduceOptions};
 
 /// The generic (not range) shared models.
-const MODELS: [&str; 5] = [
+const MODELS: [&str; 6] = [
     "stanford_bun_zipper.ply",
     "cyberware_horse.ply",
     "stanford_dragon_vrip_res2.ply.gz",
     "open3d_frag_115.ply",
     "libe57_bunnyDouble.e57",
+    "pmp_armadillo_low.xyz",
 ];
 
 /// Where the 25% bound is only reported, not asserted (`None`: every view of the model).

@@ -304,21 +304,23 @@ pub const AUTO_PIT_GAMMA: f64 = -3e-3;
 ///
 /// A pit level is `V \ HPR_γp`: the visible points that a stronger inversion drops. An exponent
 /// at γv itself drops nothing, so where γv comes near [`AUTO_PIT_GAMMA`] (a sparse cloud, a near
-/// view: γv is about −2.5e−3 on a 1/16 preview of a 30k-point bunny) the first level would be
-/// nearly empty and the picture would lose its finest pits. At twice γv the level keeps a band of
-/// concavities; from the bunny's elevated view 210,35 its 1/16 preview then keeps 0.81 of the
-/// fraction the full cloud keeps instead of 0.73 (`tests/tests/progressive.rs`), while three times
-/// γv makes the horse's previews keep up to 1.29 of theirs. Clouds whose γv stays below
-/// `AUTO_PIT_GAMMA / 2` (every full benchmark mesh from every standard view) are unchanged.
+/// view: γv is about −2.6e−3 on a 1/16 preview of a 30k-point bunny) the first level would be
+/// nearly empty and the picture would lose its finest pits. At 1.5 times γv the level keeps a
+/// band of concavities: from the bunny's elevated view 210,35 its 1/16 preview then keeps 0.77
+/// of the fraction the full cloud keeps instead of 0.73, and the 12k-point armadillo's preview
+/// from 90,0 keeps 1.23 of its full fraction (`tests/tests/progressive.rs`, both bounded by
+/// 25%); at twice γv the armadillo's goes to 1.29. It binds only where γv is stronger than
+/// `AUTO_PIT_GAMMA / 1.5` = −2e−3 (previews and sparse clouds; none of the benchmark meshes or
+/// their quarter subsamples from the standard views).
 ///
 /// ```
 /// use pitsil_core::reduce::{job_gamma, CascadeJob, PIT_GAMMA_MARGIN};
 /// let auto = pitsil_core::ReduceOptions::default();
-/// // A sparse cloud's γv of −2.5e−3: the first level at 2·γv, not at γv's neighbour −3e−3.
+/// // A sparse cloud's γv of −2.5e−3: the first level at 1.5·γv, not at γv's neighbour −3e−3.
 /// let g = job_gamma(-2.5e-3, &auto, CascadeJob::Pit(0));
 /// assert!((g - PIT_GAMMA_MARGIN * -2.5e-3).abs() < 1e-15);
 /// ```
-pub const PIT_GAMMA_MARGIN: f64 = 2.0;
+pub const PIT_GAMMA_MARGIN: f64 = 1.5;
 
 /// The exponent of a job's inversion: for pits `γv/e_j` (fixed γv, the paper's Eq. 5) or
 /// `AUTO_PIT_GAMMA·0.01/e_j` or `PIT_GAMMA_MARGIN·γv`, the stronger (automatic γv, see

@@ -42,13 +42,13 @@ fn reference(points: &[DVec3], c: DVec3, o: &ReduceOptions, g: f64) -> Expected 
     let mut sel = vec![false; n];
     for (j, l) in o.pit_levels.iter().enumerate() {
         // Paper Eq. 5 for a fixed γv; with the automatic γv, −3e−3 at e = 0.01 scaled by
-        // 0.01/e, or 2γv where that is the stronger (more negative).
+        // 0.01/e, or 1.5·γv where that is the stronger (more negative).
         let gp = match o.gamma_v {
             GammaChoice::Fixed(_) => g / l.e,
             GammaChoice::Auto => {
                 let fixed = -3e-3 * (0.01 / l.e);
-                if 2.0 * g < fixed {
-                    2.0 * g
+                if 1.5 * g < fixed {
+                    1.5 * g
                 } else {
                     fixed
                 }
