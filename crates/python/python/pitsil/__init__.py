@@ -249,7 +249,7 @@ def reduce(
         gamma_v: γv of the visible set: ``"auto"`` (derived from the angular density) or a
             number < 0 (the paper uses −1e−5).
         pit_e: pit level divisors e_j, 0 < e <= 1. With a fixed γv, level j uses γv/e_j; with
-            the automatic γv, −3e−3·0.01/e_j.
+            the automatic γv, −3e−3·0.01/e_j or 1.5·γv, the stronger (weaker on noisy scans).
         tones: fraction of each pit level kept, 0 <= tone <= 1; one per pit level.
         sil_e: silhouette level divisors s_j, 0 < s <= 1 (TPO γ = |γv|/s_j).
         sil_tones: fraction of each silhouette level kept; one per silhouette level.
