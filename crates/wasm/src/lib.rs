@@ -521,13 +521,13 @@ impl Cloud {
     /// use pitsil_wasm::Cloud;
     /// // Two points on one ray from the viewpoint (the origin): only the nearer one is visible.
     /// let pts = [[1.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.5, 1.0, 0.0], [1.5, -1.0, 0.3], [1.5, 0.0, 1.0]];
-    /// let c = Cloud::from_points(pts.iter().map(|&p| DVec3::from(p)).collect());
+    /// let mut c = Cloud::from_points(pts.iter().map(|&p| DVec3::from(p)).collect());
     /// let v = c.try_visible(DVec3::ZERO, Some(-0.1), None).unwrap();
     /// assert!(v.contains(&0) && !v.contains(&1));
     /// assert!(c.try_visible(DVec3::splat(3.0), Some(-0.1), Some(1.0)).is_err());
     /// ```
     pub fn try_visible(
-        &self,
+        &mut self,
         viewpoint: DVec3,
         gamma: Option<f64>,
         radius: Option<f64>,
@@ -541,8 +541,8 @@ impl Cloud {
             (None, Some(radius)) => Inversion::SphericalFlip { radius },
             (Some(gamma), None) => Inversion::Exponential { gamma },
             (None, None) => {
-                // The noise the workers measured at load, when there is one.
-                let noise = self.noise.unwrap_or_else(|| NoiseScale::of(&self.points));
+                // The noise measured at load (or by an earlier call), else now, once.
+                let noise = noise_of(&self.points, &mut self.noise);
                 Inversion::Exponential {
                     gamma: pitsil_core::gamma::auto_gamma_with(&self.points, viewpoint, &noise),
                 }
@@ -593,7 +593,7 @@ impl Cloud {
     /// when `radius` is given, else the exponential inversion of exponent `gamma` (< 0), automatic
     /// from the angular density when `gamma` is `undefined`. The visible points' indices, ascending.
     pub fn visible(
-        &self,
+        &mut self,
         x: f64,
         y: f64,
         z: f64,
@@ -932,7 +932,7 @@ mod tests {
 
     #[test]
     fn visible_chooses_the_inversion_like_the_cli() {
-        let c = Cloud::from_points(bumpy_sphere(500));
+        let mut c = Cloud::from_points(bumpy_sphere(500));
         let vp = DVec3::new(0.0, 0.0, 4.0);
         let auto = c.try_visible(vp, None, None).unwrap();
         let g = pitsil_core::gamma::auto_gamma(c.points(), vp);
