@@ -7,7 +7,7 @@
 //!
 //! A point equal to `C` is never selected. Results are indices in input order, ascending.
 
-use crate::hull::{direction_order, HullBuilder, HullError};
+use crate::hull::{direction_order, HullBuilder, HullError, ScanBlocks};
 use crate::inversion::{invert_point, Inversion, LogPolar};
 use glam::DVec3;
 use std::fmt;
@@ -238,18 +238,31 @@ impl OperatorContext {
         subset: Option<&[u32]>,
     ) -> Result<Vec<u32>, OperatorError> {
         let len = subset.map_or(rays.len(), <[u32]>::len);
+        // The viewpoint itself, at the origin, goes first; each block of images is scanned for
+        // the hull while it is in cache.
         self.images.clear();
         self.images.reserve(len + 1);
-        // The viewpoint itself, at the origin, goes first.
         self.images.push(DVec3::ZERO);
-        match subset {
-            Some(s) => self
-                .images
-                .extend(s.iter().map(|&k| rays[k as usize].image(gamma))),
-            None => self.images.extend(rays.iter().map(|r| r.image(gamma))),
+        let mut scan = ScanBlocks::new();
+        scan.add(&self.images);
+        for start in (0..len).step_by(ScanBlocks::BLOCK) {
+            let end = (start + ScanBlocks::BLOCK).min(len);
+            let at = self.images.len();
+            match subset {
+                Some(s) => self
+                    .images
+                    .extend(s[start..end].iter().map(|&k| rays[k as usize].image(gamma))),
+                None => self
+                    .images
+                    .extend(rays[start..end].iter().map(|r| r.image(gamma))),
+            }
+            scan.add(&self.images[at..]);
         }
         // The hull's scan finds the first non-finite image (the centre, image 0, is finite).
-        let hull = match self.builder.build_presorted(&self.images, 0, false) {
+        let hull = match self
+            .builder
+            .build_presorted_from_blocks(&self.images, scan, 0, false)
+        {
             Err(HullError::NonFinite { index }) => {
                 return Err(OperatorError::ImageOutOfRange { index: index - 1 })
             }

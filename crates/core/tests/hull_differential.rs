@@ -307,6 +307,32 @@ fn presorted_orders_and_likely_prefixes_give_the_same_hull() {
     }
 }
 
+/// One workspace building hull after hull of as many points (its insertion order is kept from
+/// one build to the next), with other sizes, likely prefixes and presorting builds between
+/// them: every hull is the one a fresh workspace builds, and valid.
+#[test]
+fn a_reused_workspace_builds_each_hull_afresh() {
+    let mut rng = Rng(11);
+    let n = 6000;
+    let mut reused = HullBuilder::new();
+    for case in 0..12u64 {
+        let len = if case % 4 == 3 { n / 2 } else { n };
+        // Shells of different thickness, so that each set has other vertices and another
+        // first tetrahedron.
+        let depth = [1e-5, 1e-2, 0.3][case as usize % 3];
+        let pts: Vec<DVec3> = (0..len).map(|_| rng.unit() * (1.0 - depth * rng.f64())).collect();
+        let likely = if case % 5 == 4 { len / 3 } else { 0 };
+        let h = if case % 6 == 5 {
+            reused.build(&pts, true).unwrap()
+        } else {
+            reused.build_presorted(&pts, likely, true).unwrap()
+        };
+        check_hull(&pts, &h).unwrap_or_else(|e| panic!("case {case}: {e}"));
+        let fresh = HullBuilder::new().build_presorted(&pts, likely, true).unwrap();
+        assert_eq!(h.vertices, fresh.vertices, "case {case}");
+    }
+}
+
 /// A cancelled token stops a large build in either construction: from the start (the
 /// presorted build has no presort, so the constructions' own checks answer), and from another
 /// thread while the build runs; the workspace then builds the same hull as a fresh one.

@@ -20,11 +20,16 @@ use std::cmp::Ordering;
 /// The first round holds about this many points.
 const FIRST_ROUND: usize = 128;
 
-/// The incremental construction's scratch: the insertion order.
+/// The incremental construction's scratch: the insertion order, kept for the next build of as
+/// many points (the cascade builds several hulls of the same points in a row).
 #[derive(Default)]
 pub(super) struct Incremental {
-    /// Every point but the first tetrahedron's, round after round.
-    pub(super) order: Vec<u32>,
+    /// Every point, round after round.
+    order: Vec<u32>,
+    /// The rounds' boundaries in `order`.
+    rounds: Vec<usize>,
+    /// The point count and likely prefix `order` was made for.
+    made_for: Option<(usize, usize)>,
 }
 
 impl Incremental {
@@ -48,15 +53,18 @@ impl Incremental {
             return Ok(false);
         }
         let walk = Walk::new(bounds, centre);
-        let rounds = self.brio_order(points.len(), s, likely);
-        let order = std::mem::take(&mut self.order);
+        self.brio_order(points.len(), likely);
         let mut last = 0u32;
         // A fixed seed: every build of the same points is the same.
         let mut coins = Coins::new(0);
-        for w in rounds.windows(2) {
-            for batch in order[w[0]..w[1]].chunks(CANCEL_INTERVAL) {
+        for w in self.rounds.windows(2) {
+            for batch in self.order[w[0]..w[1]].chunks(CANCEL_INTERVAL) {
                 check_cancel(cancel)?;
                 for &p in batch {
+                    if s.contains(&p) {
+                        // A corner of the first tetrahedron, already on the surface.
+                        continue;
+                    }
                     let q = points[p as usize];
                     let f = locate(&surface.faces, points, &walk, q, last, &mut coins)?;
                     match surface.side(points, f, q) {
@@ -74,18 +82,26 @@ impl Incremental {
                 }
             }
         }
-        self.order = order;
         Ok(true)
     }
 
-    /// `self.order`: every index but `s`, in rounds that grow eightfold (the last round holds
-    /// seven eighths of the points, the one before seven eighths of the rest, and so on; a
+    /// Takes `buffer`'s memory for the next insertion order (its contents are not used).
+    pub(super) fn reuse(&mut self, buffer: Vec<u32>) {
+        self.order = buffer;
+        self.made_for = None;
+    }
+
+    /// `self.order`: every index below `n`, in rounds that grow eightfold (the last round
+    /// holds seven eighths of the points, the one before seven eighths of the rest, and so on; a
     /// point's round comes from a hash of its index), each round in index order (the presort's
-    /// spatial order). With a prefix of `likely` vertices, the rounds cover the prefix and the
-    /// rest of the points follow as one more round. Returns the rounds' boundaries in
-    /// `self.order`.
-    fn brio_order(&mut self, n: usize, s: [u32; 4], likely: usize) -> Vec<usize> {
+    /// spatial order); `self.rounds`: the rounds' boundaries in it. With a prefix of `likely`
+    /// vertices, the rounds cover the prefix and the rest of the points follow as one more
+    /// round. Kept as it is when it was made for the same `n` and `likely`.
+    fn brio_order(&mut self, n: usize, likely: usize) {
         let likely = likely.min(n);
+        if self.made_for == Some((n, likely)) {
+            return;
+        }
         let m = if likely > 0 { likely } else { n };
         let mut brio_rounds = 1usize;
         while FIRST_ROUND << (3 * brio_rounds) <= m {
@@ -101,7 +117,9 @@ impl Incremental {
             let k = (crate::rng::mix64(u64::from(i)).trailing_ones() / 3) as usize;
             brio_rounds - 1 - k.min(brio_rounds - 1)
         };
-        let mut starts = vec![0usize; rounds + 1];
+        self.rounds.clear();
+        self.rounds.resize(rounds + 1, 0);
+        let starts = &mut self.rounds;
         for i in 0..n as u32 {
             starts[round_of(i) + 1] += 1;
         }
@@ -115,31 +133,10 @@ impl Incremental {
             self.order[*slot] = i;
             *slot += 1;
         }
-        // Now starts[r] is the end of round r.
-        let ends = starts;
-        // Round boundaries, then drop the tetrahedron's corners (shifting the boundaries).
-        let mut bounds = vec![0usize];
-        let mut r = 0;
-        let mut removed = 0;
-        let mut out = 0;
-        for k in 0..n {
-            while r < rounds && k == ends[r] {
-                bounds.push(out);
-                r += 1;
-            }
-            let i = self.order[k];
-            if s.contains(&i) {
-                removed += 1;
-                continue;
-            }
-            self.order[out] = i;
-            out += 1;
-        }
-        while bounds.len() < rounds + 1 {
-            bounds.push(out);
-        }
-        self.order.truncate(n - removed);
-        bounds
+        // Now starts[r] is the end of round r: shifted one place up, the boundaries.
+        starts.rotate_right(1);
+        starts[0] = 0;
+        self.made_for = Some((n, likely));
     }
 }
 

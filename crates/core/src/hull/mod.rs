@@ -32,6 +32,7 @@ pub use order::direction_order;
 pub(crate) use order::direction_order_with;
 use order::Presort;
 use quickhull::Quickhull;
+pub(crate) use scan::ScanBlocks;
 use scan::{Prescale, Scan};
 
 /// The most points one hull takes: a hull of `n` points has at most `2n − 4` faces (room for
@@ -368,7 +369,29 @@ impl HullBuilder {
         likely: usize,
         triangles: bool,
     ) -> Result<ConvexHull, HullError> {
-        let (scan, prescale) = scan::prepare(points)?;
+        self.build_presorted_scanned(points, || Scan::of(points), likely, triangles)
+    }
+
+    /// [`HullBuilder::build_presorted`] of `points`, which went through `scan` block after
+    /// block as they were written (so that the build does not read them once more for it).
+    pub(crate) fn build_presorted_from_blocks(
+        &mut self,
+        points: &[DVec3],
+        scan: ScanBlocks,
+        likely: usize,
+        triangles: bool,
+    ) -> Result<ConvexHull, HullError> {
+        self.build_presorted_scanned(points, || scan.finish(points), likely, triangles)
+    }
+
+    fn build_presorted_scanned(
+        &mut self,
+        points: &[DVec3],
+        scan: impl FnOnce() -> Result<Scan, HullError>,
+        likely: usize,
+        triangles: bool,
+    ) -> Result<ConvexHull, HullError> {
+        let (scan, prescale) = scan::prepare_scanned(points, scan)?;
         let simplex = scan::first_tetrahedron(points, &scan.extremes, prescale)?;
         let bounds = scan.bounds(prescale);
         if prescale.is_identity() {
@@ -403,7 +426,7 @@ impl HullBuilder {
                 self.presort.by_direction(points, centre, self.surface.scratch());
                 let places = self.presort.places(simplex);
                 // The keys' buffer becomes the insertion order's (same length, in memory).
-                self.incremental.order = self.presort.take_keys();
+                self.incremental.reuse(self.presort.take_keys());
                 Some(places)
             }
             Algorithm::Quickhull => {
@@ -461,7 +484,7 @@ impl HullBuilder {
 
 /// The indices of the `true` entries of `mask`, ascending. Every index is written and the
 /// position advances by the mask: no branch on the mask (a coin toss for hull vertices).
-fn compact_mask(mask: &[bool]) -> Vec<u32> {
+pub(crate) fn compact_mask(mask: &[bool]) -> Vec<u32> {
     let count = mask.iter().filter(|&&m| m).count();
     let mut out = vec![0u32; count + 1];
     let mut k = 0usize;

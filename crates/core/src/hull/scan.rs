@@ -21,12 +21,109 @@ pub(super) struct Scan {
 
 /// The size check, the scan and the prescaling of `points`.
 pub(super) fn prepare(points: &[DVec3]) -> Result<(Scan, Prescale), HullError> {
+    prepare_scanned(points, || Scan::of(points))
+}
+
+/// [`prepare`] with the scan of `points` from `scan` ([`Scan::of`], or a [`ScanBlocks`] that
+/// has seen them), called after the size check.
+pub(super) fn prepare_scanned(
+    points: &[DVec3],
+    scan: impl FnOnce() -> Result<Scan, HullError>,
+) -> Result<(Scan, Prescale), HullError> {
     if points.len() > MAX_POINTS {
         return Err(HullError::TooManyPoints { count: points.len() });
     }
-    let scan = Scan::of(points)?;
+    let scan = scan()?;
     let prescale = Prescale::for_range(scan.max, scan.min_nonzero)?;
     Ok((scan, prescale))
+}
+
+/// The scan of points that arrive block after block, so that a block is scanned while it is
+/// still in cache from being written: blocks of [`ScanBlocks::BLOCK`] points in order, then
+/// [`ScanBlocks::finish`] on all of them. [`Scan::of`] is this over a slice.
+pub(crate) struct ScanBlocks {
+    ext: [usize; 6],
+    lo: DVec3,
+    hi: DVec3,
+    min_nonzero: DVec3,
+    /// `c · 0` is 0 for a finite coordinate and NaN otherwise: one NaN makes the sum NaN.
+    not_finite: DVec3,
+    /// Points scanned so far.
+    len: usize,
+}
+
+impl ScanBlocks {
+    /// Points per block (any length for the last one).
+    pub(crate) const BLOCK: usize = 32;
+
+    pub(crate) fn new() -> Self {
+        ScanBlocks {
+            ext: [0; 6],
+            lo: DVec3::INFINITY,
+            hi: DVec3::NEG_INFINITY,
+            min_nonzero: DVec3::INFINITY,
+            not_finite: DVec3::ZERO,
+            len: 0,
+        }
+    }
+
+    /// Scans the next block: a branch-free pass for its box, and only when that reaches past
+    /// the box so far (rare after the first blocks), a second look for the indices.
+    #[inline]
+    pub(crate) fn add(&mut self, block: &[DVec3]) {
+        let Some(&first) = block.first() else {
+            return;
+        };
+        let (mut blo, mut bhi) = (first, first);
+        for &p in block {
+            self.not_finite += p * 0.0;
+            let a = p.abs();
+            self.min_nonzero = self
+                .min_nonzero
+                .min(DVec3::select(a.cmpgt(DVec3::ZERO), a, DVec3::INFINITY));
+            blo = blo.min(p);
+            bhi = bhi.max(p);
+        }
+        if blo.cmplt(self.lo).any() || bhi.cmpgt(self.hi).any() {
+            for (k, &p) in block.iter().enumerate() {
+                for axis in 0..3 {
+                    let c = p[axis];
+                    if c < self.lo[axis] {
+                        self.lo[axis] = c;
+                        self.ext[2 * axis] = self.len + k;
+                    }
+                    if c > self.hi[axis] {
+                        self.hi[axis] = c;
+                        self.ext[2 * axis + 1] = self.len + k;
+                    }
+                }
+            }
+        }
+        self.len += block.len();
+    }
+
+    /// The scan of `points`, every one of which went through [`ScanBlocks::add`] in order:
+    /// [`HullError::NonFinite`] names the first non-finite point.
+    pub(super) fn finish(self, points: &[DVec3]) -> Result<Scan, HullError> {
+        debug_assert_eq!(self.len, points.len());
+        if !self.not_finite.is_finite() {
+            let index = points.iter().position(|p| !p.is_finite()).unwrap_or(0);
+            return Err(HullError::NonFinite { index });
+        }
+        // No points: a zero box (the callers refuse fewer than four points).
+        let (lo, hi) = if self.len == 0 {
+            (DVec3::ZERO, DVec3::ZERO)
+        } else {
+            (self.lo, self.hi)
+        };
+        Ok(Scan {
+            max: lo.abs().max(hi.abs()).max_element(),
+            min_nonzero: self.min_nonzero.min_element(),
+            extremes: self.ext,
+            lo,
+            hi,
+        })
+    }
 }
 
 impl Scan {
@@ -35,54 +132,13 @@ impl Scan {
         (prescale.apply(self.lo), prescale.apply(self.hi))
     }
 
+    /// [`ScanBlocks`] over `points`.
     pub(super) fn of(points: &[DVec3]) -> Result<Scan, HullError> {
-        let mut ext = [0usize; 6];
-        let (mut lo, mut hi) = match points.first() {
-            Some(&p) => (p, p),
-            None => (DVec3::ZERO, DVec3::ZERO),
-        };
-        let mut min_nonzero = DVec3::INFINITY;
-        // `c · 0` is 0 for a finite coordinate and NaN otherwise: one NaN makes the sum NaN.
-        let mut not_finite = DVec3::ZERO;
-        // Blocks of points: a branch-free pass for the block's box, and only when it reaches
-        // past the box so far (rare after the first blocks), a second look for the indices.
-        const BLOCK: usize = 32;
-        for (b, block) in points.chunks(BLOCK).enumerate() {
-            let (mut blo, mut bhi) = (block[0], block[0]);
-            for &p in block {
-                not_finite += p * 0.0;
-                let a = p.abs();
-                min_nonzero = min_nonzero.min(DVec3::select(a.cmpgt(DVec3::ZERO), a, DVec3::INFINITY));
-                blo = blo.min(p);
-                bhi = bhi.max(p);
-            }
-            if blo.cmplt(lo).any() || bhi.cmpgt(hi).any() {
-                for (k, &p) in block.iter().enumerate() {
-                    for axis in 0..3 {
-                        let c = p[axis];
-                        if c < lo[axis] {
-                            lo[axis] = c;
-                            ext[2 * axis] = b * BLOCK + k;
-                        }
-                        if c > hi[axis] {
-                            hi[axis] = c;
-                            ext[2 * axis + 1] = b * BLOCK + k;
-                        }
-                    }
-                }
-            }
+        let mut blocks = ScanBlocks::new();
+        for block in points.chunks(ScanBlocks::BLOCK) {
+            blocks.add(block);
         }
-        if !not_finite.is_finite() {
-            let index = points.iter().position(|p| !p.is_finite()).unwrap_or(0);
-            return Err(HullError::NonFinite { index });
-        }
-        Ok(Scan {
-            max: lo.abs().max(hi.abs()).max_element(),
-            min_nonzero: min_nonzero.min_element(),
-            extremes: ext,
-            lo,
-            hi,
-        })
+        blocks.finish(points)
     }
 }
 
@@ -309,4 +365,57 @@ fn not_spanning(points: &[DVec3], flat: HullError) -> HullError {
         }
     }
     HullError::TooFewPoints { distinct: seen.len() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Blocks of any lengths give the scan of the whole slice: the same first extremes, box and
+    /// range, and the first non-finite point.
+    #[test]
+    fn blocks_of_any_length_scan_as_the_whole() {
+        let mut rng = crate::rng::SplitMix64(3);
+        let mut pts: Vec<DVec3> = (0..1000)
+            .map(|_| {
+                DVec3::new(
+                    rng.next_f64(),
+                    rng.next_f64() - 0.5,
+                    (rng.next_f64() * 8.0).floor(),
+                )
+            })
+            .collect();
+        let whole = Scan::of(&pts).unwrap();
+        for lens in [[1, 32, 7], [32, 32, 32], [5, 100, 3]] {
+            let mut blocks = ScanBlocks::new();
+            let mut at = 0;
+            for len in lens.iter().cycle() {
+                let end = (at + len).min(pts.len());
+                blocks.add(&pts[at..end]);
+                at = end;
+                if at == pts.len() {
+                    break;
+                }
+            }
+            let s = blocks.finish(&pts).unwrap();
+            assert_eq!(s.extremes, whole.extremes, "{lens:?}");
+            assert_eq!(
+                (s.lo, s.hi, s.max, s.min_nonzero),
+                (whole.lo, whole.hi, whole.max, whole.min_nonzero)
+            );
+        }
+        // Ties on z (whole numbers): the first point of the smallest and largest is the extreme.
+        let first_min_z = pts.iter().position(|p| p.z == whole.lo.z).unwrap();
+        assert_eq!(whole.extremes[4], first_min_z);
+        pts[617].y = f64::NAN;
+        pts[800].x = f64::INFINITY;
+        let mut blocks = ScanBlocks::new();
+        for block in pts.chunks(13) {
+            blocks.add(block);
+        }
+        assert!(matches!(
+            blocks.finish(&pts),
+            Err(HullError::NonFinite { index: 617 })
+        ));
+    }
 }
