@@ -48,7 +48,7 @@ pub(crate) fn map_into<T: Send>(
     f: impl Fn(usize) -> T + Sync + Send,
 ) {
     use rayon::prelude::*;
-    if parallel && n >= 2 * MIN_CHUNK && workers() > 1 {
+    if on_pool(n, parallel) {
         (0..n)
             .into_par_iter()
             .with_min_len(MIN_CHUNK)
@@ -72,6 +72,39 @@ pub(crate) fn map_into<T: Send>(
     out.extend((0..n).map(f));
 }
 
+/// Whether `n` items go to the pool: asked for, enough of them to pay for it, more than one
+/// worker.
+#[cfg(feature = "parallel")]
+fn on_pool(n: usize, parallel: bool) -> bool {
+    parallel && n >= 2 * MIN_CHUNK && workers() > 1
+}
+
+/// The length of the index ranges `n` items are split into on the pool: about four per
+/// worker, none shorter than `MIN_CHUNK`.
+#[cfg(feature = "parallel")]
+fn chunk_len(n: usize) -> usize {
+    n.div_ceil(4 * workers()).max(MIN_CHUNK)
+}
+
+/// `f(start, chunk)` for consecutive index ranges of `a` (on the pool when `parallel`).
+#[cfg(feature = "parallel")]
+pub(crate) fn for_chunks<A: Send>(a: &mut [A], parallel: bool, f: impl Fn(usize, &mut [A]) + Sync + Send) {
+    use rayon::prelude::*;
+    let n = a.len();
+    if on_pool(n, parallel) {
+        let len = chunk_len(n);
+        a.par_chunks_mut(len).enumerate().for_each(|(k, a)| f(k * len, a));
+    } else {
+        f(0, a);
+    }
+}
+
+/// `f(0, a)`: the whole range at once (sequential build).
+#[cfg(not(feature = "parallel"))]
+pub(crate) fn for_chunks<A: Send>(a: &mut [A], _parallel: bool, f: impl Fn(usize, &mut [A]) + Sync + Send) {
+    f(0, a);
+}
+
 /// `f(start, chunks…)` for consecutive index ranges of the equally long slices `a`, `b`, `c`
 /// (on the pool when `parallel`), each range's result in index order.
 #[cfg(feature = "parallel")]
@@ -82,8 +115,8 @@ pub(crate) fn for_chunks3<A: Send, B: Send, C: Send, R: Send>(
 ) -> Vec<R> {
     use rayon::prelude::*;
     let n = a.len();
-    if parallel && n >= 2 * MIN_CHUNK && workers() > 1 {
-        let len = n.div_ceil(4 * workers()).max(MIN_CHUNK);
+    if on_pool(n, parallel) {
+        let len = chunk_len(n);
         a.par_chunks_mut(len)
             .zip(b.par_chunks_mut(len))
             .zip(c.par_chunks_mut(len))
@@ -127,6 +160,13 @@ mod tests {
             a.len()
         });
         assert_eq!(sums.iter().sum::<usize>(), n);
+        let mut d = vec![0usize; n];
+        for_chunks(&mut d, true, |start, d| {
+            for (k, x) in d.iter_mut().enumerate() {
+                *x = (start + k) * 3;
+            }
+        });
+        assert!(d.iter().enumerate().all(|(i, &x)| x == 3 * i));
         assert!(a.iter().enumerate().all(|(i, &x)| x as usize == i));
         assert_eq!(b[n - 1] as usize, (n - 1) % 3);
         assert!(c[0] && !c[1]);

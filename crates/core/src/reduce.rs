@@ -535,7 +535,16 @@ fn combine_with<'m>(
         selected: vec![false; n],
         ..Default::default()
     };
-    // Per range: how many points each job's level counts, and how many of them it keeps.
+    let tones: Vec<f64> = jobs
+        .iter()
+        .map(|job| match *job {
+            CascadeJob::Pit(j) => options.pit_levels[j].tone,
+            CascadeJob::Sil(j) => options.sil_levels[j].tone,
+        })
+        .collect();
+    // Per range: how many points each job's level counts, and how many of them it keeps. A
+    // visible point's sets and draw (coin tosses) decide no branch: it takes the same path
+    // through every job.
     let tallies = crate::parallel::for_chunks3(
         (&mut out.pit_level, &mut out.sil_level, &mut out.selected),
         options.parallel,
@@ -548,23 +557,28 @@ fn combine_with<'m>(
                 }
                 let draw = uniform(options.seed, i as u64);
                 let bits = row(i);
+                let (mut pit_label, mut sil_label, mut keep) = (0u8, 0u8, false);
                 for (jk, job) in jobs.iter().enumerate() {
-                    if bits[jk / 8] >> (jk % 8) & 1 != 0 {
-                        continue;
-                    }
-                    let (label, levels, j) = match *job {
-                        CascadeJob::Pit(j) => (&mut pit[k], &options.pit_levels, j),
-                        CascadeJob::Sil(j) => (&mut sil[k], &options.sil_levels, j),
+                    // In this job's level: not in its hull set.
+                    let level = bits[jk / 8] >> (jk % 8) & 1 == 0;
+                    let kept = level & (draw <= tones[jk]);
+                    tally[jk][0] += usize::from(level);
+                    tally[jk][1] += usize::from(kept);
+                    keep |= kept;
+                    // The label is the first level that holds the point.
+                    let (label, j) = match *job {
+                        CascadeJob::Pit(j) => (&mut pit_label, j),
+                        CascadeJob::Sil(j) => (&mut sil_label, j),
                     };
-                    tally[jk][0] += 1;
-                    if *label == 0 {
-                        *label = (j + 1) as u8;
-                    }
-                    if draw <= levels[j].tone {
-                        tally[jk][1] += 1;
-                        selected[k] = true;
-                    }
+                    *label = if level & (*label == 0) {
+                        (j + 1) as u8
+                    } else {
+                        *label
+                    };
                 }
+                pit[k] = pit_label;
+                sil[k] = sil_label;
+                selected[k] = keep;
             }
             tally
         },
@@ -578,7 +592,7 @@ fn combine_with<'m>(
         counts.push(sum(jk, 0));
         kept.push(sum(jk, 1));
     }
-    out.selected_indices = (0..n as u32).filter(|&i| out.selected[i as usize]).collect();
+    out.selected_indices = crate::hull::compact_mask(&out.selected);
     out.visible = visible;
     out
 }

@@ -75,8 +75,21 @@ impl ViewRays {
         self.order = order;
         self.order.retain(|&i| distinct.is_first(i as usize));
         let order = &self.order;
-        parallel::map_into(&mut self.rays, order.len(), parallel, |k| {
-            LogPolar::of(points[order[k] as usize], viewpoint)
+        self.rays.resize(order.len(), LogPolar::default());
+        parallel::for_chunks(&mut self.rays, parallel, |start, rays| {
+            // The points of a direction range lie all over the input: a loop of loads alone
+            // gathers a block of them with many requests to memory in flight, where the loop
+            // with the logarithm waited for one point at a time.
+            let mut block = [DVec3::ZERO; GATHER_BLOCK];
+            for (b, rays) in rays.chunks_mut(GATHER_BLOCK).enumerate() {
+                let inputs = &order[start + b * GATHER_BLOCK..][..rays.len()];
+                for (q, &i) in block.iter_mut().zip(inputs) {
+                    *q = points[i as usize];
+                }
+                for (r, &p) in rays.iter_mut().zip(&block) {
+                    *r = LogPolar::of(p, viewpoint);
+                }
+            }
         });
         self.position.clear();
         self.position.resize(points.len(), 0);
@@ -104,6 +117,9 @@ impl ViewRays {
         }
     }
 }
+
+/// Points gathered at a time by [`ViewRays::fill`].
+const GATHER_BLOCK: usize = 256;
 
 /// A hull's set as positions (into the rays), in no particular order.
 type HullSet = Result<Vec<u32>, OperatorError>;

@@ -17,6 +17,9 @@ pub(crate) struct Distinct {
     of_input: Vec<u32>,
     /// Input index of each distinct point's first occurrence (empty for the identity).
     first: Vec<u32>,
+    /// Whether each input point is its distinct point's first occurrence (empty for the
+    /// identity): one load for [`Distinct::is_first`] where `first` takes two dependent ones.
+    is_first: Vec<bool>,
 }
 
 /// The bits the hull compares: `+0.0` for both zeros.
@@ -56,37 +59,43 @@ impl Distinct {
         table.fill(EMPTY);
         let mut first: Vec<u32> = Vec::with_capacity(n);
         let mut of_input: Vec<u32> = Vec::with_capacity(n);
+        let mut is_first: Vec<bool> = Vec::with_capacity(n);
         for (i, &p) in points.iter().enumerate() {
             let k = key(p);
             let hash = mix64(k[0] ^ mix64(k[1] ^ mix64(k[2])));
             let tag = hash >> 32;
             let mut h = hash as usize & mask;
-            let d = loop {
+            let (d, new) = loop {
                 let entry = table[h];
                 if entry == EMPTY {
                     let d = first.len() as u32;
                     table[h] = tag << 32 | u64::from(d);
                     first.push(i as u32);
-                    break d;
+                    break (d, true);
                 }
                 let d = entry as u32;
                 if entry >> 32 == tag && key(points[first[d as usize] as usize]) == k {
-                    break d;
+                    break (d, false);
                 }
                 h = (h + 1) & mask;
             };
+            is_first.push(new);
             of_input.push(d);
         }
         if first.len() == n {
             return Distinct::default();
         }
-        Distinct { of_input, first }
+        Distinct {
+            of_input,
+            first,
+            is_first,
+        }
     }
 
     /// Whether input point `i` is the first occurrence of its distinct point.
     #[inline]
     pub fn is_first(&self, i: usize) -> bool {
-        self.first.is_empty() || self.first[self.of_input[i] as usize] as usize == i
+        self.is_first.is_empty() || self.is_first[i]
     }
 
     /// The distinct point of input point `i`.
