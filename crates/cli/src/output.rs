@@ -149,8 +149,9 @@ pub fn write_atomic(
     let result = (|| -> std::io::Result<()> {
         let mut w = BufWriter::with_capacity(1 << 20, f);
         fill(&mut w)?;
-        w.flush()?;
-        w.into_inner().map_err(|e| e.into_error())?.sync_all()
+        // Flushed, not synced to disk: like the clouds the io crate writes (and cp), the
+        // rename guards against partial output on errors and interrupts, not power loss.
+        w.flush()
     })();
     if let Err(e) = result {
         forget_staged(&tmp);

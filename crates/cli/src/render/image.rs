@@ -155,7 +155,6 @@ pub fn write_png(path: &Path, img: &Image) -> io::Result<()> {
     let bytes = try_encode_png(img)?;
     let (staged, mut file) = pitsil_io::StagedFile::create(path)?;
     file.write_all(&bytes)?;
-    file.sync_all()?;
     drop(file);
     staged.commit()
 }
