@@ -8,14 +8,17 @@ The model is converted once to a binary little-endian PLY (float64 x,y,z) so tha
 what is timed. Both sides use the paper's parameters: gamma_v = -1e-5, pit e = (0.01, 0.002, 0.001), the same
 three values for the silhouettes (TPO gamma = -gamma_v / s), tones (1, 0.5, 0.25). pitsil is timed as a whole process
 (`pitsil reduce ... --indices`; one untimed run writes `--labels` for the agreement check), with the default thread pool and with RAYON_NUM_THREADS=1; the
-reference is timed in-process (the hulls and set logic). Each round starts with one untimed pitsil run (a warm-up: the
+reference is timed twice: as a whole process like pitsil's (`compare_reduce.py --reference-run
+PLY VIEWPOINT OUT`: start-up, imports, reading the binary PLY with numpy, the seven hulls, writing
+its three label arrays with np.save; checked equal to the in-process labels) and in-process (the
+hulls and set logic alone). Each round starts with one untimed pitsil run (a warm-up: the
 first process after several idle seconds pays more for fresh memory); `--idle S` instead waits S
 seconds before each timed pitsil run (9 or more: every run pays that). The pitsil runs of a round
-take turns at going first. It prints medians, the ratio, and how
+take turns at going first. It prints medians, the ratios, and how
 well the two label sets agree (qhull is not exact, so a few near-degenerate points may differ).
 `--other` times a second pitsil binary (e.g. an older build) in the same interleaved runs, on 2
-threads, and checks that its `--indices` output is byte for byte the same. The ratio printed is
-the median over the runs of (reference time / pitsil time) of the same round.
+threads, and checks that its `--indices` output is byte for byte the same. Each ratio printed is
+the median over the rounds of (reference time / pitsil time) of the same round.
 """
 import argparse, gzip, os, shutil, statistics, subprocess, sys, tempfile, time
 import numpy as np
@@ -83,8 +86,32 @@ def reference(pts, c):
     return vis, pit, sil
 
 
+def read_binary_ply(path):
+    """The float64 x,y,z PLY that write_ply writes."""
+    with open(path, "rb") as f:
+        n = None
+        while True:
+            line = f.readline().strip()
+            if line.startswith(b"element vertex"):
+                n = int(line.split()[2])
+            if line == b"end_header":
+                break
+        return np.fromfile(f, dtype="<f8", count=3 * n).reshape(n, 3)
+
+
+def reference_run(ply, vp, out):
+    """The reference as a process of its own: read, the seven hulls, write the labels."""
+    pts = read_binary_ply(ply)
+    c = np.array([float(x) for x in vp.split(",")])
+    vis, pit, sil = reference(pts, c)
+    np.save(out, np.stack([vis.astype(np.uint8), pit, sil]))
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
+    if len(sys.argv) == 5 and sys.argv[1] == "--reference-run":
+        reference_run(*sys.argv[2:])
+        return
     ap = argparse.ArgumentParser()
     ap.add_argument("--pitsil", default=os.path.join(here, "../../target/release/pitsil"))
     ap.add_argument("--model", default=os.path.join(here, "../../../shared/data/extra/stanford_dragon_vrip.ply.gz"))
@@ -112,7 +139,7 @@ def main():
     if a.other:
         runs.append(("other, 2 threads", a.other, {}))
     times = {key: [] for key, _, _ in runs}
-    ref = []
+    ref, ref_process = [], []
     # Interleaved, so that both sides see the same load. The first process after several idle
     # seconds pays more for its fresh memory (the VM hands idle memory back to its host, see
     # BENCHMARKS.md): one untimed run after the reference puts every timed run in the state of
@@ -132,6 +159,15 @@ def main():
         t = time.perf_counter()
         vis, pit, sil = reference(pts, c)
         ref.append(time.perf_counter() - t)
+        ref_out = os.path.join(tmp, "reference.npy")
+        t = time.perf_counter()
+        p = subprocess.run([sys.executable, os.path.abspath(__file__), "--reference-run", ply, vp, ref_out],
+                           capture_output=True, text=True)
+        ref_process.append(time.perf_counter() - t)
+        if p.returncode:
+            sys.exit(p.stderr)
+        if not np.array_equal(np.load(ref_out), np.stack([vis.astype(np.uint8), pit, sil])):
+            sys.exit("the reference process gave other labels than the in-process reference")
     lab = np.loadtxt(os.path.join(tmp, "labels.csv"), delimiter=",", skiprows=1, dtype=np.int64)
     agree_v = np.mean(lab[:, 1].astype(bool) == vis)
     agree_p = np.mean(lab[:, 2] == pit)
@@ -141,15 +177,18 @@ def main():
             same = f1.read() == f2.read()
     m2, m1, mr = (statistics.median(times["2 threads"]), statistics.median(times["1 thread"]), statistics.median(ref))
     ratio = {key: statistics.median(r / t for r, t in zip(ref, times[key])) for key in times}
+    ratio_p = {key: statistics.median(r / t for r, t in zip(ref_process, times[key])) for key in times}
+    mp = statistics.median(ref_process)
     print(f"model: {os.path.basename(a.model)} ({len(pts):,} points), viewpoint {vp}")
-    print("| run | median wall | vs numpy+scipy |")
-    print("|---|---|---|")
-    print(f"| numpy + scipy.spatial.ConvexHull, 7 hulls (in-process) | {mr:.3f} s | 1.0x |")
-    print(f"| pitsil reduce, whole process, 2 threads | {m2:.3f} s | {ratio['2 threads']:.1f}x |")
-    print(f"| pitsil reduce, whole process, RAYON_NUM_THREADS=1 | {m1:.3f} s | {ratio['1 thread']:.1f}x |")
+    print("| run | median wall | vs the reference process | vs the in-process reference |")
+    print("|---|---|---|---|")
+    print(f"| numpy + scipy.spatial.ConvexHull, 7 hulls, whole process | {mp:.3f} s | 1.0x | |")
+    print(f"| numpy + scipy.spatial.ConvexHull, 7 hulls, in-process | {mr:.3f} s | | 1.0x |")
+    print(f"| pitsil reduce, whole process, 2 threads | {m2:.3f} s | {ratio_p['2 threads']:.1f}x | {ratio['2 threads']:.1f}x |")
+    print(f"| pitsil reduce, whole process, RAYON_NUM_THREADS=1 | {m1:.3f} s | {ratio_p['1 thread']:.1f}x | {ratio['1 thread']:.1f}x |")
     if a.other:
         mo = statistics.median(times["other, 2 threads"])
-        print(f"| {a.other}, whole process, 2 threads | {mo:.3f} s | {ratio['other, 2 threads']:.1f}x |")
+        print(f"| {a.other}, whole process, 2 threads | {mo:.3f} s | {ratio_p['other, 2 threads']:.1f}x | {ratio['other, 2 threads']:.1f}x |")
         print(f"--indices of {a.other}: {'identical' if same else 'DIFFERENT'}")
     print(f"parallel speed-up of the levels (1 thread / 2 threads): {m1 / m2:.2f}x")
     print(f"label agreement with the qhull reference: visible {agree_v:.5f}, pit_level {agree_p:.5f}, sil_level {agree_s:.5f}")
