@@ -15,18 +15,14 @@ const MODELS: [&str; 6] = [
     "pmp_armadillo_low.xyz",
 ];
 
-/// Where the 25% bound is only reported, not asserted (`None`: every view of the model).
-/// `open3d_frag_115.ply` (a TSDF fragment: marching-cubes vertices whose sub-spacing roughness
-/// the noise estimate reads as clean, ρ ≈ 0.02): its full cloud keeps 17–58%, nearly all of it
-/// pits of the two strongest levels, which its 1/16 subsample does not resolve (it keeps 1–16%).
-const REPORTED_ONLY: [(&str, Option<(f64, f64)>); 1] = [("open3d_frag_115.ply", None)];
-
-/// Whether the bound is asserted for `model` from the view `(azimuth, elevation)`.
-fn asserted(model: &str, view: (f64, f64)) -> bool {
-    !REPORTED_ONLY
-        .iter()
-        .any(|&(m, v)| m == model && v.is_none_or(|v| v == view))
-}
+/// The models whose 25% bound is only reported, not asserted. `open3d_frag_115.ply` (a TSDF
+/// fragment): its noise is small against its spacing (ρ ≈ 0.02), so the noise cap on the pit
+/// exponents does not bind, yet from 1.5 diagonals its two strongest pit levels read that noise
+/// (points about 1.2σ behind their neighbours drop at the strongest): the full cloud keeps
+/// 17–58%, nearly all of it pits of those levels, which its 1/16 subsample does not read (its
+/// spacing is four times larger, so a point must lie sixteen times deeper to drop; it keeps
+/// 1–16%).
+const REPORTED_ONLY: [&str; 1] = ["open3d_frag_115.ply"];
 
 /// `--view AZ,EL,1.5` of the CLI: around the bounding-box centre at 1.5 diagonals, azimuth 0 and
 /// elevation 0 looking from +Z, azimuth 90 from +X, elevation 90 from +Y.
@@ -77,7 +73,7 @@ fn a_sixteenth_preview_keeps_about_the_full_fraction() {
                 preview.kept_fraction(),
                 preview.subsample.len()
             );
-            if asserted(model, (az, el)) && (ratio - 1.0).abs() > 0.25 {
+            if !REPORTED_ONLY.contains(&model) && (ratio - 1.0).abs() > 0.25 {
                 misses.push(format!("{model} view {az},{el}: ratio {ratio:.3}"));
             }
         }

@@ -226,8 +226,10 @@ pub fn noise_weakening(noise: &NoiseScale) -> f64 {
     1.0 + (NOISE_GAMMA_WEAKENING - 1.0) * t
 }
 
-/// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ`: no pit level drops
-/// a point for lying less than `1/(2K) = 5 σ` behind its neighbours.
+/// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ` for the weakest
+/// level: it drops no point for lying less than `1/(2K) = 5 σ` behind its neighbours (the
+/// stronger levels keep their ratios to it, so the paper's strongest, ten times the weakest,
+/// can drop points `0.5 σ` behind).
 pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
