@@ -126,6 +126,36 @@ impl LogPolar {
     }
 }
 
+/// Points gathered at a time by [`log_polar_of_indices`].
+const GATHER_BLOCK: usize = 256;
+
+/// `out[k] = LogPolar::of(points[indices[k]], center)` for every `k` below the shorter of `out`
+/// and `indices` (an index past the end of `points` gives the centre's ray, zero). When the indices jump all over the input (a
+/// direction order), the points of each block of 256 are first gathered by a loop of loads alone,
+/// which keeps many requests to memory in flight, where a loop with the logarithm in it waits for
+/// one point at a time.
+///
+/// ```
+/// use pitsil_core::{inversion::{log_polar_of_indices, LogPolar}, DVec3};
+/// let pts = [DVec3::X, DVec3::new(0.0, 3.0, 0.0), DVec3::Z];
+/// let mut out = [LogPolar::default(); 2];
+/// log_polar_of_indices(&pts, &[1, 0], DVec3::ZERO, &mut out);
+/// assert_eq!(out, [LogPolar::of(pts[1], DVec3::ZERO), LogPolar::of(pts[0], DVec3::ZERO)]);
+/// log_polar_of_indices(&pts, &[7], DVec3::ZERO, &mut out);
+/// assert_eq!(out[0], LogPolar::default());
+/// ```
+pub fn log_polar_of_indices(points: &[DVec3], indices: &[u32], center: DVec3, out: &mut [LogPolar]) {
+    let mut block = [DVec3::ZERO; GATHER_BLOCK];
+    for (out, indices) in out.chunks_mut(GATHER_BLOCK).zip(indices.chunks(GATHER_BLOCK)) {
+        for (q, &i) in block.iter_mut().zip(indices) {
+            *q = points.get(i as usize).copied().unwrap_or(center);
+        }
+        for (r, &p) in out.iter_mut().zip(&block) {
+            *r = LogPolar::of(p, center);
+        }
+    }
+}
+
 /// Maps every point of `points` about `center`, writing the images to `out` (cleared first).
 ///
 /// ```

@@ -11,7 +11,7 @@
 //! distinct points; a hull reports every exact duplicate of a vertex, so the sets are the same.)
 
 use pitsil_core::hull::direction_order;
-use pitsil_core::inversion::LogPolar;
+use pitsil_core::inversion::{log_polar_of_indices, LogPolar};
 use pitsil_core::operators::{OperatorContext, OperatorError};
 use pitsil_core::reduce::{checked_job_gamma, CascadeJob};
 use pitsil_core::{DVec3, ReduceOptions};
@@ -46,11 +46,8 @@ impl ViewRays {
         }
         self.order = direction_order(points, viewpoint);
         self.rays.clear();
-        self.rays.extend(
-            self.order
-                .iter()
-                .map(|&i| LogPolar::of(points[i as usize], viewpoint)),
-        );
+        self.rays.resize(points.len(), LogPolar::default());
+        log_polar_of_indices(points, &self.order, viewpoint, &mut self.rays);
         self.position.clear();
         self.position.resize(points.len(), 0);
         for (k, &i) in self.order.iter().enumerate() {

@@ -13,7 +13,7 @@ use super::{
     cascade_jobs, checked_job_gamma, combine_with, CascadeJob, Control, ReduceError, ReduceOptions,
     Reduction, SetMembers,
 };
-use crate::inversion::LogPolar;
+use crate::inversion::{log_polar_of_indices, LogPolar};
 use crate::operators::{OperatorContext, OperatorError};
 use crate::parallel::{self, join, workers};
 use crate::HullError;
@@ -77,19 +77,7 @@ impl ViewRays {
         let order = &self.order;
         self.rays.resize(order.len(), LogPolar::default());
         parallel::for_chunks(&mut self.rays, parallel, |start, rays| {
-            // The points of a direction range lie all over the input: a loop of loads alone
-            // gathers a block of them with many requests to memory in flight, where the loop
-            // with the logarithm waited for one point at a time.
-            let mut block = [DVec3::ZERO; GATHER_BLOCK];
-            for (b, rays) in rays.chunks_mut(GATHER_BLOCK).enumerate() {
-                let inputs = &order[start + b * GATHER_BLOCK..][..rays.len()];
-                for (q, &i) in block.iter_mut().zip(inputs) {
-                    *q = points[i as usize];
-                }
-                for (r, &p) in rays.iter_mut().zip(&block) {
-                    *r = LogPolar::of(p, viewpoint);
-                }
-            }
+            log_polar_of_indices(points, &order[start..][..rays.len()], viewpoint, rays);
         });
         self.position.clear();
         self.position.resize(points.len(), 0);
@@ -117,9 +105,6 @@ impl ViewRays {
         }
     }
 }
-
-/// Points gathered at a time by [`ViewRays::fill`].
-const GATHER_BLOCK: usize = 256;
 
 /// A hull's set as positions (into the rays), in no particular order.
 type HullSet = Result<Vec<u32>, OperatorError>;
