@@ -45,10 +45,10 @@ impl ViewRays {
             return;
         }
         self.order = direction_order(points, viewpoint);
-        self.rays.clear();
+        // Every ray and position is written below (the order is a permutation): resized, not
+        // cleared, so that a view of the same cloud does not write them twice.
         self.rays.resize(points.len(), LogPolar::default());
         log_polar_of_indices(points, &self.order, viewpoint, &mut self.rays);
-        self.position.clear();
         self.position.resize(points.len(), 0);
         for (k, &i) in self.order.iter().enumerate() {
             self.position[i as usize] = k as u32;

@@ -79,7 +79,7 @@ impl ViewRays {
         parallel::for_chunks(&mut self.rays, parallel, |start, rays| {
             log_polar_of_indices(points, &order[start..][..rays.len()], viewpoint, rays);
         });
-        self.position.clear();
+        // Every position is written below: resized, not cleared.
         self.position.resize(points.len(), 0);
         for (k, &i) in order.iter().enumerate() {
             self.position[i as usize] = k as u32;
