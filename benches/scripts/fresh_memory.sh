@@ -16,7 +16,8 @@ model=$here/../../../shared/data/extra/stanford_dragon_vrip.ply.gz
 [ -f "$model" ] || { echo "fresh_memory.sh: $model is missing (../shared/data)" >&2; exit 1; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-python3 -c "
+python=$(bash "$here/venv.sh")
+"$python" -c "
 import sys; sys.path.insert(0, '$here')
 import compare_reduce as cr, numpy as np
 pts = cr.read_ascii_ply('$model'); cr.write_ply('$tmp/dragon.ply', pts)
@@ -39,7 +40,7 @@ for _ in $(seq "$rounds"); do
     sleep "$idle"
     run "after-${idle}s-idle,huge-pages=$thp" "MIMALLOC_ALLOW_THP=$thp"
   done
-done | python3 -c "
+done | "$python" -c "
 import sys, statistics as st
 d = {}
 for line in sys.stdin:
