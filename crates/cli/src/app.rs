@@ -24,7 +24,7 @@ pub fn main() -> ExitCode {
         Command::Reduce(a) => commands::reduce(a),
         Command::Render(a) => commands::render(a),
         Command::Info(a) => commands::info(a),
-        Command::Turntable(a) => crate::turntable::turntable(a),
+        Command::Turntable(a) => commands::turntable(a),
     };
     // Outputs are staged in temporaries and only moved into place once everything succeeded.
     let result = result.and_then(|()| crate::output::commit());

@@ -10,4 +10,3 @@ mod memory;
 mod output;
 mod progress;
 pub mod render;
-mod turntable;

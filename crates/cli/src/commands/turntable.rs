@@ -2,10 +2,9 @@
 //! axis. Frames are reduced in parallel (one frame per worker, each reduction sequential), so
 //! the output is the same for any thread count.
 
+use super::outputs::{check_size, json_point, print_json};
+use super::plan::{plan_groups, reduce_options, run_groups, FileLabels};
 use crate::args::{TurntableArgs, ViewArgs};
-use crate::commands::{
-    check_size, json_point, plan_groups, print_json, reduce_options, run_groups, FileLabels,
-};
 use crate::drawing;
 use crate::error::CliError;
 use crate::input::load;
