@@ -1,0 +1,198 @@
+//! How densely the front surface samples the directions seen from the viewpoint: steps 1–3 of
+//! the estimate in [`crate::gamma`] (cube map, solid angle, front layer), and the log-depth range.
+
+use glam::DVec3;
+
+/// Target mean number of points per occupied direction cell.
+pub const POINTS_PER_CELL: f64 = 16.0;
+
+/// A point is in its cell's front layer when its distance is within `1 + FRONT_SLOPE·h_θ` of the
+/// cell's nearest point (`h_θ` the cell's angular size).
+pub const FRONT_SLOPE: f64 = 2.0;
+
+/// One point in the cube-map frame: face, gnomonic coordinates and distance.
+#[derive(Clone, Copy)]
+struct Dir {
+    face: u8,
+    x: f64,
+    y: f64,
+    r: f64,
+}
+
+/// Orthonormal frame whose third axis is `axis` (a unit vector).
+fn frame(axis: DVec3) -> [DVec3; 3] {
+    let helper = if axis.x.abs() < 0.6 { DVec3::X } else { DVec3::Y };
+    let e1 = axis.cross(helper).normalize();
+    let e2 = axis.cross(e1);
+    [e1, e2, axis]
+}
+
+/// Cube-map coordinates of the direction `v` (any length > 0) in `frame`.
+fn cube_map(v: DVec3, f: &[DVec3; 3]) -> (u8, f64, f64) {
+    let a = [v.dot(f[0]), v.dot(f[1]), v.dot(f[2])];
+    // Dominant axis k and its sign pick the face; the other two give the gnomonic coordinates.
+    let k = if a[2].abs() >= a[0].abs() && a[2].abs() >= a[1].abs() {
+        2
+    } else if a[0].abs() >= a[1].abs() {
+        0
+    } else {
+        1
+    };
+    let (i, j) = [(1, 2), (2, 0), (0, 1)][k];
+    let face = (2 * k + (a[k] < 0.0) as usize) as u8;
+    (face, a[i] / a[k].abs(), a[j] / a[k].abs())
+}
+
+/// Cell key of a direction for cell size `h`.
+#[inline]
+fn cell_key(d: &Dir, h: f64) -> u64 {
+    // |x|, |y| ≤ 1 and h ≥ 1e−7, so the cell indices fit in 28 bits after the offset.
+    let i = ((d.x / h).floor() as i64 + (1 << 27)) as u64;
+    let j = ((d.y / h).floor() as i64 + (1 << 27)) as u64;
+    ((d.face as u64) << 56) | (i << 28) | j
+}
+
+/// How densely the front surface of a cloud samples the directions seen from a viewpoint: the
+/// measurements [`auto_gamma`](super::auto_gamma) is computed from (steps 1–3 of the module documentation).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrontSampling {
+    /// Solid angle `Ω` covered by the directions to the points (steradians).
+    pub solid_angle: f64,
+    /// Points in the front layer of their direction cell, `n_f`.
+    pub front_points: usize,
+    /// Points used (finite and different from the viewpoint).
+    pub points: usize,
+    /// Log-depth range `D = ln(r_max / r_min)` of the distances from the viewpoint.
+    pub depth_range: f64,
+}
+
+impl FrontSampling {
+    /// The front angular spacing `δ = √(Ω / n_f)` (radians).
+    ///
+    /// ```
+    /// use pitsil_core::gamma::FrontSampling;
+    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
+    /// assert!((s.spacing() - 0.002).abs() < 1e-12);
+    /// ```
+    pub fn spacing(&self) -> f64 {
+        (self.solid_angle / self.front_points.max(1) as f64).sqrt()
+    }
+}
+
+/// The [`FrontSampling`] of `points` seen from `viewpoint`, or `None` when fewer than 4 points
+/// are finite and different from the viewpoint (or the viewpoint is not finite).
+///
+/// ```
+/// use pitsil_core::{gamma::front_sampling, DVec3};
+/// // A 100 x 100 grid of spacing 0.01 seen face-on from 10 units: δ ≈ 0.001 rad.
+/// let pts: Vec<DVec3> = (0..10_000)
+///     .map(|i| DVec3::new((i % 100) as f64 * 0.01, (i / 100) as f64 * 0.01, 0.0))
+///     .collect();
+/// let s = front_sampling(&pts, DVec3::new(0.5, 0.5, 10.0)).unwrap();
+/// assert!(s.front_points > 9_000, "{s:?}");
+/// assert!((s.spacing() / 1e-3 - 1.0).abs() < 0.1, "{s:?}");
+/// assert_eq!(front_sampling(&pts[..3], DVec3::ZERO), None);
+/// ```
+pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSampling> {
+    if !viewpoint.is_finite() {
+        return None;
+    }
+    // Relative vectors, their mean direction.
+    let mut mean = DVec3::ZERO;
+    let mut count = 0usize;
+    for &p in points {
+        let v = p - viewpoint;
+        let r = v.length();
+        if r > 0.0 && r.is_finite() {
+            mean += v / r;
+            count += 1;
+        }
+    }
+    if count < 4 {
+        return None;
+    }
+    let axis = if mean.length() > 1e-3 * count as f64 {
+        mean.normalize()
+    } else {
+        DVec3::Z
+    };
+    let f = frame(axis);
+    let dirs: Vec<Dir> = points
+        .iter()
+        .filter_map(|&p| {
+            let v = p - viewpoint;
+            let r = v.length();
+            (r > 0.0 && r.is_finite()).then(|| {
+                let (face, x, y) = cube_map(v, &f);
+                Dir { face, x, y, r }
+            })
+        })
+        .collect();
+    let n = dirs.len() as f64;
+    let (r_min, r_max) = dirs
+        .iter()
+        .fold((f64::INFINITY, 0f64), |(lo, hi), d| (lo.min(d.r), hi.max(d.r)));
+
+    // Initial cell size from the cone the cloud fills (solid angle 2π(1 − cos θmax)), refined so
+    // that occupied cells hold POINTS_PER_CELL points on average.
+    let cos_max = points
+        .iter()
+        .filter_map(|&p| {
+            let v = p - viewpoint;
+            let r = v.length();
+            (r > 0.0 && r.is_finite()).then(|| v.dot(axis) / r)
+        })
+        .fold(1.0f64, f64::min);
+    let cone = (2.0 * std::f64::consts::PI * (1.0 - cos_max)).max(1e-12);
+    let mut h = (cone * POINTS_PER_CELL / n).sqrt().clamp(1e-7, 0.5);
+    let mut keys: Vec<u64> = Vec::with_capacity(dirs.len());
+    for _ in 0..6 {
+        keys.clear();
+        keys.extend(dirs.iter().map(|d| cell_key(d, h)));
+        keys.sort_unstable();
+        let mut cells = 1usize;
+        for w in keys.windows(2) {
+            cells += (w[0] != w[1]) as usize;
+        }
+        let avg = n / cells as f64;
+        let ratio = POINTS_PER_CELL / avg;
+        if (ratio - 1.0).abs() < 0.1 {
+            break;
+        }
+        h = (h * ratio.sqrt().clamp(0.25, 4.0)).clamp(1e-7, 0.5);
+    }
+
+    // Depth buffer per cell: sort by (cell, distance); the first point of a cell is its nearest.
+    let mut order: Vec<(u64, f64, u32)> = dirs
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (cell_key(d, h), d.r, i as u32))
+        .collect();
+    order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let mut solid_angle = 0.0;
+    let mut front = 0usize;
+    let mut start = 0;
+    while start < order.len() {
+        let key = order[start].0;
+        let mut end = start + 1;
+        while end < order.len() && order[end].0 == key {
+            end += 1;
+        }
+        // Cell centre in gnomonic coordinates.
+        let ci = ((key >> 28) & ((1 << 28) - 1)) as i64 - (1 << 27);
+        let cj = (key & ((1 << 28) - 1)) as i64 - (1 << 27);
+        let (cx, cy) = ((ci as f64 + 0.5) * h, (cj as f64 + 0.5) * h);
+        let s = 1.0 + cx * cx + cy * cy;
+        solid_angle += h * h / (s * s.sqrt());
+        let h_theta = h / s.powf(0.75);
+        let limit = order[start].1 * (1.0 + FRONT_SLOPE * h_theta);
+        front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
+        start = end;
+    }
+    Some(FrontSampling {
+        solid_angle,
+        front_points: front,
+        points: dirs.len(),
+        depth_range: (r_max / r_min).ln(),
+    })
+}
