@@ -1,7 +1,8 @@
 //! Building a cloud from per-point columns (what callers that hold arrays, such as the Python
 //! package, write with [`crate::write`]).
 
-use crate::cloud::{Attrs, Cloud, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::Cloud;
 use crate::Format;
 
 impl Cloud {

@@ -1,6 +1,7 @@
 //! E57 through the `e57` crate: every point cloud, posed into the file frame.
 
-use crate::cloud::{Attrs, Cloud, Scan, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::{Cloud, Scan};
 use crate::error::{Fail, PResult};
 use crate::pcd::quat_to_matrix;
 use crate::Format;

@@ -1,6 +1,7 @@
 //! LAS and LAZ through the `las` crate; the raw point records are kept for LAS/LAZ output.
 
-use crate::cloud::{Attrs, Cloud, LasSource, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::{Cloud, LasSource};
 use crate::error::{Fail, PResult};
 use crate::{ExtraColumn, Format};
 use std::io::{Read, Seek, Write};

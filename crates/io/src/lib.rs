@@ -38,11 +38,13 @@
 
 use std::path::Path;
 
+mod attributes;
 mod cloud;
 mod columns;
 #[cfg(feature = "e57")]
 mod e57_io;
 mod error;
+mod info;
 #[cfg(feature = "las")]
 mod las_io;
 mod pcd;
@@ -53,8 +55,9 @@ mod up;
 mod view;
 mod write;
 
-pub use cloud::{Cloud, Info, Scan};
+pub use cloud::{Cloud, Scan};
 pub use error::IoError;
+pub use info::Info;
 pub use staged::StagedFile;
 pub use up::{ParseUpAxisError, UpAxis};
 pub use view::{view_point, DEFAULT_VIEW_DISTANCE};

@@ -1,6 +1,7 @@
 //! PCD (Point Cloud Library) reader: ascii, binary and binary_compressed (LZF) data.
 
-use crate::cloud::{Attrs, Cloud, Scan, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::{Cloud, Scan};
 use crate::error::{Fail, PResult};
 use crate::text::{lines, num, show, split_into};
 use crate::Format;

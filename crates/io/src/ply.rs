@@ -1,6 +1,7 @@
 //! PLY reader: the header through `ply-rs`, the vertex body with our own fast code.
 
-use crate::cloud::{Attrs, Cloud, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::Cloud;
 use crate::error::{Fail, PResult};
 use crate::text::{num, show};
 use crate::Format;

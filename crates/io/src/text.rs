@@ -1,6 +1,7 @@
 //! Text formats: XYZ/TXT/CSV, PTS, OBJ, OFF and PTX.
 
-use crate::cloud::{Attrs, Cloud, Scan, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::{Cloud, Scan};
 use crate::error::{Fail, PResult};
 use crate::Format;
 

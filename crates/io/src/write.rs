@@ -1,6 +1,7 @@
 //! Writers: PLY (binary little endian or ASCII), XYZ/TXT/CSV and LAS/LAZ.
 
-use crate::cloud::{Attrs, Cloud, Ty};
+use crate::attributes::{Attrs, Ty};
+use crate::cloud::Cloud;
 use crate::{ExtraColumn, Format, IoError, WriteOptions};
 use std::fs::File;
 use std::io::{BufWriter, Write};
