@@ -39,6 +39,7 @@
 use std::path::Path;
 
 mod attributes;
+mod bin;
 mod cloud;
 mod columns;
 #[cfg(feature = "e57")]
@@ -310,7 +311,7 @@ fn parse(path: &Path, bytes: &[u8], format: Format, opts: &ReadOptions) -> Resul
         Format::Off => text::read_off(bytes),
         Format::Ptx => text::read_ptx(bytes),
         Format::Pcd => pcd::read_pcd(bytes),
-        Format::Bin => pcd::read_bin(bytes, opts.bin_columns.unwrap_or(4)),
+        Format::Bin => bin::read_bin(bytes, opts.bin_columns.unwrap_or(4)),
         #[cfg(feature = "las")]
         Format::Las | Format::Laz => guarded("LAS", || {
             las_io::read_las(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64, format)
