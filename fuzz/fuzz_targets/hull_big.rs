@@ -1,6 +1,8 @@
 //! Small decoded sets repeated past the presort threshold (4096 points): the sorted and the
 //! in-place builds must give every copy of each extreme point of the small set, nothing else,
-//! and a valid hull (split from `hull`, whose small sets run many times faster without it).
+//! and a valid hull (split from `hull`, whose small sets run many times faster without it). A
+//! reused builder, which keeps its insertion order for a build of as many points, builds the
+//! copies in reverse order exactly as a fresh builder does.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 use pitsil_core::hull::{Algorithm, HullBuilder};
@@ -24,10 +26,8 @@ fuzz_target!(|data: &[u8]| {
     let n = pts.len();
     let copies = 4096 / n + 1;
     let big: Vec<DVec3> = (0..copies).flat_map(|_| pts.iter().copied()).collect();
-    match (
-        ConvexHull::new(&pts),
-        HullBuilder::new().algorithm(algorithm).build(&big, true),
-    ) {
+    let mut builder = HullBuilder::new().algorithm(algorithm);
+    match (ConvexHull::new(&pts), builder.build(&big, true)) {
         (Ok(small), Ok(h)) => {
             let expect: Vec<u32> = (0..big.len() as u32)
                 .filter(|&i| small.vertices.binary_search(&(i % n as u32)).is_ok())
@@ -40,6 +40,9 @@ fuzz_target!(|data: &[u8]| {
                 .algorithm(algorithm)
                 .build_in_place(&mut moved, true);
             assert_eq!(ip.as_ref().ok(), Some(&h), "in place differs");
+            let reversed: Vec<DVec3> = big.iter().rev().copied().collect();
+            let fresh = HullBuilder::new().algorithm(algorithm).build(&reversed, true);
+            assert_eq!(builder.build(&reversed, true), fresh, "a reused builder differs");
         }
         (Err(a), Err(b)) => assert_eq!(a, b, "copies change the error"),
         (a, b) => panic!("copies change the outcome: {:?} vs {:?}", a.err(), b.err()),
