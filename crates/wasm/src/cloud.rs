@@ -364,7 +364,7 @@ impl Cloud {
 
     /// Step 2 (in every worker that runs hulls of this view, e.g. while another computes γv):
     /// the points in direction order about `(x, y, z)`, kept for the hulls of that viewpoint
-    /// ([`view::ViewRays`]). The other steps prepare the view themselves when it is not.
+    /// ([`ViewRays`]). The other steps prepare the view themselves when it is not.
     #[wasm_bindgen(js_name = prepareView)]
     pub fn prepare_view(&mut self, x: f64, y: f64, z: f64) -> Result<(), JsError> {
         self.try_prepare_view(DVec3::new(x, y, z))
@@ -408,7 +408,7 @@ impl Cloud {
     }
 
     /// Step 4 (one per job, in any worker): the hull set of job `job` (0-based, see
-    /// [`job_count`]), indices ascending. `visible` is `V` of step 3 (ascending indices); the
+    /// [`job_count`](crate::job_count)), indices ascending. `visible` is `V` of step 3 (ascending indices); the
     /// pit jobs do not read it (an empty array will do).
     #[wasm_bindgen(js_name = jobSet)]
     #[allow(clippy::too_many_arguments)]
