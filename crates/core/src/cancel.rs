@@ -18,6 +18,16 @@ use std::sync::Arc;
 
 /// A flag shared by every clone: set once with [`cancel`](Self::cancel), read with
 /// [`is_cancelled`](Self::is_cancelled).
+///
+/// ```
+/// use pitsil_core::cancel::CancelToken;
+/// let token = CancelToken::default();
+/// std::thread::scope(|s| {
+///     let worker = token.clone();
+///     s.spawn(move || worker.cancel());
+/// });
+/// assert!(token.is_cancelled());
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct CancelToken(Arc<AtomicBool>);
 

@@ -175,27 +175,84 @@ use crate::noise::NoiseScale;
 use glam::DVec3;
 
 /// The constant `K` of `γv = −K·δ^{5/3}·D^{−1/2}`.
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, AUTO_EXPONENT, AUTO_K, DEPTH_EXPONENT};
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.25 };
+/// let expect = -AUTO_K * s.spacing().powf(AUTO_EXPONENT) * s.depth_range.powf(-DEPTH_EXPONENT);
+/// assert!((gamma_of_sampling(&s) / expect - 1.0).abs() < 1e-12);
+/// ```
 pub const AUTO_K: f64 = 3.2;
 
 /// The exponent of the angular spacing `δ` in `γv = −K·δ^{5/3}·D^{−1/2}`.
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, AUTO_EXPONENT};
+/// // Four times the front points halve the spacing: γv shrinks by 2^(5/3).
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.25 };
+/// let dense = FrontSampling { front_points: 40_000, ..s };
+/// let ratio = gamma_of_sampling(&s) / gamma_of_sampling(&dense);
+/// assert!((ratio - 2f64.powf(AUTO_EXPONENT)).abs() < 1e-9);
+/// ```
 pub const AUTO_EXPONENT: f64 = 5.0 / 3.0;
 
 /// The exponent of the log-depth range `D` in `γv = −K·δ^{5/3}·D^{−1/2}`.
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, DEPTH_EXPONENT};
+/// // Four times the log-depth range: γv half as strong.
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.1 };
+/// let deep = FrontSampling { depth_range: 0.4, ..s };
+/// let ratio = gamma_of_sampling(&s) / gamma_of_sampling(&deep);
+/// assert!((ratio - 4f64.powf(DEPTH_EXPONENT)).abs() < 1e-9);
+/// ```
 pub const DEPTH_EXPONENT: f64 = 0.5;
 
 /// Smallest log-depth range `D` used by the formula (smaller ranges are raised to it).
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, DEPTH_RANGE_MIN};
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: DEPTH_RANGE_MIN };
+/// let flat = FrontSampling { depth_range: 0.001, ..s };
+/// assert_eq!(gamma_of_sampling(&flat), gamma_of_sampling(&s));
+/// ```
 pub const DEPTH_RANGE_MIN: f64 = 0.05;
 
 /// Largest log-depth range `D` used by the formula (larger ranges are lowered to it).
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, DEPTH_RANGE_MAX};
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: DEPTH_RANGE_MAX };
+/// let deep = FrontSampling { depth_range: 3.0, ..s };
+/// assert_eq!(gamma_of_sampling(&deep), gamma_of_sampling(&s));
+/// ```
 pub const DEPTH_RANGE_MAX: f64 = 1.0;
 
 /// Most negative γv that [`auto_gamma`] returns.
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, GAMMA_MIN};
+/// // Ten points over a hemisphere: far too sparse for the formula, clamped.
+/// let sparse = FrontSampling { solid_angle: 6.0, front_points: 10, points: 10, depth_range: 0.2 };
+/// assert_eq!(gamma_of_sampling(&sparse), GAMMA_MIN);
+/// ```
 pub const GAMMA_MIN: f64 = -1e-1;
 
 /// Least negative γv that [`auto_gamma`] returns.
+///
+/// ```
+/// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, GAMMA_MAX};
+/// let dense = FrontSampling { solid_angle: 1e-6, front_points: 100_000_000, points: 100_000_000, depth_range: 0.2 };
+/// assert_eq!(gamma_of_sampling(&dense), GAMMA_MAX);
+/// ```
 pub const GAMMA_MAX: f64 = -1e-6;
 
 /// γv returned when fewer than 4 points differ from the viewpoint (no hull can be built anyway).
+///
+/// ```
+/// use pitsil_core::{gamma::{auto_gamma, GAMMA_FALLBACK}, DVec3};
+/// assert_eq!(auto_gamma(&[DVec3::X, DVec3::Y], DVec3::ZERO), GAMMA_FALLBACK);
+/// ```
 pub const GAMMA_FALLBACK: f64 = -1e-4;
 
 /// The automatic γv for `points` seen from `viewpoint` (always in [[`GAMMA_MIN`], [`GAMMA_MAX`]]).

@@ -14,6 +14,17 @@
 use glam::DVec3;
 
 /// How points are mapped before the hull is taken.
+///
+/// ```
+/// use pitsil_core::{inversion::invert_point, DVec3, Inversion};
+/// let (p, c) = (DVec3::new(0.0, 0.0, 4.0), DVec3::ZERO);
+/// // Exponential: F(p) = p·‖p‖^(γ−1), so the image's length is ‖p‖^γ.
+/// let e = invert_point(p, c, Inversion::Exponential { gamma: -0.5 });
+/// assert!((e.length() - 0.5).abs() < 1e-12);
+/// // Spherical flipping about a sphere of radius 10: p + 2(R − ‖p‖)p/‖p‖.
+/// let f = invert_point(p, c, Inversion::SphericalFlip { radius: 10.0 });
+/// assert!((f.z - 16.0).abs() < 1e-12);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Inversion {
     /// The paper's exponential inversion with exponent `gamma`.
@@ -79,6 +90,13 @@ pub fn invert_point(p: DVec3, center: DVec3, inversion: Inversion) -> DVec3 {
 /// A point as seen from a centre: the unit direction of `p − C` and the logarithm of its
 /// length, the parts of the exponential inversion that do not depend on γ. Computed once, they
 /// give the image for every γ ([`LogPolar::image`]) exactly as [`invert_point`] does.
+///
+/// ```
+/// use pitsil_core::{inversion::LogPolar, DVec3};
+/// let lp = LogPolar::of(DVec3::new(0.0, 3.0, 4.0), DVec3::ZERO);
+/// assert!((lp.dir - DVec3::new(0.0, 0.6, 0.8)).length() < 1e-15);
+/// assert!((lp.ln_r - 5f64.ln()).abs() < 1e-15);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 #[repr(C)]
 pub struct LogPolar {

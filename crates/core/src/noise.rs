@@ -55,9 +55,21 @@ use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
 /// Number of sampled points whose neighbourhoods are fitted.
+///
+/// ```
+/// use pitsil_core::noise::SAMPLE_POINTS;
+/// assert_eq!(SAMPLE_POINTS, 1024);
+/// ```
 pub const SAMPLE_POINTS: usize = 1024;
 
 /// Neighbours per fitted neighbourhood (the point itself not counted).
+///
+/// ```
+/// use pitsil_core::{noise::{noise_ratio, NEIGHBOURS}, DVec3};
+/// // Too few points for neighbourhoods of NEIGHBOURS: no estimate.
+/// let few: Vec<DVec3> = (0..4 * NEIGHBOURS - 1).map(|i| DVec3::new(i as f64, (i * i) as f64, 0.0)).collect();
+/// assert_eq!(noise_ratio(&few), 0.0);
+/// ```
 pub const NEIGHBOURS: usize = 16;
 
 /// Seed of the sample.
@@ -197,16 +209,36 @@ fn quadric_residual(
 
 /// One point in [`COARSE_FACTOR`] (seeded, by index) forms the coarse subsample of
 /// [`NoiseScale`].
+///
+/// ```
+/// use pitsil_core::noise::{NoiseScale, COARSE_FACTOR};
+/// // The coarse spacing is √COARSE_FACTOR = 4 times larger, so noise (a residual that does not
+/// // grow) gives a coarse ratio four times smaller: growth 1.
+/// let s = NoiseScale { ratio: 0.2, coarse_ratio: 0.2 / (COARSE_FACTOR as f64).sqrt() };
+/// assert!((s.growth() - 1.0).abs() < 1e-12);
+/// ```
 pub const COARSE_FACTOR: usize = 16;
 
 /// Growth `g` of the residual from the cloud to its coarse subsample below which `ρ` is all
 /// noise (`.0`) and above which it is all shape (`.1`), linear in between.
+///
+/// ```
+/// use pitsil_core::noise::{NoiseScale, NOISE_GROWTH};
+/// let with_growth = |g: f64| NoiseScale { ratio: 0.1, coarse_ratio: 0.1 * g / 4.0 };
+/// assert_eq!(with_growth(NOISE_GROWTH.0).noise_part(), 0.1);
+/// assert_eq!(with_growth(NOISE_GROWTH.1).noise_part(), 0.0);
+/// ```
 pub const NOISE_GROWTH: (f64, f64) = (4.0, 7.0);
 
 /// Fewest points of the coarse subsample for [`NoiseScale`] to tell noise from shape (a cloud
 /// of about 16,000 points): below it, 16 neighbours of a few hundred points span much of the
 /// surface, and on the benchmark meshes reduced to 900–1,200 points the growth test read shape as
 /// noise.
+///
+/// ```
+/// use pitsil_core::noise::{COARSE_FACTOR, COARSE_MIN_POINTS};
+/// assert_eq!(COARSE_MIN_POINTS * COARSE_FACTOR, 16_384);
+/// ```
 pub const COARSE_MIN_POINTS: usize = 1024;
 
 /// Seed of the coarse subsample.
@@ -251,6 +283,13 @@ pub struct NoiseScale {
 
 impl NoiseScale {
     /// Both ratios of `points`.
+    ///
+    /// ```
+    /// use pitsil_core::{noise::NoiseScale, DVec3};
+    /// // A flat 200 x 200 grid: no residual at either scale.
+    /// let flat: Vec<DVec3> = (0..40_000).map(|i| DVec3::new((i % 200) as f64, (i / 200) as f64, 0.0)).collect();
+    /// assert_eq!(NoiseScale::of(&flat).noise_part(), 0.0);
+    /// ```
     pub fn of(points: &[DVec3]) -> Self {
         let ratio = noise_ratio(points);
         if ratio == 0.0 {

@@ -13,6 +13,17 @@ use glam::DVec3;
 use std::fmt;
 
 /// Why an operator could not run.
+///
+/// ```
+/// use pitsil_core::{hpr, tpo, DVec3, HullError, Inversion, OperatorError};
+/// let pts = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// assert!(matches!(tpo(&pts, DVec3::ZERO, 1.5), Err(OperatorError::BadParameter(_))));
+/// let bad_view = DVec3::splat(f64::NAN);
+/// assert_eq!(hpr(&pts, bad_view, Inversion::Exponential { gamma: -0.1 }), Err(OperatorError::NonFiniteViewpoint));
+/// let line = [DVec3::X, 2.0 * DVec3::X, 3.0 * DVec3::X, 4.0 * DVec3::X];
+/// let e = hpr(&line, DVec3::new(0.0, 0.0, 5.0), Inversion::Exponential { gamma: -0.1 }).unwrap_err();
+/// assert!(matches!(e, OperatorError::Hull(HullError::Coplanar | HullError::Collinear)), "{e:?}");
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub enum OperatorError {
     /// The parameter is outside its range (the message says which and why).
@@ -78,6 +89,24 @@ pub(crate) fn check_tpo(gamma: f64) -> Result<(), OperatorError> {
 }
 
 /// Reusable buffers for running operators many times (the cascade runs seven hulls).
+///
+/// ```
+/// use pitsil_core::{hpr, operators::OperatorContext, DVec3, Inversion};
+/// let pts: Vec<DVec3> = (0..800)
+///     .map(|i| {
+///         let t = i as f64 * 2.399963;
+///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 800.0;
+///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+///         DVec3::new(r * t.cos(), r * t.sin(), z)
+///     })
+///     .collect();
+/// let mut ctx = OperatorContext::new();
+/// let c = DVec3::new(0.0, 0.0, 4.0);
+/// for gamma in [-1e-2, -1e-3] {
+///     let inv = Inversion::Exponential { gamma };
+///     assert_eq!(ctx.hull_of_images(&pts, c, inv).unwrap(), hpr(&pts, c, inv).unwrap());
+/// }
+/// ```
 #[derive(Default)]
 pub struct OperatorContext {
     images: Vec<DVec3>,

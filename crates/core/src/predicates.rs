@@ -69,6 +69,15 @@ pub fn collinear(a: DVec3, b: DVec3, c: DVec3) -> bool {
 }
 
 /// A triangle's supporting plane with a floating-point filter for [`above`].
+///
+/// ```
+/// use pitsil_core::{predicates::Plane, DVec3};
+/// use std::cmp::Ordering;
+/// let p = Plane::new(DVec3::ZERO, DVec3::X, DVec3::Y);
+/// assert_eq!(p.n, DVec3::Z);
+/// assert_eq!(p.test(DVec3::new(0.3, 0.3, 1e-300)).certain, None); // too close: exact test decides
+/// assert_eq!(p.test(DVec3::new(0.3, 0.3, 1.0)).certain, Some(Ordering::Greater));
+/// ```
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Plane {
     /// First vertex `a`.
@@ -80,6 +89,14 @@ pub struct Plane {
 }
 
 /// Result of a filtered plane test: the sign when certain, and the approximate value.
+///
+/// ```
+/// use pitsil_core::{predicates::{above, Plane}, DVec3};
+/// let (a, b, c, d) = (DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::new(0.2, 0.2, -2.0));
+/// let t = Plane::new(a, b, c).test(d);
+/// assert_eq!(t.certain, Some(above(a, b, c, d)));
+/// assert!(t.value < 0.0);
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct PlaneTest {
     /// `Some(sign)` when the filter is certain, `None` when the exact predicate must decide.

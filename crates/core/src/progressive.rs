@@ -57,6 +57,22 @@ pub fn preview_indices(n: usize, factor: usize, seed: u64) -> Vec<u32> {
 }
 
 /// A preview: the reduction of the preview subsample, and its selection in the full cloud.
+///
+/// ```
+/// use pitsil_core::{progressive::reduce_preview, DVec3, ReduceOptions};
+/// let pts: Vec<DVec3> = (0..2000)
+///     .map(|i| {
+///         let t = i as f64 * 2.399963;
+///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+///         DVec3::new(r * t.cos(), r * t.sin(), z)
+///     })
+///     .collect();
+/// let p = reduce_preview(&pts, DVec3::new(0.0, 0.0, 5.0), &ReduceOptions::default(), 16).unwrap();
+/// assert_eq!(p.subsample.len(), 125);
+/// assert_eq!(p.reduction.selected.len(), p.subsample.len());
+/// assert!(p.selected_indices.iter().all(|i| p.subsample.binary_search(i).is_ok()));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Preview {
     /// The subsample, as indices into the full cloud, ascending ([`preview_indices`]).

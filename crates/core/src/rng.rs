@@ -40,12 +40,25 @@ pub struct SplitMix64(pub u64);
 
 impl SplitMix64 {
     /// Next 64 random bits.
+    ///
+    /// ```
+    /// use pitsil_core::rng::SplitMix64;
+    /// let (mut a, mut b) = (SplitMix64(9), SplitMix64(9));
+    /// assert_eq!(a.next_u64(), b.next_u64()); // a seed gives one stream
+    /// assert_ne!(a.next_u64(), SplitMix64(10).next_u64());
+    /// ```
     #[inline]
     pub fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         mix64(self.0)
     }
     /// Uniform in `[0, 1)` (53 random bits).
+    ///
+    /// ```
+    /// let mut r = pitsil_core::rng::SplitMix64(3);
+    /// let mean = (0..10_000).map(|_| r.next_f64()).sum::<f64>() / 10_000.0;
+    /// assert!((mean - 0.5).abs() < 0.02, "{mean}");
+    /// ```
     #[inline]
     pub fn next_f64(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)

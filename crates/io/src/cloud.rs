@@ -14,6 +14,14 @@ pub(crate) struct LasSource {
 }
 
 /// One scan (sensor station) of a cloud: a run of consecutive records with its sensor pose.
+///
+/// ```
+/// use pitsil_io::Scan;
+/// // Records 100..150 measured from a sensor at the origin, as a 10 x 5 grid.
+/// let scan = Scan { start: 100, len: 50, sensor: Some([0.0; 3]), grid: Some((10, 5)), ..Scan::default() };
+/// assert_eq!(scan.name, None);
+/// assert_eq!(scan.start + scan.len, 150);
+/// ```
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Scan {
     /// The scan's name in the file, if any.
@@ -32,6 +40,17 @@ pub struct Scan {
 }
 
 /// A point cloud read from a file: positions in file order plus every per-point attribute.
+///
+/// ```
+/// use pitsil_io::{read_bytes, Format, ReadOptions};
+/// use std::path::Path;
+/// let cloud = read_bytes(Path::new("c.xyz"), b"0 0 0 9\n1 1 1 7\n", Format::Xyz, &ReadOptions::default()).unwrap();
+/// assert_eq!(cloud.format, Format::Xyz);
+/// assert_eq!(cloud.positions, vec![[0.0; 3], [1.0; 3]]);
+/// let fourth = &cloud.attribute_names()[0];
+/// assert_eq!(cloud.attribute_values(fourth), Some(vec![9.0, 7.0]));
+/// assert!(cloud.scans.is_empty() && cloud.grid.is_none());
+/// ```
 #[derive(Clone)]
 pub struct Cloud {
     /// The format the cloud was read from.
@@ -67,6 +86,13 @@ impl fmt::Debug for Cloud {
 
 impl Cloud {
     /// A cloud of bare positions (no attributes), e.g. made in memory.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format};
+    /// let c = Cloud::from_positions(Format::Ply, vec![[1.0, 2.0, 3.0]]);
+    /// assert_eq!(c.len(), 1);
+    /// assert!(c.attribute_names().is_empty());
+    /// ```
     pub fn from_positions(format: Format, positions: Vec<[f64; 3]>) -> Cloud {
         Cloud::new(format, positions, Attrs::default(), Ty::F64)
     }
@@ -85,21 +111,44 @@ impl Cloud {
     }
 
     /// Number of records (points, including invalid ones).
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format};
+    /// assert_eq!(Cloud::from_positions(Format::Xyz, vec![[0.0; 3], [f64::NAN; 3]]).len(), 2);
+    /// ```
     pub fn len(&self) -> usize {
         self.positions.len()
     }
 
     /// True when there is no record.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format};
+    /// assert!(Cloud::from_positions(Format::Xyz, vec![]).is_empty());
+    /// ```
     pub fn is_empty(&self) -> bool {
         self.positions.is_empty()
     }
 
     /// Number of records whose three coordinates are finite.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format};
+    /// let c = Cloud::from_positions(Format::Xyz, vec![[0.0; 3], [f64::NAN, 0.0, 0.0], [1.0; 3]]);
+    /// assert_eq!(c.finite_count(), 2);
+    /// ```
     pub fn finite_count(&self) -> usize {
         self.positions.iter().filter(|p| is_finite(p)).count()
     }
 
     /// Axis-aligned bounds `(min, max)` of the finite points, `None` when there is none.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format};
+    /// let c = Cloud::from_positions(Format::Xyz, vec![[0.0, 5.0, 1.0], [f64::NAN; 3], [2.0, -1.0, 1.0]]);
+    /// assert_eq!(c.bounding_box(), Some(([0.0, -1.0, 1.0], [2.0, 5.0, 1.0])));
+    /// assert_eq!(Cloud::from_positions(Format::Xyz, vec![[f64::NAN; 3]]).bounding_box(), None);
+    /// ```
     pub fn bounding_box(&self) -> Option<([f64; 3], [f64; 3])> {
         let mut it = self.positions.iter().filter(|p| is_finite(p));
         let first = *it.next()?;
@@ -114,11 +163,28 @@ impl Cloud {
     }
 
     /// Names of the per-point attributes other than x, y, z, in file order.
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let ply = b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty float intensity\nend_header\n0 0 0 255 0.5\n";
+    /// let c = read_bytes(Path::new("a.ply"), ply, Format::Ply, &ReadOptions::default()).unwrap();
+    /// assert_eq!(c.attribute_names(), ["red", "intensity"]);
+    /// ```
     pub fn attribute_names(&self) -> Vec<String> {
         self.attrs.fields.iter().map(|f| f.name.clone()).collect()
     }
 
     /// The values of one attribute (by case-insensitive name) as f64, one per record.
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let ply = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty uchar Red\nend_header\n0 0 0 255\n1 1 1 3\n";
+    /// let c = read_bytes(Path::new("a.ply"), ply, Format::Ply, &ReadOptions::default()).unwrap();
+    /// assert_eq!(c.attribute_values("red"), Some(vec![255.0, 3.0]));
+    /// assert_eq!(c.attribute_values("green"), None);
+    /// ```
     pub fn attribute_values(&self, name: &str) -> Option<Vec<f64>> {
         let f = self.attrs.find(name)?;
         Some((0..self.len()).map(|i| self.attrs.value(i, f)).collect())
@@ -163,6 +229,13 @@ impl Cloud {
     }
 
     /// A summary of the cloud.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format, UpAxis};
+    /// let info = Cloud::from_positions(Format::Las, vec![[0.0; 3], [f64::NAN; 3]]).info();
+    /// assert_eq!((info.points, info.finite), (2, 1));
+    /// assert_eq!(info.up, UpAxis::Z);
+    /// ```
     pub fn info(&self) -> Info {
         Info {
             format: self.format,

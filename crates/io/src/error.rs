@@ -9,6 +9,15 @@ use std::path::{Path, PathBuf};
 /// in the file is known. [`IoError::is_bad_input`] tells a problem with the input (malformed,
 /// truncated or unknown file, missing coordinates, missing file, ...) from an internal failure
 /// (an I/O error while writing, a bug, ...).
+///
+/// ```
+/// use pitsil_io::{read_bytes, Format, ReadOptions};
+/// use std::path::Path;
+/// let e = read_bytes(Path::new("scan.xyz"), b"0 0 0\n1 x 2\n", Format::Xyz, &ReadOptions::default()).unwrap_err();
+/// assert!(e.is_bad_input());
+/// assert_eq!(e.line(), Some(2));
+/// assert!(e.to_string().starts_with("scan.xyz: "), "{e}");
+/// ```
 #[derive(Debug, Clone)]
 pub struct IoError {
     path: PathBuf,
@@ -20,27 +29,65 @@ pub struct IoError {
 
 impl IoError {
     /// The file this error is about.
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let err = read_bytes(Path::new("scan.xyz"), b"0 0 0\n1 x 2\n", Format::Xyz, &ReadOptions::default()).unwrap_err();
+    /// assert_eq!(err.path(), Path::new("scan.xyz"));
+    /// ```
     pub fn path(&self) -> &Path {
         &self.path
     }
 
     /// True when the input (or the arguments) is at fault: malformed, truncated or unknown file,
     /// missing coordinates, no such file, a folder given as a file, ...
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let err = read_bytes(Path::new("scan.xyz"), b"0 0 0\n1 x 2\n", Format::Xyz, &ReadOptions::default()).unwrap_err();
+    /// assert!(err.is_bad_input());
+    /// ```
     pub fn is_bad_input(&self) -> bool {
         self.bad_input
     }
 
     /// The problem, without the path and position.
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let err = read_bytes(Path::new("scan.xyz"), b"0 0 0\n1 x 2\n", Format::Xyz, &ReadOptions::default()).unwrap_err();
+    /// assert!(!err.message().contains("scan.xyz"), "{}", err.message());
+    /// ```
     pub fn message(&self) -> &str {
         &self.message
     }
 
     /// The 1-based line of a text file where the problem is, when known.
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let err = read_bytes(Path::new("scan.xyz"), b"0 0 0\n1 x 2\n", Format::Xyz, &ReadOptions::default()).unwrap_err();
+    /// assert_eq!(err.line(), Some(2));
+    /// ```
     pub fn line(&self) -> Option<usize> {
         self.line
     }
 
     /// The byte offset in the (decompressed) file where the problem is, when known.
+    ///
+    /// ```
+    /// use pitsil_io::{read_bytes, Format, ReadOptions};
+    /// use std::path::Path;
+    /// let err = read_bytes(Path::new("scan.xyz"), b"0 0 0\n1 x 2\n", Format::Xyz, &ReadOptions::default()).unwrap_err();
+    /// assert_eq!(err.byte_offset(), None); // a text file's errors give the line
+    /// let pcd = b"VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n\0\0\0\0";
+    /// let cut = read_bytes(Path::new("cut.pcd"), pcd, Format::Pcd, &ReadOptions::default()).unwrap_err();
+    /// assert_eq!(cut.byte_offset(), Some(pcd.len() as u64));
+    /// ```
     pub fn byte_offset(&self) -> Option<u64> {
         self.offset
     }

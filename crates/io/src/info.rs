@@ -5,6 +5,13 @@ use std::fmt;
 
 /// A summary of a [`Cloud`](crate::Cloud): `Display` gives several human-readable lines,
 /// [`Info::to_json`] one JSON object.
+///
+/// ```
+/// use pitsil_io::{Cloud, Format};
+/// let info = Cloud::from_positions(Format::Xyz, vec![[0.0; 3], [1.0, 2.0, 3.0]]).info();
+/// assert_eq!(info.bbox, Some(([0.0; 3], [1.0, 2.0, 3.0])));
+/// assert!(info.to_string().contains("points:     2 (2 finite, 0 invalid)"), "{info}");
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Info {
     /// Format read.
@@ -73,6 +80,13 @@ impl Info {
     /// One JSON object with the keys `format`, `points`, `finite`, `bbox` (`{"min":[..],"max":[..]}`
     /// or null), `grid` (`{"width":..,"height":..}` or null), `scans` (list of objects with `name`,
     /// `start`, `len`, `sensor`, `rotation`, `grid`), `viewpoint`, `up` (`"z"`, `"-y"`, ...) and `attributes`.
+    ///
+    /// ```
+    /// use pitsil_io::{Cloud, Format};
+    /// let json = Cloud::from_positions(Format::Ply, vec![[0.0; 3]]).info().to_json();
+    /// assert!(json.starts_with("{\"format\":\"ply\",\"points\":1,"), "{json}");
+    /// assert!(json.contains("\"up\":\"y\""), "{json}");
+    /// ```
     pub fn to_json(&self) -> String {
         let mut o = String::new();
         o.push_str("{\"format\":");

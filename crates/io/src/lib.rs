@@ -67,6 +67,12 @@ pub use write::{write, write_to_file};
 use error::Fail;
 
 /// A point-cloud file format.
+///
+/// ```
+/// use pitsil_io::Format;
+/// assert_eq!(Format::from_name("PLY"), Some(Format::Ply));
+/// assert_eq!(Format::Laz.to_string(), "laz");
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Format {
     /// Stanford PLY (ASCII, binary little or big endian).
@@ -95,6 +101,12 @@ pub enum Format {
 
 impl Format {
     /// Every format.
+    ///
+    /// ```
+    /// use pitsil_io::Format;
+    /// assert_eq!(Format::ALL.len(), 11);
+    /// assert!(Format::ALL.iter().all(|f| Format::from_name(f.name()) == Some(*f)));
+    /// ```
     pub const ALL: [Format; 11] = [
         Format::Ply,
         Format::Xyz,
@@ -111,6 +123,14 @@ impl Format {
 
     /// The format named by a path's extension (case-insensitive; a trailing `.gz` is looked
     /// through), `None` when unknown.
+    ///
+    /// ```
+    /// use pitsil_io::Format;
+    /// use std::path::Path;
+    /// assert_eq!(Format::from_path(Path::new("scan.XYZ.gz")), Some(Format::Xyz));
+    /// assert_eq!(Format::from_path(Path::new("frame.bin")), Some(Format::Bin));
+    /// assert_eq!(Format::from_path(Path::new("notes.doc")), None);
+    /// ```
     pub fn from_path(p: &Path) -> Option<Format> {
         let name = p.file_name()?.to_str()?.to_ascii_lowercase();
         let name = name.strip_suffix(".gz").unwrap_or(&name);
@@ -120,6 +140,13 @@ impl Format {
 
     /// The format for a name or extension such as `ply`, `xyz`, `txt`, `csv`, `las`
     /// (case-insensitive).
+    ///
+    /// ```
+    /// use pitsil_io::Format;
+    /// assert_eq!(Format::from_name(".csv"), Some(Format::Xyz));
+    /// assert_eq!(Format::from_name("e57"), Some(Format::E57));
+    /// assert_eq!(Format::from_name("jpg"), None);
+    /// ```
     pub fn from_name(s: &str) -> Option<Format> {
         let s = s.trim().trim_start_matches('.').to_ascii_lowercase();
         Some(match s.as_str() {
@@ -139,6 +166,10 @@ impl Format {
     }
 
     /// Short lowercase name (also the usual extension).
+    ///
+    /// ```
+    /// assert_eq!(pitsil_io::Format::Pcd.name(), "pcd");
+    /// ```
     pub fn name(&self) -> &'static str {
         match self {
             Format::Ply => "ply",
@@ -157,6 +188,12 @@ impl Format {
 
     /// Whether [`write()`] can produce this format (PLY, XYZ and, with the `las` feature,
     /// LAS/LAZ).
+    ///
+    /// ```
+    /// use pitsil_io::Format;
+    /// assert!(Format::Ply.can_write() && Format::Xyz.can_write());
+    /// assert!(!Format::E57.can_write() && !Format::Pcd.can_write());
+    /// ```
     pub fn can_write(&self) -> bool {
         matches!(self, Format::Ply | Format::Xyz)
             || (cfg!(feature = "las") && matches!(self, Format::Las | Format::Laz))
@@ -170,6 +207,17 @@ impl std::fmt::Display for Format {
 }
 
 /// Options of [`read()`].
+///
+/// ```
+/// use pitsil_io::{read_bytes, Format, ReadOptions};
+/// use std::path::Path;
+/// // One raw record of five float32 columns (x, y, z, intensity, ring), as nuScenes writes.
+/// let record: Vec<u8> = [1.0f32, 2.0, 3.0, 0.5, 7.0].iter().flat_map(|v| v.to_le_bytes()).collect();
+/// let opts = ReadOptions { format: None, bin_columns: Some(5) };
+/// let cloud = read_bytes(Path::new("frame.bin"), &record, Format::Bin, &opts).unwrap();
+/// assert_eq!(cloud.positions, vec![[1.0, 2.0, 3.0]]);
+/// assert_eq!(cloud.attribute_names(), ["intensity", "ring"]);
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct ReadOptions {
     /// Format to use instead of the one named by the extension.
@@ -179,6 +227,15 @@ pub struct ReadOptions {
 }
 
 /// Options of [`write()`].
+///
+/// ```
+/// use pitsil_io::{write, Cloud, Format, WriteOptions};
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("out.ply");
+/// let cloud = Cloud::from_positions(Format::Xyz, vec![[1.0, 2.0, 3.0]]);
+/// write(&path, &cloud, &[0], &[], &WriteOptions { format: None, ascii: true }).unwrap();
+/// assert!(std::fs::read_to_string(&path).unwrap().contains("format ascii 1.0"));
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct WriteOptions {
     /// Format to use instead of the one named by the extension.
@@ -188,6 +245,17 @@ pub struct WriteOptions {
 }
 
 /// An extra `u8` column to write, one value per input record (indexed by record).
+///
+/// ```
+/// use pitsil_io::{write, Cloud, ExtraColumn, Format, WriteOptions};
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("labelled.csv");
+/// let cloud = Cloud::from_positions(Format::Xyz, vec![[0.0; 3], [1.0, 0.0, 0.0]]);
+/// let selected = ExtraColumn { name: "selected", values: &[0, 1] };
+/// write(&path, &cloud, &[0, 1], &[selected], &WriteOptions::default()).unwrap();
+/// let text = std::fs::read_to_string(&path).unwrap();
+/// assert_eq!(text.lines().next(), Some("x,y,z,selected"));
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct ExtraColumn<'a> {
     /// Property name.
@@ -218,6 +286,17 @@ fn unknown_format(path: &Path) -> IoError {
 }
 
 /// Reads a point-cloud file; the format comes from `opts.format` or the extension.
+///
+/// ```
+/// use pitsil_io::{read, ReadOptions};
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("square.xyz");
+/// std::fs::write(&path, "0 0 0\n1 0 0\n1 1 0\nnan 0 0\n").unwrap();
+/// let cloud = read(&path, &ReadOptions::default()).unwrap();
+/// assert_eq!((cloud.len(), cloud.finite_count()), (4, 3));
+/// let err = read(&dir.path().join("missing.ply"), &ReadOptions::default()).unwrap_err();
+/// assert!(err.is_bad_input() && err.to_string().contains("no such file"), "{err}");
+/// ```
 pub fn read(path: &Path, opts: &ReadOptions) -> Result<Cloud, IoError> {
     let meta = std::fs::metadata(path).map_err(|e| IoError::from_read_io(path, &e))?;
     if meta.is_dir() {
@@ -268,6 +347,14 @@ pub fn read(path: &Path, opts: &ReadOptions) -> Result<Cloud, IoError> {
 
 /// Reads a point cloud held in memory (gzip data is detected and decompressed);
 /// `name_for_errors` only names the data in error messages.
+///
+/// ```
+/// use pitsil_io::{read_bytes, Format, ReadOptions};
+/// use std::path::Path;
+/// let cloud = read_bytes(Path::new("mem.xyz"), b"0 0 0\n1 2 3\n", Format::Xyz, &ReadOptions::default()).unwrap();
+/// assert_eq!(cloud.positions[1], [1.0, 2.0, 3.0]);
+/// assert!(read_bytes(Path::new("mem.xyz"), b"", Format::Xyz, &ReadOptions::default()).is_err());
+/// ```
 pub fn read_bytes(
     name_for_errors: &Path,
     bytes: &[u8],

@@ -35,6 +35,15 @@ pub struct StagedFile {
 
 impl StagedFile {
     /// Creates the temporary for `destination` and opens it for writing.
+    ///
+    /// ```
+    /// use std::io::Write;
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let dest = dir.path().join("out.txt");
+    /// let (staged, mut file) = pitsil_io::StagedFile::create(&dest).unwrap();
+    /// file.write_all(b"1 2 3\n").unwrap();
+    /// assert!(staged.temporary().exists() && !dest.exists());
+    /// ```
     pub fn create(destination: &Path) -> std::io::Result<(StagedFile, File)> {
         let temporary = temporary_name(destination);
         let file = File::create(&temporary)?;

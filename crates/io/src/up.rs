@@ -31,6 +31,12 @@ pub enum UpAxis {
 
 impl UpAxis {
     /// Every axis, in the order `x, y, z, -x, -y, -z`.
+    ///
+    /// ```
+    /// use pitsil_io::UpAxis;
+    /// let names: Vec<&str> = UpAxis::ALL.iter().map(|a| a.as_str()).collect();
+    /// assert_eq!(names, ["x", "y", "z", "-x", "-y", "-z"]);
+    /// ```
     pub const ALL: [UpAxis; 6] = [
         UpAxis::X,
         UpAxis::Y,
@@ -146,6 +152,11 @@ impl std::fmt::Display for UpAxis {
 }
 
 /// The error of parsing an [`UpAxis`]: the text is none of `x, y, z, -x, -y, -z`.
+///
+/// ```
+/// let e = "w".parse::<pitsil_io::UpAxis>().unwrap_err();
+/// assert_eq!(e.to_string(), "'w' is not an axis: use x, y, z, -x, -y or -z");
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseUpAxisError(String);
 

@@ -7,6 +7,10 @@
 use crate::UpAxis;
 
 /// Default view distance, in bounding-box diagonals from its centre.
+///
+/// ```
+/// assert_eq!(pitsil_io::DEFAULT_VIEW_DISTANCE, 1.5);
+/// ```
 pub const DEFAULT_VIEW_DISTANCE: f64 = 1.5;
 
 /// The viewpoint at `azimuth_deg`, `elevation_deg` (degrees) and `distance` bounding-box

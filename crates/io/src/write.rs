@@ -17,6 +17,20 @@ use std::path::{Path, PathBuf};
 /// scale about 1e-7 of the extent; records with invalid coordinates are left out since LAS
 /// cannot hold them; extra columns become Extra Bytes). The file is written through a
 /// [`StagedFile`](crate::StagedFile), so a failed write leaves no partial file.
+///
+/// ```
+/// use pitsil_io::{read, write, Cloud, Format, ReadOptions, WriteOptions};
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("kept.ply");
+/// let cloud = Cloud::from_positions(Format::Xyz, vec![[0.0; 3], [1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
+/// // Records 2 and 1, in that order, as binary PLY.
+/// write(&path, &cloud, &[2, 1], &[], &WriteOptions::default()).unwrap();
+/// assert_eq!(read(&path, &ReadOptions::default()).unwrap().positions, vec![[4.0, 5.0, 6.0], [1.0, 2.0, 3.0]]);
+/// // An unknown extension is bad input, and no file is left behind.
+/// let bad = dir.path().join("kept.jpg");
+/// assert!(write(&bad, &cloud, &[0], &[], &WriteOptions::default()).unwrap_err().is_bad_input());
+/// assert!(!bad.exists());
+/// ```
 pub fn write(
     path: &Path,
     cloud: &Cloud,

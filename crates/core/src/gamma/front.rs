@@ -4,10 +4,25 @@
 use glam::DVec3;
 
 /// Target mean number of points per occupied direction cell.
+///
+/// ```
+/// use pitsil_core::gamma::POINTS_PER_CELL;
+/// assert_eq!(POINTS_PER_CELL, 16.0);
+/// ```
 pub const POINTS_PER_CELL: f64 = 16.0;
 
 /// A point is in its cell's front layer when its distance is within `1 + FRONT_SLOPE·h_θ` of the
 /// cell's nearest point (`h_θ` the cell's angular size).
+///
+/// ```
+/// use pitsil_core::{gamma::front_sampling, DVec3};
+/// // Two parallel 100 x 100 sheets 0.5 apart, seen face-on: only the near one is front.
+/// let pts: Vec<DVec3> = (0..20_000)
+///     .map(|i| DVec3::new((i % 100) as f64 * 0.01, (i / 100 % 100) as f64 * 0.01, -0.5 * (i / 10_000) as f64))
+///     .collect();
+/// let s = front_sampling(&pts, DVec3::new(0.5, 0.5, 10.0)).unwrap();
+/// assert!(s.front_points > 9_000 && s.front_points < 11_000, "{s:?}");
+/// ```
 pub const FRONT_SLOPE: f64 = 2.0;
 
 /// One point in the cube-map frame: face, gnomonic coordinates and distance.
@@ -54,6 +69,16 @@ fn cell_key(d: &Dir, h: f64) -> u64 {
 
 /// How densely the front surface of a cloud samples the directions seen from a viewpoint: the
 /// measurements [`auto_gamma`](super::auto_gamma) is computed from (steps 1–3 of the module documentation).
+///
+/// ```
+/// use pitsil_core::{gamma::front_sampling, DVec3};
+/// let pts: Vec<DVec3> = (0..10_000)
+///     .map(|i| DVec3::new((i % 100) as f64 * 0.01, (i / 100) as f64 * 0.01, 0.0))
+///     .collect();
+/// let s = front_sampling(&pts, DVec3::new(0.5, 0.5, 10.0)).unwrap();
+/// assert_eq!(s.points, 10_000);
+/// assert!(s.depth_range > 0.0 && s.depth_range < 0.01, "{s:?}");
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FrontSampling {
     /// Solid angle `Ω` covered by the directions to the points (steradians).

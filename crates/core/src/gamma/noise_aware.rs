@@ -10,13 +10,32 @@ use glam::DVec3;
 /// `K·D^{−1/2}` at the benchmark's standard views (`D ≈ 0.2`): the constant that turns an
 /// automatic γv back into the front spacing it stands for, `δ = (|γv| / 7)^{3/5}`, in the noise
 /// cap of the pit exponents.
+///
+/// ```
+/// use pitsil_core::gamma::{AUTO_K, REFERENCE_K};
+/// // K·D^(−1/2) at D = 0.2.
+/// assert!((AUTO_K / 0.2f64.sqrt() - REFERENCE_K).abs() < 0.2);
+/// ```
 pub const REFERENCE_K: f64 = 7.0;
 
 /// The noise parts `ρ_n` between which the noise weakening of the automatic γv ramps up
 /// (none below the first, [`NOISE_GAMMA_WEAKENING`] above the second).
+///
+/// ```
+/// use pitsil_core::{gamma::{noise_weakening, NOISE_GAMMA_RAMP}, noise::NoiseScale};
+/// // A residual that does not grow (coarse ratio a quarter of the fine one) is all noise.
+/// let at = |rho: f64| noise_weakening(&NoiseScale { ratio: rho, coarse_ratio: rho / 4.0 });
+/// assert_eq!(at(NOISE_GAMMA_RAMP.0), 1.0);
+/// assert!(at(0.5 * (NOISE_GAMMA_RAMP.0 + NOISE_GAMMA_RAMP.1)) > 1.0);
+/// ```
 pub const NOISE_GAMMA_RAMP: (f64, f64) = (0.05, 0.09);
 
 /// The largest divisor of the automatic γv for noise (see the module documentation).
+///
+/// ```
+/// use pitsil_core::{gamma::{noise_weakening, NOISE_GAMMA_WEAKENING}, noise::NoiseScale};
+/// assert_eq!(noise_weakening(&NoiseScale { ratio: 0.5, coarse_ratio: 0.125 }), NOISE_GAMMA_WEAKENING);
+/// ```
 pub const NOISE_GAMMA_WEAKENING: f64 = 1.4;
 
 /// The divisor of the automatic γv for the noise of `noise`: 1 up to `ρ_n = 0.05`, rising
@@ -40,6 +59,15 @@ pub fn noise_weakening(noise: &NoiseScale) -> f64 {
 /// level: it drops no point for lying less than `1/(2K) = 5 σ` behind its neighbours (the
 /// stronger levels keep their ratios to it, so the paper's strongest, ten times the weakest,
 /// can drop points `0.5 σ` behind).
+///
+/// ```
+/// use pitsil_core::gamma::{pit_noise_scale, NOISE_PIT_K, REFERENCE_K};
+/// // At the cap the weakest level's exponent is K·δ/ρ.
+/// let (rho, density, weakest): (f64, f64, f64) = (0.2, -7e-5, -3e-3);
+/// let delta = (density.abs() / REFERENCE_K).powf(0.6);
+/// let scale = pit_noise_scale(rho, density, weakest);
+/// assert!((scale * weakest.abs() - NOISE_PIT_K * delta / rho).abs() < 1e-12);
+/// ```
 pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of

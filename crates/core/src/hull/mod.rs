@@ -47,6 +47,15 @@ use scan::{Prescale, Scan};
 pub const MAX_POINTS: usize = (1 << 29) - 8;
 
 /// Why a hull could not be built.
+///
+/// ```
+/// use pitsil_core::{ConvexHull, DVec3, HullError};
+/// let flat = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::ONE.with_z(0.0)];
+/// assert_eq!(ConvexHull::new(&flat), Err(HullError::Coplanar));
+/// assert_eq!(ConvexHull::new(&[DVec3::X; 5]), Err(HullError::TooFewPoints { distinct: 1 }));
+/// let nan = [DVec3::ZERO, DVec3::X, DVec3::Y, DVec3::splat(f64::NAN)];
+/// assert_eq!(ConvexHull::new(&nan), Err(HullError::NonFinite { index: 3 }));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub enum HullError {
     /// Point `index` has a NaN or infinite coordinate.
@@ -110,6 +119,17 @@ impl fmt::Display for HullError {
 impl std::error::Error for HullError {}
 
 /// The hull of a point set: its vertices and, on request, its triangles.
+///
+/// ```
+/// use pitsil_core::{validate::check_hull, ConvexHull, DVec3};
+/// // A cube's corners and its centre: the centre is not a vertex.
+/// let mut pts: Vec<DVec3> = (0..8).map(|i| DVec3::new((i & 1) as f64, (i >> 1 & 1) as f64, (i >> 2) as f64)).collect();
+/// pts.push(DVec3::splat(0.5));
+/// let h = ConvexHull::new(&pts).unwrap();
+/// assert_eq!(h.vertices, (0..8).collect::<Vec<u32>>());
+/// assert_eq!(h.triangles.len(), 12);
+/// assert!(check_hull(&pts, &h).is_ok());
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ConvexHull {
     /// Indices of the extreme points (and their exact duplicates), ascending.
@@ -149,6 +169,19 @@ pub fn hull_vertices(points: &[DVec3]) -> Result<Vec<u32>, HullError> {
 
 /// How [`HullBuilder`] constructs the hull. Both give the same vertex sets (the hull is
 /// unique); they differ in speed and, where faces are coplanar, in the triangulation.
+///
+/// ```
+/// use pitsil_core::{hull::{Algorithm, HullBuilder}, DVec3};
+/// let pts: Vec<DVec3> = (0..500).map(|i| {
+///     let t = i as f64 * 2.399963;
+///     let z = 1.0 - 2.0 * (i as f64 + 0.5) / 500.0;
+///     DVec3::new((1.0 - z * z).sqrt() * t.cos(), (1.0 - z * z).sqrt() * t.sin(), z)
+/// }).collect();
+/// let a = HullBuilder::new().algorithm(Algorithm::Incremental).vertices(&pts).unwrap();
+/// let b = HullBuilder::new().algorithm(Algorithm::Quickhull).vertices(&pts).unwrap();
+/// assert_eq!(a, b);
+/// assert_eq!(Algorithm::default(), Algorithm::Incremental);
+/// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Algorithm {
     /// Randomized incremental insertion in a biased randomized order, each point located by a

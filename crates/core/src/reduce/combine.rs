@@ -5,6 +5,22 @@ use super::{cascade_jobs, CascadeJob, ReduceOptions};
 use crate::rng::uniform;
 
 /// The result of [`reduce`](crate::reduce()): per-point labels and the selection.
+///
+/// ```
+/// use pitsil_core::{reduce, DVec3, ReduceOptions};
+/// let pts: Vec<DVec3> = (0..2000)
+///     .map(|i| {
+///         let t = i as f64 * 2.399963;
+///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+///         DVec3::new(r * t.cos(), r * t.sin(), z)
+///     })
+///     .collect();
+/// let r = reduce(&pts, DVec3::new(0.0, 0.0, 5.0), &ReduceOptions::default()).unwrap();
+/// assert_eq!(r.pit_level.len(), pts.len());
+/// assert_eq!(r.pit_counts.len(), 3);
+/// assert!(r.selected_indices.iter().all(|&i| r.selected[i as usize] && r.visible[i as usize]));
+/// ```
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Reduction {
     /// γv actually used (the automatic choice when `Auto`).
@@ -31,6 +47,22 @@ pub struct Reduction {
 
 impl Reduction {
     /// Number of points in `V`.
+    ///
+    /// ```
+    /// use pitsil_core::{reduce, DVec3, ReduceOptions};
+    /// let pts: Vec<DVec3> = (0..2000)
+    ///     .map(|i| {
+    ///         let t = i as f64 * 2.399963;
+    ///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+    ///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+    ///         DVec3::new(r * t.cos(), r * t.sin(), z)
+    ///     })
+    ///     .collect();
+    /// let c = DVec3::new(0.0, 0.0, 5.0);
+    /// assert!(reduce(&pts, c, &ReduceOptions::default()).unwrap().visible_count() < pts.len());
+    /// let range = ReduceOptions::default().with_range(true);
+    /// assert_eq!(reduce(&pts, c, &range).unwrap().visible_count(), pts.len());
+    /// ```
     pub fn visible_count(&self) -> usize {
         self.visible.iter().filter(|&&v| v).count()
     }

@@ -4,6 +4,16 @@ use crate::operators::OperatorError;
 use std::fmt;
 
 /// Why [`reduce`](crate::reduce()) failed.
+///
+/// ```
+/// use pitsil_core::{reduce, DVec3, Level, ReduceError, ReduceOptions};
+/// let pts = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let bad = ReduceOptions::default().with_pit_levels(vec![Level::new(2.0, 1.0)]);
+/// assert!(matches!(reduce(&pts, DVec3::splat(3.0), &bad), Err(ReduceError::BadOption(_))));
+/// let nan = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::splat(f64::NAN)];
+/// let e = reduce(&nan, DVec3::splat(3.0), &ReduceOptions::default());
+/// assert!(matches!(e, Err(ReduceError::Operator(_))), "{e:?}");
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub enum ReduceError {
     /// An option is out of range (bad input).

@@ -11,6 +11,16 @@ use crate::operators::{OperatorContext, OperatorError};
 use glam::DVec3;
 
 /// One hull of the cascade after `V` is known.
+///
+/// ```
+/// use pitsil_core::{reduce::{cascade_jobs, job_gamma, CascadeJob}, ReduceOptions};
+/// let o = ReduceOptions::paper();
+/// assert_eq!(cascade_jobs(&o)[3], CascadeJob::Sil(0));
+/// // With the paper's fixed γv, pit level 1 uses γv / e_1 (e_1 = 0.01) and silhouette
+/// // level 1 −γv / s_1 (s_1 = 1).
+/// assert!((job_gamma(-1e-5, &o, CascadeJob::Pit(0)) + 1e-3).abs() < 1e-15);
+/// assert_eq!(job_gamma(-1e-5, &o, CascadeJob::Sil(0)), 1e-5);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CascadeJob {
     /// Pit level j (0-based): `HPR_{γv/e_j}(P)`.
@@ -45,6 +55,13 @@ pub fn cascade_jobs(options: &ReduceOptions) -> Vec<CascadeJob> {
 /// the paper's range (8–30%) and changes little when the cloud is subsampled
 /// (`benches/ACCURACY.md`). With a fixed γv (`--gamma-v G`, `--preset paper`) the paper's literal
 /// `γv / e` is used.
+///
+/// ```
+/// use pitsil_core::{reduce::{job_gamma, CascadeJob, AUTO_PIT_GAMMA}, ReduceOptions};
+/// let o = ReduceOptions::default(); // automatic γv, e = 0.01, 0.002, 0.001
+/// assert_eq!(job_gamma(-1e-5, &o, CascadeJob::Pit(0)), AUTO_PIT_GAMMA);
+/// assert!((job_gamma(-1e-5, &o, CascadeJob::Pit(2)) - 10.0 * AUTO_PIT_GAMMA).abs() < 1e-15);
+/// ```
 pub const AUTO_PIT_GAMMA: f64 = -3e-3;
 
 /// With the automatic γv, every pit exponent is at least this many times γv.

@@ -3,6 +3,13 @@
 use super::ReduceError;
 
 /// One level of the cascade: the divisor `e` (pits) or `s` (silhouettes) and its tone.
+///
+/// ```
+/// use pitsil_core::{Level, ReduceOptions};
+/// let o = ReduceOptions::default().with_pit_levels(vec![Level { e: 0.005, tone: 0.8 }]);
+/// assert!(o.validate().is_ok());
+/// assert!(ReduceOptions::default().with_pit_levels(vec![Level::new(0.01, 1.5)]).validate().is_err());
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Level {
     /// Divisor of γv: pits use `γv / e`, silhouettes `−γv / s`; `0 < e ≤ 1`.
@@ -24,6 +31,14 @@ impl Level {
 }
 
 /// How γv is chosen.
+///
+/// ```
+/// use pitsil_core::{reduce::resolve_gamma, DVec3, GammaChoice, ReduceOptions};
+/// let pts = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let fixed = ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(-2e-4));
+/// assert_eq!(resolve_gamma(&pts, DVec3::splat(3.0), &fixed), -2e-4);
+/// assert_eq!(ReduceOptions::default().gamma_v, GammaChoice::Auto);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum GammaChoice {
     /// Derived from the angular sampling density seen from the viewpoint ([`crate::gamma`]).
@@ -33,6 +48,12 @@ pub enum GammaChoice {
 }
 
 /// The paper's pit cascade: e = (0.01, 0.002, 0.001), tones (1, 0.5, 0.25).
+///
+/// ```
+/// use pitsil_core::reduce::PAPER_PIT_LEVELS;
+/// let e: Vec<f64> = PAPER_PIT_LEVELS.iter().map(|l| l.e).collect();
+/// assert_eq!(e, [0.01, 0.002, 0.001]);
+/// ```
 pub const PAPER_PIT_LEVELS: [Level; 3] = [
     Level::new(0.01, 1.0),
     Level::new(0.002, 0.5),
@@ -40,6 +61,11 @@ pub const PAPER_PIT_LEVELS: [Level; 3] = [
 ];
 
 /// The paper's γv.
+///
+/// ```
+/// use pitsil_core::{reduce::PAPER_GAMMA_V, GammaChoice, ReduceOptions};
+/// assert_eq!(ReduceOptions::paper().gamma_v, GammaChoice::Fixed(PAPER_GAMMA_V));
+/// ```
 pub const PAPER_GAMMA_V: f64 = -1e-5;
 
 /// Default silhouette cascade: TPO exponents `|γv|`, `2|γv|`, `4|γv|` with tones 1, 0.5, 0.25
@@ -47,6 +73,11 @@ pub const PAPER_GAMMA_V: f64 = -1e-5;
 /// ([`crate::gamma`]) the first level is a rim of 1–9% of the input whose median `|n·v|` is
 /// about half that of the visible set, and it changes little when the cloud is subsampled
 /// (`benches/ACCURACY.md`); `s = 1` is the thinnest rim the `s ≤ 1` range allows.
+///
+/// ```
+/// use pitsil_core::{reduce::DEFAULT_SIL_LEVELS, ReduceOptions};
+/// assert_eq!(ReduceOptions::default().sil_levels, DEFAULT_SIL_LEVELS);
+/// ```
 pub const DEFAULT_SIL_LEVELS: [Level; 3] =
     [Level::new(1.0, 1.0), Level::new(0.5, 0.5), Level::new(0.25, 0.25)];
 
@@ -103,31 +134,64 @@ impl ReduceOptions {
         }
     }
     /// Sets γv.
+    ///
+    /// ```
+    /// use pitsil_core::{GammaChoice, ReduceOptions};
+    /// let o = ReduceOptions::default().with_gamma_v(GammaChoice::Fixed(-1e-4));
+    /// assert_eq!(o.gamma_v, GammaChoice::Fixed(-1e-4));
+    /// ```
     pub fn with_gamma_v(mut self, g: GammaChoice) -> Self {
         self.gamma_v = g;
         self
     }
     /// Sets the pit levels.
+    ///
+    /// ```
+    /// use pitsil_core::{Level, ReduceOptions};
+    /// let o = ReduceOptions::default().with_pit_levels(vec![Level::new(0.01, 1.0)]);
+    /// assert_eq!(o.pit_levels.len(), 1);
+    /// ```
     pub fn with_pit_levels(mut self, l: Vec<Level>) -> Self {
         self.pit_levels = l;
         self
     }
     /// Sets the silhouette levels.
+    ///
+    /// ```
+    /// use pitsil_core::ReduceOptions;
+    /// let no_silhouettes = ReduceOptions::default().with_sil_levels(vec![]);
+    /// assert!(no_silhouettes.sil_levels.is_empty() && no_silhouettes.validate().is_ok());
+    /// ```
     pub fn with_sil_levels(mut self, l: Vec<Level>) -> Self {
         self.sil_levels = l;
         self
     }
     /// Sets the seed.
+    ///
+    /// ```
+    /// use pitsil_core::ReduceOptions;
+    /// assert_eq!(ReduceOptions::default().with_seed(7).seed, 7);
+    /// ```
     pub fn with_seed(mut self, seed: u64) -> Self {
         self.seed = seed;
         self
     }
     /// Sets range-data mode.
+    ///
+    /// ```
+    /// use pitsil_core::ReduceOptions;
+    /// assert!(ReduceOptions::default().with_range(true).range);
+    /// ```
     pub fn with_range(mut self, range: bool) -> Self {
         self.range = range;
         self
     }
     /// Enables or disables parallel levels.
+    ///
+    /// ```
+    /// use pitsil_core::ReduceOptions;
+    /// assert!(!ReduceOptions::default().with_parallel(false).parallel);
+    /// ```
     pub fn with_parallel(mut self, parallel: bool) -> Self {
         self.parallel = parallel;
         self

@@ -52,6 +52,13 @@ pub struct CloudReducer<'a> {
 impl<'a> CloudReducer<'a> {
     /// A reducer for `points` (all finite, else every reduction returns the error for the
     /// first bad point).
+    ///
+    /// ```
+    /// use pitsil_core::{reduce::CloudReducer, DVec3, ReduceError, ReduceOptions};
+    /// let bad = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::splat(f64::NAN)];
+    /// let e = CloudReducer::new(&bad).reduce(DVec3::splat(3.0), &ReduceOptions::default());
+    /// assert!(matches!(e, Err(ReduceError::Operator(_))));
+    /// ```
     pub fn new(points: &'a [DVec3]) -> Self {
         CloudReducer {
             points,
@@ -74,11 +81,47 @@ impl<'a> CloudReducer<'a> {
     }
 
     /// [`crate::reduce()`] of the reducer's points from `viewpoint`.
+    ///
+    /// ```
+    /// use pitsil_core::{reduce::CloudReducer, DVec3, ReduceOptions};
+    /// let pts: Vec<DVec3> = (0..2000)
+    ///     .map(|i| {
+    ///         let t = i as f64 * 2.399963;
+    ///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+    ///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+    ///         DVec3::new(r * t.cos(), r * t.sin(), z)
+    ///     })
+    ///     .collect();
+    /// let o = ReduceOptions::default();
+    /// let mut reducer = CloudReducer::new(&pts);
+    /// for z in [5.0, 4.0] {
+    ///     let c = DVec3::new(0.0, 1.0, z);
+    ///     assert_eq!(reducer.reduce(c, &o).unwrap(), pitsil_core::reduce(&pts, c, &o).unwrap());
+    /// }
+    /// ```
     pub fn reduce(&mut self, viewpoint: DVec3, options: &ReduceOptions) -> Result<Reduction, ReduceError> {
         self.reduce_with(viewpoint, options, &Control::default())
     }
 
     /// [`super::reduce_with`] of the reducer's points from `viewpoint`.
+    ///
+    /// ```
+    /// use pitsil_core::{cancel::CancelToken, reduce::{CloudReducer, Control}, DVec3, ReduceError, ReduceOptions};
+    /// let pts: Vec<DVec3> = (0..2000)
+    ///     .map(|i| {
+    ///         let t = i as f64 * 2.399963;
+    ///         let z = 1.0 - 2.0 * (i as f64 + 0.5) / 2000.0;
+    ///         let r = (1.0 - z * z).sqrt() * (1.0 + 0.05 * (7.0 * t).sin());
+    ///         DVec3::new(r * t.cos(), r * t.sin(), z)
+    ///     })
+    ///     .collect();
+    /// let token = CancelToken::new();
+    /// token.cancel();
+    /// let control = Control { cancel: Some(&token), ..Control::default() };
+    /// let mut reducer = CloudReducer::new(&pts);
+    /// let r = reducer.reduce_with(DVec3::new(0.0, 0.0, 5.0), &ReduceOptions::default(), &control);
+    /// assert_eq!(r, Err(ReduceError::Cancelled));
+    /// ```
     pub fn reduce_with(
         &mut self,
         viewpoint: DVec3,
