@@ -7,6 +7,13 @@ use clap::Parser;
 use std::process::ExitCode;
 
 /// Runs the command line in `std::env::args_os()` and returns the process exit code.
+///
+/// ```no_run
+/// // The whole of the `pitsil` binary's main.rs:
+/// fn main() -> std::process::ExitCode {
+///     pitsil::app::main()
+/// }
+/// ```
 pub fn main() -> ExitCode {
     crate::output::install_interrupt_handler();
     let cli = match Cli::try_parse() {

@@ -18,6 +18,18 @@ const MAX_FRAMING_FOV_DEG: f64 = 170.0;
 /// there. The focal length is chosen by [`Camera::look_at`] for an image of a given size;
 /// rendered at another size, the image is scaled to fit (`min` of the two ratios) and stays
 /// centred.
+///
+/// ```
+/// use pitsil::render::{Camera, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+/// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+/// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+/// // The target projects to the image centre.
+/// assert_eq!(cam.project(DVec3::ZERO, 100, 100), Some([50.0, 50.0]));
+/// // Points behind the eye are not drawn.
+/// assert_eq!(cam.project(DVec3::new(0.0, 0.0, 20.0), 100, 100), None);
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Camera {
     eye: DVec3,
@@ -42,6 +54,19 @@ impl Camera {
     /// view axis), the vertical field of view is `opts.fov_deg`. The framing never widens the
     /// field of view past 170°: points nearly beside the eye may then fall outside. If `eye`
     /// equals `target` (or either is not finite) the camera looks along −Z.
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// // Both corners land inside the 5% margins.
+    /// for p in pts {
+    ///     let [x, y] = cam.project(p, 100, 100).unwrap();
+    ///     assert!((4.9..=95.1).contains(&x) && (4.9..=95.1).contains(&y), "{x} {y}");
+    /// }
+    /// ```
     pub fn look_at(eye: DVec3, target: DVec3, frame_points: &[DVec3], opts: &RenderOptions) -> Camera {
         let (width, height) = opts.size();
         let mut forward = (target - eye).normalize_or_zero();
@@ -112,41 +137,114 @@ impl Camera {
 
     /// [`Camera::look_at`] the centre of the bounding box of `cloud`'s finite points, framed on
     /// `cloud` itself (the origin if it has no finite point).
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let cloud = [DVec3::new(2.0, 0.0, 0.0), DVec3::new(4.0, 2.0, 0.0)];
+    /// let cam = Camera::frame_cloud(DVec3::new(3.0, 1.0, 10.0), &cloud, &RenderOptions::default());
+    /// assert_eq!(cam.target(), DVec3::new(3.0, 1.0, 0.0));
+    /// ```
     pub fn frame_cloud(eye: DVec3, cloud: &[DVec3], opts: &RenderOptions) -> Camera {
         Camera::look_at(eye, bbox_center(cloud).unwrap_or(DVec3::ZERO), cloud, opts)
     }
 
     /// The eye (centre of projection).
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// assert_eq!(cam.eye(), DVec3::new(0.0, 0.0, 10.0));
+    /// ```
     pub fn eye(&self) -> DVec3 {
         self.eye
     }
 
     /// The point the camera looks at; it projects to the image centre.
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// assert_eq!(cam.target(), DVec3::ZERO);
+    /// ```
     pub fn target(&self) -> DVec3 {
         self.target
     }
 
     /// Unit view direction.
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// assert_eq!(cam.forward(), DVec3::NEG_Z);
+    /// ```
     pub fn forward(&self) -> DVec3 {
         self.forward
     }
 
     /// Unit vector of the image's "right" in world space.
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// assert!((cam.right() - DVec3::X).length() < 1e-12);
+    /// ```
     pub fn right(&self) -> DVec3 {
         self.right
     }
 
     /// Unit vector of the image's "up" in world space.
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// assert!((cam.up() - DVec3::Y).length() < 1e-12);
+    /// ```
     pub fn up(&self) -> DVec3 {
         self.up
     }
 
     /// Focal length in pixels, for an image of the size given to [`Camera::look_at`].
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// // The corners at ±1, 10 units away, fill 90% of 100 px: focal length 450 px.
+    /// assert!((cam.focal_px() - 450.0).abs() < 1e-9, "{}", cam.focal_px());
+    /// ```
     pub fn focal_px(&self) -> f64 {
         self.focal_px
     }
 
     /// Vertical field of view in degrees, for the size given to [`Camera::look_at`].
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// let fov = cam.vertical_fov_deg();
+    /// assert!((fov - 2.0 * (50.0 / cam.focal_px()).atan().to_degrees()).abs() < 1e-9);
+    /// ```
     pub fn vertical_fov_deg(&self) -> f64 {
         2.0 * (0.5 * f64::from(self.height) / self.focal_px).atan().to_degrees()
     }
@@ -155,6 +253,16 @@ impl Camera {
     /// `[x, y]` from the top-left corner (pixel `(i, j)` covers `[i, i+1) x [j, j+1)`).
     /// `None` if `p` is not strictly in front of the eye or not finite. The result may lie
     /// outside the image.
+    ///
+    /// ```
+    /// use pitsil::render::{Camera, RenderOptions};
+    /// use pitsil_core::DVec3;
+    /// let pts = [DVec3::new(-1.0, -1.0, 0.0), DVec3::new(1.0, 1.0, 0.0)];
+    /// let opts = RenderOptions { width: 100, height: 100, ..RenderOptions::default() };
+    /// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 10.0), DVec3::ZERO, &pts, &opts);
+    /// let [x, y] = cam.project(DVec3::new(1.0, 1.0, 0.0), 100, 100).unwrap();
+    /// assert!(x > 50.0 && y < 50.0); // right and up of the centre
+    /// ```
     pub fn project(&self, p: DVec3, width: u32, height: u32) -> Option<[f64; 2]> {
         let (f, cx, cy) = self.intrinsics(width.max(1), height.max(1));
         let d = p - self.eye;
@@ -178,6 +286,14 @@ impl Camera {
 }
 
 /// The centre of the axis-aligned bounding box of the finite points, `None` if there are none.
+///
+/// ```
+/// use pitsil::render::bbox_center;
+/// use pitsil_core::DVec3;
+/// let pts = [DVec3::ZERO, DVec3::new(2.0, 4.0, 6.0), DVec3::splat(f64::NAN)];
+/// assert_eq!(bbox_center(&pts), Some(DVec3::new(1.0, 2.0, 3.0)));
+/// assert_eq!(bbox_center(&[]), None);
+/// ```
 pub fn bbox_center(points: &[DVec3]) -> Option<DVec3> {
     let mut finite = points.iter().copied().filter(|p| p.is_finite());
     let first = finite.next()?;

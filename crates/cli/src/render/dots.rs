@@ -6,22 +6,54 @@ use super::raster::Canvas;
 use super::{Camera, Image};
 
 /// The ink of the dots unless a [`Layer`] says otherwise: a near-black grey.
+///
+/// ```
+/// use pitsil::render::{Layer, DEFAULT_INK};
+/// assert_eq!(Layer::new(&[]).ink, DEFAULT_INK);
+/// ```
 pub const DEFAULT_INK: [u8; 3] = [20, 20, 20];
 
 /// Opacity of one dot at full coverage; overlapping dots multiply, so piles of dots go
 /// darker than single ones.
+///
+/// ```
+/// assert!(pitsil::render::DOT_OPACITY < 1.0); // overlapping dots go darker
+/// ```
 pub const DOT_OPACITY: f32 = 0.85;
 
 /// Smallest automatic dot radius, in pixels.
+///
+/// ```
+/// use pitsil::render::{auto_dot_radius, MIN_AUTO_RADIUS};
+/// assert_eq!(auto_dot_radius(1024, 1024, 10_000_000), MIN_AUTO_RADIUS);
+/// ```
 pub const MIN_AUTO_RADIUS: f64 = 0.6;
 
 /// Largest automatic dot radius, in pixels.
+///
+/// ```
+/// use pitsil::render::{auto_dot_radius, MAX_AUTO_RADIUS};
+/// assert_eq!(auto_dot_radius(1024, 1024, 3), MAX_AUTO_RADIUS);
+/// ```
 pub const MAX_AUTO_RADIUS: f64 = 3.0;
 
 /// Factor `k` of the automatic dot radius `k * sqrt(area / n)`.
+///
+/// ```
+/// use pitsil::render::{auto_dot_radius, AUTO_RADIUS_FACTOR};
+/// // 10,000 dots on 1000 x 1000: spacing 10 px, radius 3 px at the factor 0.3.
+/// assert_eq!(auto_dot_radius(1000, 1000, 10_000), (AUTO_RADIUS_FACTOR * 10.0).min(3.0));
+/// ```
 pub const AUTO_RADIUS_FACTOR: f64 = 0.3;
 
 /// How an image is rendered.
+///
+/// ```
+/// use pitsil::render::RenderOptions;
+/// use pitsil_core::DVec3;
+/// let o = RenderOptions { width: 800, height: 600, dot_radius: Some(1.5), up: DVec3::Z, ..RenderOptions::default() };
+/// assert_eq!((o.width, o.height, o.margin), (800, 600, RenderOptions::default().margin));
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
     /// Width of the image (of each panel, for [`render_panels`](super::render_panels)) in pixels; at least 1 is used.
@@ -65,6 +97,19 @@ impl RenderOptions {
 }
 
 /// One set of points drawn in one ink.
+///
+/// ```
+/// use pitsil::render::{render_layers, Camera, Layer, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let (pits, rim) = ([DVec3::new(-0.5, 0.0, 0.0)], [DVec3::new(0.5, 0.0, 0.0)]);
+/// let layers = [Layer::new(&pits), Layer { points: &rim, ink: [170, 40, 30] }];
+/// let opts = RenderOptions { width: 40, height: 20, dot_radius: Some(2.0), ..RenderOptions::default() };
+/// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, &[pits[0], rim[0]], &opts);
+/// let img = render_layers(&layers, &cam, &opts);
+/// let [x, y] = cam.project(rim[0], 40, 20).unwrap();
+/// let [r, g, _] = img.pixel(x as u32, y as u32);
+/// assert!(r > g, "the rim dot is red");
+/// ```
 #[derive(Clone, Copy, Debug)]
 pub struct Layer<'a> {
     /// The points.
@@ -75,6 +120,13 @@ pub struct Layer<'a> {
 
 impl<'a> Layer<'a> {
     /// `points` in the default ink.
+    ///
+    /// ```
+    /// use pitsil::render::{Layer, DEFAULT_INK};
+    /// let pts = [pitsil_core::DVec3::ZERO];
+    /// let l = Layer::new(&pts);
+    /// assert_eq!((l.points.len(), l.ink), (1, DEFAULT_INK));
+    /// ```
     pub fn new(points: &'a [DVec3]) -> Layer<'a> {
         Layer {
             points,
@@ -85,6 +137,12 @@ impl<'a> Layer<'a> {
 
 /// The automatic dot radius in pixels for `n` points drawn on a `width x height` image:
 /// `clamp(0.3 * sqrt(width * height / n), 0.6, 3.0)` (3.0 for `n = 0`).
+///
+/// ```
+/// use pitsil::render::auto_dot_radius;
+/// assert_eq!(auto_dot_radius(100, 100, 0), 3.0);
+/// assert!((auto_dot_radius(1000, 1000, 40_000) - 1.5).abs() < 1e-12);
+/// ```
 pub fn auto_dot_radius(width: u32, height: u32, n: usize) -> f64 {
     if n == 0 {
         return MAX_AUTO_RADIUS;
@@ -97,6 +155,17 @@ pub fn auto_dot_radius(width: u32, height: u32, n: usize) -> f64 {
 /// dots on white, darkening where they overlap. Points behind the eye (or not finite) are
 /// skipped; no depth order is needed since all dots are alike. The dot size is
 /// `opts.dot_radius` or [`auto_dot_radius`] of the number of points drawn.
+///
+/// ```
+/// use pitsil::render::{render_points, Camera, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let pts = [DVec3::ZERO];
+/// let opts = RenderOptions { width: 21, height: 21, dot_radius: Some(3.0), ..RenderOptions::default() };
+/// let cam = Camera::look_at(DVec3::new(0.0, 0.0, 5.0), DVec3::ZERO, &pts, &opts);
+/// let img = render_points(&pts, &cam, &opts);
+/// assert!(img.pixel(10, 10)[0] < 100); // a dark dot at the centre
+/// assert_eq!(img.pixel(0, 0), [255, 255, 255]); // white elsewhere
+/// ```
 pub fn render_points(points: &[DVec3], camera: &Camera, opts: &RenderOptions) -> Image {
     render_layers(&[Layer::new(points)], camera, opts)
 }
@@ -104,6 +173,16 @@ pub fn render_points(points: &[DVec3], camera: &Camera, opts: &RenderOptions) ->
 /// Like [`render_points`], for several sets of points each in its own ink, drawn in order
 /// (later layers over earlier ones; inks multiply where dots overlap). The automatic dot
 /// size counts the points of all layers.
+///
+/// ```
+/// use pitsil::render::{render_layers, render_points, Camera, Layer, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let pts = [DVec3::ZERO, DVec3::X];
+/// let opts = RenderOptions { width: 32, height: 32, ..RenderOptions::default() };
+/// let cam = Camera::look_at(DVec3::new(0.5, 0.0, 5.0), DVec3::new(0.5, 0.0, 0.0), &pts, &opts);
+/// // One layer in the default ink draws what render_points draws.
+/// assert_eq!(render_layers(&[Layer::new(&pts)], &cam, &opts), render_points(&pts, &cam, &opts));
+/// ```
 pub fn render_layers(layers: &[Layer<'_>], camera: &Camera, opts: &RenderOptions) -> Image {
     let (width, height) = opts.size();
     let canvas = draw_layers(layers, camera, opts, width, height);

@@ -4,6 +4,13 @@ use std::io::{self, Write};
 use std::path::Path;
 
 /// An 8-bit RGB image, row-major, top row first.
+///
+/// ```
+/// use pitsil::render::Image;
+/// let img = Image::new_white(3, 2);
+/// assert_eq!(img.rgb.len(), 3 * 2 * 3);
+/// assert_eq!(img.pixel(2, 1), [255, 255, 255]);
+/// ```
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Image {
     /// Width in pixels.
@@ -16,6 +23,11 @@ pub struct Image {
 
 impl Image {
     /// A white image.
+    ///
+    /// ```
+    /// let img = pitsil::render::Image::new_white(4, 4);
+    /// assert!(img.rgb.iter().all(|&b| b == 255));
+    /// ```
     pub fn new_white(width: u32, height: u32) -> Image {
         Image {
             width,
@@ -28,6 +40,12 @@ impl Image {
     ///
     /// # Panics
     /// If the pixel is outside the image.
+    ///
+    /// ```
+    /// let mut img = pitsil::render::Image::new_white(2, 2);
+    /// img.rgb[3..6].copy_from_slice(&[1, 2, 3]); // pixel (1, 0)
+    /// assert_eq!(img.pixel(1, 0), [1, 2, 3]);
+    /// ```
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 3] {
         assert!(
             x < self.width && y < self.height,
@@ -42,6 +60,14 @@ impl Image {
 ///
 /// # Panics
 /// If the image is empty or `rgb` does not hold `width * height * 3` bytes.
+///
+/// ```
+/// use pitsil::render::{decode_png, encode_png, Image};
+/// let img = Image::new_white(5, 3);
+/// let png = encode_png(&img);
+/// assert_eq!(&png[1..4], b"PNG");
+/// assert_eq!(decode_png(&png).unwrap(), img);
+/// ```
 pub fn encode_png(img: &Image) -> Vec<u8> {
     try_encode_png(img).unwrap_or_else(|e| panic!("cannot encode the image as PNG: {e}"))
 }
@@ -151,6 +177,14 @@ pub fn decode_apng_frames(bytes: &[u8]) -> io::Result<Vec<Image>> {
 
 /// Writes `img` as a PNG file at `path` through a [`pitsil_io::StagedFile`], so that a
 /// failure leaves no partial file at `path`.
+///
+/// ```
+/// use pitsil::render::{write_png, Image};
+/// let dir = tempfile::tempdir().unwrap();
+/// let path = dir.path().join("white.png");
+/// write_png(&path, &Image::new_white(8, 8)).unwrap();
+/// assert!(std::fs::metadata(&path).unwrap().len() > 0);
+/// ```
 pub fn write_png(path: &Path, img: &Image) -> io::Result<()> {
     let bytes = try_encode_png(img)?;
     let (staged, mut file) = pitsil_io::StagedFile::create(path)?;

@@ -19,6 +19,18 @@ pub(super) const SEPARATOR: [u8; 3] = [205, 205, 205];
 ///
 /// The result is `panels.len() * width` wide and `height + caption_band_height(..)` tall;
 /// no panels at all gives one empty, uncaptioned panel.
+///
+/// ```
+/// use pitsil::render::{caption_band_height, render_panels, Camera, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let all = [DVec3::ZERO, DVec3::X, DVec3::Y];
+/// let some = &all[..1];
+/// let opts = RenderOptions { width: 120, height: 80, ..RenderOptions::default() };
+/// let cam = Camera::frame_cloud(DVec3::new(0.5, 0.5, 5.0), &all, &opts);
+/// let img = render_panels(&[("input".into(), &all[..]), ("result".into(), some)], &cam, &opts);
+/// assert_eq!(img.width, 240);
+/// assert_eq!(img.height, 80 + caption_band_height(120, &["input", "result"]));
+/// ```
 pub fn render_panels(panels: &[(String, &[DVec3])], camera: &Camera, opts: &RenderOptions) -> Image {
     let layers: Vec<[Layer<'_>; 1]> = panels.iter().map(|(_, pts)| [Layer::new(pts)]).collect();
     let layered: Vec<(String, &[Layer<'_>])> = panels
@@ -31,6 +43,17 @@ pub fn render_panels(panels: &[(String, &[DVec3])], camera: &Camera, opts: &Rend
 
 /// Like [`render_panels`], with each panel drawn from several [`Layer`]s (e.g. pits in
 /// black and silhouettes tinted).
+///
+/// ```
+/// use pitsil::render::{render_layered_panels, Camera, Layer, RenderOptions};
+/// use pitsil_core::DVec3;
+/// let (pits, rim) = ([DVec3::ZERO], [DVec3::X]);
+/// let layers = [Layer::new(&pits), Layer { points: &rim, ink: [170, 40, 30] }];
+/// let opts = RenderOptions { width: 60, height: 40, ..RenderOptions::default() };
+/// let cam = Camera::frame_cloud(DVec3::new(0.5, 0.0, 5.0), &[pits[0], rim[0]], &opts);
+/// let img = render_layered_panels(&[("result".to_string(), &layers[..])], &cam, &opts);
+/// assert_eq!(img.width, 60);
+/// ```
 pub fn render_layered_panels(
     panels: &[(String, &[Layer<'_>])],
     camera: &Camera,
@@ -79,6 +102,12 @@ pub fn render_layered_panels(
 
 /// Height in pixels of the caption band [`render_panels`] puts below panels `width` pixels
 /// wide with these captions (0 when there are no captions or all are empty).
+///
+/// ```
+/// use pitsil::render::caption_band_height;
+/// assert_eq!(caption_band_height(200, &[]), 0);
+/// assert!(caption_band_height(200, &["input: 35,947 points"]) > 0);
+/// ```
 pub fn caption_band_height(width: u32, captions: &[&str]) -> u32 {
     if captions.iter().all(|c| c.is_empty()) {
         0
