@@ -131,6 +131,14 @@ def hpr(
         ValueError: bad shape, empty or non-finite points, a bad parameter, both ``gamma`` and
             ``radius``, or a degenerate cloud (fewer than 4 distinct points, all coplanar).
         TypeError: points or parameters that are not numbers.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+        >>> pitsil.hpr(cube, [0.5, 0.5, 5.0]).tolist()  # the face towards the eye
+        [1, 3, 5, 7]
+        >>> len(pitsil.hpr(cube, [0.5, 0.5, 5.0], radius=100.0))  # Open3D's spherical flipping
+        8
     """
     a = _as_array(points)
     vp = _as_point(viewpoint, "viewpoint")
@@ -153,6 +161,12 @@ def tpo(points: Any, target: Sequence[float], gamma: float) -> np.ndarray:
     Raises:
         ValueError: bad points, gamma outside (0, 1), or a degenerate cloud.
         TypeError: points or parameters that are not numbers.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> shell = np.vstack([np.eye(3), -np.eye(3)])  # six points around the origin
+        >>> pitsil.tpo(shell, [0, 0, 0], 0.5).tolist()
+        [0, 1, 2, 3, 4, 5]
     """
     a = _as_array(points)
     t = _as_point(target, "target")
@@ -166,6 +180,16 @@ def auto_gamma(points: Any, viewpoint: Sequence[float]) -> float:
     log-depth range D of the cloud (D clamped to [0.05, 1], the result to [−0.1, −1e−6]),
     divided by up to 1.4 when the cloud's residual at its spacing is noise (``pitsil_core::gamma``,
     "Noise: γv"): the value :func:`hpr` and :func:`reduce` use by default.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> i = np.arange(2000); t = i * 2.399963; z = 1 - 2 * (i + 0.5) / 2000
+        >>> sphere = np.stack([np.sqrt(1 - z * z) * np.cos(t), np.sqrt(1 - z * z) * np.sin(t), z], 1)
+        >>> g = pitsil.auto_gamma(sphere, [0, 0, 5])
+        >>> -1e-1 <= g <= -1e-6
+        True
+        >>> g == pitsil.auto_gamma(sphere[::-1], [0, 0, 5])  # the order of the points does not matter
+        True
     """
     return _pitsil.auto_gamma(_as_array(points), _as_point(viewpoint, "viewpoint"))
 
@@ -186,6 +210,16 @@ def hull(points: Any, *, triangles: bool = False) -> Union[np.ndarray, Tuple[np.
     Raises:
         ValueError: bad points, fewer than 4 distinct points, collinear or coplanar points.
         TypeError: points that are not numbers.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+        >>> centre = np.vstack([cube, [[0.5, 0.5, 0.5]]])
+        >>> pitsil.hull(centre).tolist()  # the centre, index 8, is not a vertex
+        [0, 1, 2, 3, 4, 5, 6, 7]
+        >>> vertices, triangles = pitsil.hull(centre, triangles=True)
+        >>> triangles.shape
+        (12, 3)
     """
     v, t = _pitsil.hull(_as_array(points), bool(triangles))
     return (v, t) if triangles else v
@@ -204,6 +238,13 @@ class Reduction:
         gamma_v: the γv used (the automatic value when ``gamma_v="auto"``).
         pit_counts: size of each pit level's set (before tones).
         sil_counts: size of each silhouette level's set (before tones).
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+        >>> r = pitsil.reduce(cube, [0.5, 0.5, 5.0], range=True)
+        >>> bool(r.visible.all()), r.pit_level.shape, len(r.pit_counts)
+        (True, (8,), 3)
     """
 
     selected: np.ndarray
@@ -263,6 +304,19 @@ def reduce(
         ValueError: bad points, bad parameters (γv >= 0, e or tone out of range, a tone list of
             another length than its divisors), or a degenerate cloud.
         TypeError: points or parameters that are not numbers.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> i = np.arange(2000); t = i * 2.399963; z = 1 - 2 * (i + 0.5) / 2000
+        >>> r = np.sqrt(1 - z * z) * (1 + 0.05 * np.sin(7 * t))  # a bumpy sphere
+        >>> bumpy = np.stack([r * np.cos(t), r * np.sin(t), z], 1)
+        >>> out = pitsil.reduce(bumpy, [0, 0, 5], seed=1)
+        >>> 0 < len(out) < int(out.visible.sum()) < len(bumpy)
+        True
+        >>> bool((out.pit_level[out.selected] > 0).any())
+        True
+        >>> bool((pitsil.reduce(bumpy, [0, 0, 5], seed=1).selected == out.selected).all())  # seeded
+        True
     """
     a = _as_array(points)
     vp = _as_point(viewpoint, "viewpoint")
@@ -314,6 +368,14 @@ def view_point(
     +X, elevation 90 from +Y; with ``up="z"``, (0, 0) looks from +X. ``up`` is one of ``x``,
     ``y``, ``z``, ``-x``, ``-y``, ``-z``. ``view_point(cloud.points, up=cloud.up)`` is the
     default view the CLI uses for a file without sensor positions when no viewpoint is given.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+        >>> [round(c, 3) for c in pitsil.view_point(cube)]  # 1.5 diagonals in front (+Z)
+        [0.5, 0.5, 3.098]
+        >>> [round(c, 3) for c in pitsil.view_point(cube, azimuth=90)]  # from +X
+        [3.098, 0.5, 0.5]
     """
     a = _as_array(points, allow_nonfinite=True)
     return tuple(
@@ -338,6 +400,12 @@ class Scan:
         rotation: the sensor's 3x3 rotation (rows), or None.
         grid: (rows, columns) of an organized scan, or None.
         name: the scan's name in the file, or None.
+
+    Example:
+        >>> import pitsil
+        >>> s = pitsil.Scan(start=100, stop=150, sensor=(0.0, 0.0, 1.5))
+        >>> s.stop - s.start, s.grid
+        (50, None)
     """
 
     start: int
@@ -366,6 +434,16 @@ class Cloud:
             sensor orientation for PCD; ``"y"`` for the others), as ``pitsil info`` reports it.
         range_data: the file holds range scans that ``pitsil reduce FILE`` reduces from their
             sensors when no viewpoint is given (E57 scans with poses, PTX, organized PCD).
+
+    Example:
+        >>> import numpy as np, os, pitsil, tempfile
+        >>> path = os.path.join(tempfile.mkdtemp(), "two.xyz")
+        >>> pitsil.write(path, [[0, 0, 0], [1, 2, 3]], {"intensity": [0.5, 0.25]})
+        >>> cloud = pitsil.read(path)
+        >>> cloud
+        Cloud(2 points, format='xyz', attributes=['intensity'], scans=0)
+        >>> cloud.points[1].tolist(), cloud.up, cloud.range_data
+        ([1.0, 2.0, 3.0], 'y', False)
     """
 
     points: np.ndarray
@@ -402,6 +480,19 @@ def read(path: PathLike) -> Cloud:
         ValueError: the file is malformed, truncated or of an unknown format (the message names
             the file, the problem and, where known, the line or byte offset).
         OSError: another I/O failure.
+
+    Example:
+        >>> import os, pitsil, tempfile
+        >>> folder = tempfile.mkdtemp()
+        >>> pitsil.write(os.path.join(folder, "c.ply"), [[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+        >>> len(pitsil.read(os.path.join(folder, "c.ply")))
+        3
+        >>> open(os.path.join(folder, "notes.foo"), "w").write("1 2 3")
+        5
+        >>> pitsil.read(os.path.join(folder, "notes.foo"))  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+            ...
+        ValueError: ...notes.foo: unknown point-cloud format: extension '.foo' ...
     """
     p = os.fspath(path)
     if not isinstance(p, str):
@@ -456,6 +547,17 @@ def write(
         ValueError: bad points or attributes, an unknown or read-only format.
         TypeError: points or attributes that are not numbers.
         OSError: the file cannot be written.
+
+    Example:
+        >>> import numpy as np, os, pitsil, tempfile
+        >>> path = os.path.join(tempfile.mkdtemp(), "labelled.csv")
+        >>> pitsil.write(path, np.zeros((2, 3)), {"red": [255, 0], "selected": [1, 0]})
+        >>> open(path).readline().strip()
+        'x,y,z,red,selected'
+        >>> pitsil.write(path + ".e57", np.zeros((2, 3)))  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+            ...
+        ValueError: ...
     """
     a = _as_array(points, allow_nonfinite=True)
     names: List[str] = []
