@@ -4,7 +4,8 @@
 # Vite, typescript and playwright-core come from the registry), then checks against the CLI
 # (`pitsil reduce / visible / hull --indices` on data/bunny.ply, npm-test/expected.mjs):
 #   - the tarball's contents and package.json;
-#   - Node: the API, its results and its errors (npm-test/node-test.mjs);
+#   - Node: the API, its results and its errors, and the @example blocks of index.d.ts
+#     (npm-test/node-test.mjs);
 #   - TypeScript: `tsc --noEmit` of npm-test/types.ts against the package's .d.ts;
 #   - headless Chromium (Debian's, through playwright-core): the same checks plus the worker
 #     pool and its cancellation, bundled by esbuild, bundled by Vite and through an import map

@@ -80,21 +80,113 @@ export interface LoadedCloud {
   up: 'x' | 'y' | 'z' | '-x' | '-y' | '-z';
 }
 
-/** Loads the WebAssembly module (by default pitsil_bg.wasm next to the module). */
+/**
+ * Loads the WebAssembly module (by default pitsil_bg.wasm next to the module). Every other
+ * function throws until it has resolved.
+ *
+ * @example
+ * ```js
+ * import { init, hull } from 'pitsil';
+ * await init(); // Node reads the .wasm from disk; browsers fetch it next to the module
+ * hull(new Float64Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1])).length; // 4
+ * ```
+ */
 export function init(source?: WasmSource): Promise<void>;
 /** Like `init`, synchronously, from the bytes or a compiled module. */
 export function initSync(bytesOrModule: BufferSource | WebAssembly.Module): void;
-/** The reduction of Katz & Tal 2013 (`pitsil reduce`). Throws an Error with the core's message on bad input. */
+/**
+ * The reduction of Katz & Tal 2013 (`pitsil reduce`). Throws an Error with the core's message on bad input.
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, reduce } from 'pitsil';
+ * await init();
+ * const n = 2000;
+ * const xyz = new Float64Array(3 * n);
+ * for (let i = 0; i < n; i++) {
+ *   const t = i * 2.399963, z = 1 - (2 * (i + 0.5)) / n, r = Math.sqrt(1 - z * z) * (1 + 0.05 * Math.sin(7 * t));
+ *   xyz.set([r * Math.cos(t), r * Math.sin(t), z], 3 * i);
+ * }
+ * const r = reduce(xyz, [0, 0, 5], { seed: 1 }); // a bumpy sphere seen from +Z
+ * assert.ok(r.selectedIndices.length > 0 && r.selectedIndices.length < r.visibleCount);
+ * assert.deepEqual(reduce(xyz, [0, 0, 5], { seed: 1 }).selectedIndices, r.selectedIndices); // seeded
+ * assert.throws(() => reduce(xyz, [0, 0, 5], { gammaV: 0.5 }), /gamma-v must be a finite number < 0/);
+ * ```
+ */
 export function reduce(xyz: Xyz, viewpoint: Viewpoint, options?: ReduceOptions): Reduction;
-/** Hidden point removal (`pitsil visible`): the visible points' indices, ascending. */
+/**
+ * Hidden point removal (`pitsil visible`): the visible points' indices, ascending.
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, hpr } from 'pitsil';
+ * await init();
+ * // The corners of a unit cube seen from above its top face.
+ * const cube = new Float64Array([0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 1, 0, 0, 1, 0, 1, 1, 1, 0, 1, 1, 1]);
+ * assert.deepEqual(Array.from(hpr(cube, [0.5, 0.5, 5])), [1, 3, 5, 7]); // automatic γ
+ * assert.equal(hpr(cube, [0.5, 0.5, 5], { radius: 100 }).length, 8); // Open3D's spherical flipping
+ * ```
+ */
 export function hpr(xyz: Xyz, viewpoint: Viewpoint, options?: HprOptions): Uint32Array;
-/** Indices of the exact convex hull's vertices, ascending (`pitsil hull --indices`). */
+/**
+ * Indices of the exact convex hull's vertices, ascending (`pitsil hull --indices`).
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, hull } from 'pitsil';
+ * await init();
+ * // A tetrahedron and a point inside it.
+ * const xyz = new Float64Array([0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0.1, 0.1, 0.1]);
+ * assert.deepEqual(Array.from(hull(xyz)), [0, 1, 2, 3]);
+ * ```
+ */
 export function hull(xyz: Xyz): Uint32Array;
-/** Reads a point-cloud file's bytes with the CLI's readers; the format comes from the extension. */
+/**
+ * Reads a point-cloud file's bytes with the CLI's readers; the format comes from the extension.
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, readCloud } from 'pitsil';
+ * await init();
+ * const cloud = readCloud('scan.xyz', new TextEncoder().encode('0 0 0\nnan 1 1\n1 2 3\n'));
+ * assert.equal(cloud.count, 2); // the record with NaN is dropped...
+ * assert.deepEqual(Array.from(cloud.fileIndices), [0, 2]); // ...and the file's numbering kept
+ * assert.equal(cloud.up, 'y');
+ * assert.throws(() => readCloud('scan.foo', new Uint8Array([1])), /unknown/);
+ * ```
+ */
 export function readCloud(fileName: string, bytes: Uint8Array): LoadedCloud;
-/** The preview subsample of `n` points: ceil(n / factor) ascending indices, the same for every viewpoint. */
+/**
+ * The preview subsample of `n` points: ceil(n / factor) ascending indices, the same for every viewpoint.
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, previewIndices } from 'pitsil';
+ * await init();
+ * const sub = previewIndices(1000, 16, 7);
+ * assert.equal(sub.length, 63);
+ * assert.deepEqual(previewIndices(1000, 16, 7), sub); // the same for every call and view
+ * ```
+ */
 export function previewIndices(n: number, factor: number, seed?: number | bigint | string): Uint32Array;
-/** The core's default options (what `pitsil reduce` uses without flags). */
+/**
+ * The core's default options (what `pitsil reduce` uses without flags).
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, defaultOptions } from 'pitsil';
+ * await init();
+ * const o = defaultOptions();
+ * assert.deepEqual(o.pitE, [0.01, 0.002, 0.001]);
+ * assert.equal(o.gammaV, 'auto');
+ * ```
+ */
 export function defaultOptions(): DefaultOptions;
 
 /** The core's default options, in the shape `reduce` takes. */
