@@ -148,10 +148,10 @@ impl LogPolar {
 const GATHER_BLOCK: usize = 256;
 
 /// `out[k] = LogPolar::of(points[indices[k]], center)` for every `k` below the shorter of `out`
-/// and `indices` (an index past the end of `points` gives the centre's ray, zero). When the indices jump all over the input (a
-/// direction order), the points of each block of 256 are first gathered by a loop of loads alone,
-/// which keeps many requests to memory in flight, where a loop with the logarithm in it waits for
-/// one point at a time.
+/// and `indices` (an index past the end of `points` gives the centre's ray, zero). When the
+/// indices jump all over the input (a direction order), the points of each block of 256 are first
+/// gathered by a loop of loads alone, which keeps many requests to memory in flight, where a loop
+/// with the logarithm in it waits for one point at a time.
 ///
 /// ```
 /// use pitsil_core::{inversion::{log_polar_of_indices, LogPolar}, DVec3};

@@ -114,7 +114,8 @@ fn reduce_with_progress(
     r
 }
 
-/// One independent reduction: a set of points (finite-point indices of the file) seen from one place.
+/// One independent reduction: a set of points (finite-point indices of the file) seen from one
+/// place.
 pub(crate) struct Group {
     /// Finite-point indices (into `Loaded::points`), ascending.
     pub members: Option<Vec<u32>>,

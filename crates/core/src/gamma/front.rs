@@ -68,7 +68,8 @@ fn cell_key(d: &Dir, h: f64) -> u64 {
 }
 
 /// How densely the front surface of a cloud samples the directions seen from a viewpoint: the
-/// measurements [`auto_gamma`](super::auto_gamma) is computed from (steps 1–3 of the module documentation).
+/// measurements [`auto_gamma`](super::auto_gamma) is computed from (steps 1–3 of the estimate in
+/// [`crate::gamma`]'s documentation).
 ///
 /// ```
 /// use pitsil_core::{gamma::front_sampling, DVec3};

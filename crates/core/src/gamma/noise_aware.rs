@@ -30,7 +30,7 @@ pub const REFERENCE_K: f64 = 7.0;
 /// ```
 pub const NOISE_GAMMA_RAMP: (f64, f64) = (0.05, 0.09);
 
-/// The largest divisor of the automatic γv for noise (see the module documentation).
+/// The largest divisor of the automatic γv for noise ([`crate::gamma`], "Noise: γv").
 ///
 /// ```
 /// use pitsil_core::{gamma::{noise_weakening, NOISE_GAMMA_WEAKENING}, noise::NoiseScale};
@@ -71,9 +71,9 @@ pub fn noise_weakening(noise: &NoiseScale) -> f64 {
 pub const NOISE_PIT_K: f64 = 0.1;
 
 /// Factor on the automatic pit exponents (weakest level `weakest_pit`, < 0) for a cloud of
-/// noise-to-spacing ratio `rho` whose density γ ([`density_gamma`](super::density_gamma)) is `density`:
-/// `min(1, K·δ / (ρ·|γp|))` with `δ = (|density|/`[`REFERENCE_K`]`)^(3/5)` the front angular spacing and `K =` [`NOISE_PIT_K`] (see the module
-/// documentation).
+/// noise-to-spacing ratio `rho` whose density γ ([`density_gamma`](super::density_gamma)) is
+/// `density`: `min(1, K·δ / (ρ·|γp|))` with `δ = (|density|/`[`REFERENCE_K`]`)^(3/5)` the front
+/// angular spacing and `K =` [`NOISE_PIT_K`] ([`crate::gamma`], "Noise: the pit exponents").
 ///
 /// ```
 /// use pitsil_core::gamma::pit_noise_scale;
@@ -94,9 +94,10 @@ pub fn pit_noise_scale(rho: f64, density: f64, weakest_pit: f64) -> f64 {
 }
 
 /// `options` with noise-aware pit levels when γv is automatic (`gamma_v` the value
-/// [`auto_gamma`](super::auto_gamma) gave): every pit exponent is multiplied by [`pit_noise_scale`] (the divisors
-/// are divided by it), with `ρ` and the density γ from [`NoiseScale::of`]`(points)`. A fixed γv
-/// (the paper's literal cascade) is left alone, and so are clean clouds.
+/// [`auto_gamma`](super::auto_gamma) gave): every pit exponent is multiplied by
+/// [`pit_noise_scale`] (the divisors are divided by it), with `ρ` and the density γ from
+/// [`NoiseScale::of`]`(points)`. A fixed γv (the paper's literal cascade) is left alone, and so
+/// are clean clouds.
 ///
 /// ```
 /// use pitsil_core::{gamma::noise_aware_options, DVec3, ReduceOptions};
