@@ -6,6 +6,8 @@
 //! views are drawn from the same points and do not flicker. [`reduce_preview`] reduces the
 //! subsample as a cloud of its own (an automatic γv is chosen for the subsample's density), and
 //! maps its selection to the full cloud's indices; the full result is [`crate::reduce()`]'s.
+//! For the views of an orbit, [`CloudReducer::preview`](crate::reduce::CloudReducer::preview)
+//! gives the same previews from a reducer of the subsample that it keeps between views.
 //!
 //! ```
 //! use pitsil_core::progressive::preview_indices;
@@ -158,9 +160,24 @@ pub fn reduce_preview_with(
     control: &Control,
 ) -> Result<Preview, ReduceError> {
     let subsample = preview_indices(points.len(), factor, options.seed);
-    let sub: Vec<DVec3> = subsample.iter().map(|&i| points[i as usize]).collect();
-    let reduction =
-        reduce_with(&sub, viewpoint, options, control).map_err(|e| in_full_cloud(e, &subsample))?;
+    let sub = subsample_points(points, &subsample);
+    let reduction = reduce_with(&sub, viewpoint, options, control);
+    preview_of(subsample, reduction)
+}
+
+/// The points of `points` at the indices `subsample`, in its order.
+pub(crate) fn subsample_points(points: &[DVec3], subsample: &[u32]) -> Vec<DVec3> {
+    subsample.iter().map(|&i| points[i as usize]).collect()
+}
+
+/// The [`Preview`] made of the subsample and its reduction: the selection mapped to indices
+/// into the full cloud, and an error about a point of the subsample made to name that point's
+/// index in the full cloud.
+pub(crate) fn preview_of(
+    subsample: Vec<u32>,
+    reduction: Result<Reduction, ReduceError>,
+) -> Result<Preview, ReduceError> {
+    let reduction = reduction.map_err(|e| in_full_cloud(e, &subsample))?;
     let selected_indices = reduction
         .selected_indices
         .iter()

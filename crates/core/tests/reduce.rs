@@ -4,6 +4,7 @@ mod common;
 
 use common::Rng;
 use pitsil_core::cancel::CancelToken;
+use pitsil_core::progressive::{preview_indices, reduce_preview};
 use pitsil_core::reduce::{cascade_jobs, combine, reduce_with, run_job, visible_mask, CloudReducer, Control};
 use pitsil_core::{
     hpr, operators::OperatorContext, rng::uniform, tpo, DVec3, GammaChoice, Inversion, Level, ReduceOptions,
@@ -301,4 +302,52 @@ fn a_reducer_gives_reduce_from_every_viewpoint() {
         }
         check(&pts, c, &o.clone().with_gamma_v(GammaChoice::Fixed(r.gamma_v)));
     }
+}
+
+#[test]
+fn a_reducer_gives_reduce_preview_between_reductions_and_after_a_new_seed_or_factor() {
+    let mut pts = bumpy_sphere(20_000, 5);
+    pts.extend_from_within(100..400);
+    let owned = CloudReducer::from_vec(pts.clone());
+    let mut reducers = [CloudReducer::new(&pts), owned];
+    for reducer in &mut reducers {
+        for (k, (seed, factor)) in [(2, 16), (2, 16), (3, 16), (3, 4), (3, 1), (3, 16)]
+            .into_iter()
+            .enumerate()
+        {
+            let a = (k as f64 * 2.0).to_radians();
+            let c = DVec3::new(4.0 * a.sin(), 0.5, 4.0 * a.cos());
+            let o = ReduceOptions::default().with_seed(seed);
+            let preview = reducer.preview(c, &o, factor).unwrap();
+            assert_eq!(preview, reduce_preview(&pts, c, &o, factor).unwrap());
+            assert_eq!(preview.subsample.len(), pts.len().div_ceil(factor));
+            // The full reduction in between is unchanged by the preview's reducer.
+            assert_eq!(
+                reducer.reduce(c, &o).unwrap(),
+                pitsil_core::reduce(&pts, c, &o).unwrap()
+            );
+        }
+    }
+}
+
+#[test]
+fn a_reducer_preview_names_the_full_cloud_index_of_a_bad_point() {
+    let mut pts = bumpy_sphere(4000, 5);
+    let sub = preview_indices(pts.len(), 4, 0);
+    pts[sub[10] as usize].y = f64::INFINITY;
+    let o = ReduceOptions::default();
+    let e = CloudReducer::new(&pts)
+        .preview(DVec3::splat(9.0), &o, 4)
+        .unwrap_err();
+    assert_eq!(e, reduce_preview(&pts, DVec3::splat(9.0), &o, 4).unwrap_err());
+    assert_eq!(
+        e,
+        pitsil_core::ReduceError::Operator(pitsil_core::operators::OperatorError::Hull(
+            pitsil_core::HullError::NonFinite {
+                index: sub[10] as usize
+            }
+        ))
+    );
+    let bad_eye = CloudReducer::new(&pts[..0]).preview(DVec3::NAN, &o, 4);
+    assert!(bad_eye.is_err());
 }
