@@ -9,11 +9,13 @@
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pitsil_core::hull::{HullBuilder, HullError};
-use pitsil_core::{DVec3, GammaChoice, Inversion, Level, OperatorError, ReduceError, ReduceOptions};
+use pitsil_core::{DVec3, Inversion, OperatorError, ReduceError};
 use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
+
+mod reduce;
 
 /// A Python exception for a hull failure: `RuntimeError` for a bug, `ValueError` otherwise.
 fn hull_err(e: HullError) -> PyErr {
@@ -161,58 +163,6 @@ fn hull<'py>(
     Ok((indices(py, h.vertices), tri))
 }
 
-fn levels(what: &str, e: Vec<f64>, tones: Vec<f64>) -> PyResult<Vec<Level>> {
-    if e.len() != tones.len() {
-        return Err(PyValueError::new_err(format!(
-            "{what}: {} divisors but {} tones: give one tone per level",
-            e.len(),
-            tones.len()
-        )));
-    }
-    Ok(e.into_iter().zip(tones).map(|(e, t)| Level::new(e, t)).collect())
-}
-
-/// The Katz-Tal reduction; returns a dict of the `Reduction` fields.
-#[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (points, viewpoint, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
-fn reduce<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    viewpoint: [f64; 3],
-    gamma_v: Option<f64>,
-    pit_e: Vec<f64>,
-    tones: Vec<f64>,
-    sil_e: Vec<f64>,
-    sil_tones: Vec<f64>,
-    seed: u64,
-    range: bool,
-) -> PyResult<Bound<'py, PyDict>> {
-    let pts = points_of(&points)?;
-    let vp = point3("viewpoint", viewpoint)?;
-    let options = ReduceOptions {
-        gamma_v: gamma_v.map_or(GammaChoice::Auto, GammaChoice::Fixed),
-        pit_levels: levels("pit_e/tones", pit_e, tones)?,
-        sil_levels: levels("sil_e/sil_tones", sil_e, sil_tones)?,
-        seed,
-        range,
-        ..ReduceOptions::default()
-    };
-    options.validate().map_err(reduce_err)?;
-    let r = py
-        .detach(|| pitsil_core::reduce(&pts, vp, &options))
-        .map_err(reduce_err)?;
-    let d = PyDict::new(py);
-    d.set_item("selected", indices(py, r.selected_indices))?;
-    d.set_item("visible", r.visible.into_pyarray(py))?;
-    d.set_item("pit_level", r.pit_level.into_pyarray(py))?;
-    d.set_item("sil_level", r.sil_level.into_pyarray(py))?;
-    d.set_item("gamma_v", r.gamma_v)?;
-    d.set_item("pit_counts", r.pit_counts)?;
-    d.set_item("sil_counts", r.sil_counts)?;
-    Ok(d)
-}
-
 /// The viewpoint of a view around the bounding box of the finite rows (`pitsil reduce --view`).
 #[pyfunction]
 fn view_point(
@@ -324,7 +274,9 @@ fn _pitsil(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tpo, m)?)?;
     m.add_function(wrap_pyfunction!(auto_gamma, m)?)?;
     m.add_function(wrap_pyfunction!(hull, m)?)?;
-    m.add_function(wrap_pyfunction!(reduce, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce::reduce, m)?)?;
+    m.add_function(wrap_pyfunction!(reduce::preview, m)?)?;
+    m.add_class::<reduce::Reducer>()?;
     m.add_function(wrap_pyfunction!(view_point, m)?)?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(write, m)?)?;

@@ -235,3 +235,17 @@ def test_docstrings_everywhere():
         obj = getattr(pitsil, name)
         if callable(obj):
             assert obj.__doc__ and len(obj.__doc__) > 40, name
+
+
+def test_type_stubs_cover_the_native_module():
+    import re
+    from pathlib import Path
+
+    from pitsil import _pitsil
+
+    stub = (Path(pitsil.__file__).parent / "_pitsil.pyi").read_text()
+    declared = set(re.findall(r"^(?:def|class) (\w+)", stub, re.M)) | set(re.findall(r"^(\w+): ", stub, re.M))
+    native = {n for n in dir(_pitsil) if not n.startswith("_")}
+    assert native == declared, (native ^ declared)
+    methods = set(re.findall(r"^    def (\w+)", stub, re.M)) - {"__init__", "__len__"}
+    assert methods == {n for n in dir(_pitsil.Reducer) if not n.startswith("_")}

@@ -22,11 +22,14 @@ from . import _pitsil
 
 __all__ = [
     "Cloud",
+    "Preview",
+    "Reducer",
     "Reduction",
     "Scan",
     "auto_gamma",
     "hpr",
     "hull",
+    "preview",
     "read",
     "reduce",
     "tpo",
@@ -318,8 +321,24 @@ def reduce(
         >>> bool((pitsil.reduce(bumpy, [0, 0, 5], seed=1).selected == out.selected).all())  # seeded
         True
     """
-    a = _as_array(points)
-    vp = _as_point(viewpoint, "viewpoint")
+    d = _pitsil.reduce(
+        _as_array(points),
+        _as_point(viewpoint, "viewpoint"),
+        *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+    )
+    return _reduction(d)
+
+
+def _reduce_options(
+    gamma_v: Union[str, float],
+    pit_e: Sequence[float],
+    tones: Sequence[float],
+    sil_e: Sequence[float],
+    sil_tones: Sequence[float],
+    seed: int,
+    range: bool,
+) -> Tuple[Optional[float], List[float], List[float], List[float], List[float], int, bool]:
+    """The keyword arguments of :func:`reduce`, checked, in the native module's order."""
     if isinstance(gamma_v, str):
         if gamma_v.strip().lower() != "auto":
             raise ValueError(f"gamma_v must be 'auto' or a number < 0, got {gamma_v!r}")
@@ -330,9 +349,7 @@ def reduce(
         raise TypeError(f"seed must be an integer, got {seed!r}")
     if not 0 <= int(seed) < 2**64:
         raise ValueError(f"seed must satisfy 0 <= seed < 2**64, got {seed}")
-    d = _pitsil.reduce(
-        a,
-        vp,
+    return (
         g,
         _as_numbers(pit_e, "pit_e"),
         _as_numbers(tones, "tones"),
@@ -341,6 +358,18 @@ def reduce(
         int(seed),
         bool(range),
     )
+
+
+def _factor(factor: Any) -> int:
+    """A preview's subsample factor: an integer >= 1."""
+    if isinstance(factor, (bool, np.bool_)) or not isinstance(factor, (int, np.integer)):
+        raise TypeError(f"factor must be an integer, got {factor!r}")
+    if not 1 <= int(factor) < 2**32:
+        raise ValueError(f"factor must satisfy 1 <= factor < 2**32, got {factor}")
+    return int(factor)
+
+
+def _reduction(d: Mapping[str, Any]) -> Reduction:
     return Reduction(
         selected=d["selected"],
         visible=d["visible"],
@@ -350,6 +379,216 @@ def reduce(
         pit_counts=tuple(d["pit_counts"]),
         sil_counts=tuple(d["sil_counts"]),
     )
+
+
+@dataclass(frozen=True)
+class Preview:
+    """The result of :func:`preview`: the reduction of a seeded subsample of the cloud.
+
+    Attributes:
+        subsample: ascending ``uint32`` indices (into the cloud) of the subsample: the first
+            ⌈N / factor⌉ points of a permutation drawn from the seed, the same for every
+            viewpoint.
+        selected: ascending ``uint32`` indices (into the cloud) of the kept points.
+        reduction: the :class:`Reduction` of the subsample as a cloud of its own (its arrays
+            have one entry per subsample point; its γv is the subsample's).
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> i = np.arange(16000); t = i * 2.399963; z = 1 - 2 * (i + 0.5) / 16000
+        >>> r = np.sqrt(1 - z * z) * (1 + 0.05 * np.sin(7 * t))
+        >>> bumpy = np.stack([r * np.cos(t), r * np.sin(t), z], 1)
+        >>> p = pitsil.preview(bumpy, [0, 0, 5], factor=16)
+        >>> len(p.subsample), p.reduction.visible.shape
+        (1000, (1000,))
+        >>> bool(np.isin(p.selected, p.subsample).all())
+        True
+    """
+
+    subsample: np.ndarray
+    selected: np.ndarray
+    reduction: Reduction
+
+    def kept_fraction(self) -> float:
+        """The fraction of the subsample that is kept, to compare with a full reduction's.
+
+        Example:
+            >>> import numpy as np, pitsil
+            >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+            >>> pitsil.preview(cube, [0.5, 0.5, 5.0], factor=1, range=True).kept_fraction() <= 1.0
+            True
+        """
+        n = int(self.subsample.shape[0])
+        return int(self.selected.shape[0]) / n if n else 0.0
+
+    def __len__(self) -> int:
+        """Number of selected points."""
+        return int(self.selected.shape[0])
+
+    def __repr__(self) -> str:
+        return (
+            f"Preview(selected={len(self)} of a subsample of {self.subsample.shape[0]}, "
+            f"gamma_v={self.reduction.gamma_v:g})"
+        )
+
+
+def _preview(d: Mapping[str, Any]) -> Preview:
+    return Preview(subsample=d["subsample"], selected=d["selected"], reduction=_reduction(d["reduction"]))
+
+
+def preview(
+    points: Any,
+    viewpoint: Sequence[float],
+    *,
+    factor: int = 16,
+    gamma_v: Union[str, float] = "auto",
+    pit_e: Sequence[float] = (0.01, 0.002, 0.001),
+    tones: Sequence[float] = (1, 0.5, 0.25),
+    sil_e: Sequence[float] = (1, 0.5, 0.25),
+    sil_tones: Sequence[float] = (1, 0.5, 0.25),
+    seed: int = 0,
+    range: bool = False,
+) -> Preview:
+    """A quick preview of :func:`reduce`: the reduction of a seeded 1/``factor`` subsample.
+
+    The subsample is the same for every viewpoint (it depends on the number of points, the
+    factor and the seed only), so previews of a camera's successive views do not flicker. It is
+    reduced as a cloud of its own, with the automatic γv and levels of its own density, and its
+    kept fraction is close to the full reduction's (``pitsil reduce --preview F`` gives the same
+    selection). The keyword arguments are :func:`reduce`'s, plus ``factor`` (an integer >= 1;
+    1 previews the whole cloud).
+
+    Returns:
+        A :class:`Preview`.
+
+    Raises:
+        ValueError: as :func:`reduce`, or a factor below 1.
+        TypeError: as :func:`reduce`, or a factor that is not an integer.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> i = np.arange(32000); t = i * 2.399963; z = 1 - 2 * (i + 0.5) / 32000
+        >>> r = np.sqrt(1 - z * z) * (1 + 0.05 * np.sin(7 * t))
+        >>> bumpy = np.stack([r * np.cos(t), r * np.sin(t), z], 1)
+        >>> full = pitsil.reduce(bumpy, [0, 0, 5])
+        >>> p = pitsil.preview(bumpy, [0, 0, 5], factor=16)
+        >>> 0.5 < p.kept_fraction() / (len(full) / len(bumpy)) < 2
+        True
+    """
+    d = _pitsil.preview(
+        _as_array(points),
+        _as_point(viewpoint, "viewpoint"),
+        _factor(factor),
+        *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+    )
+    return _preview(d)
+
+
+class Reducer:
+    """One cloud reduced from successive viewpoints (a camera orbiting it), faster than calling
+    :func:`reduce` for each view.
+
+    The points are converted and checked once; the merging of exact duplicates and the
+    measurement of the cloud's noise happen at the first view; the direction order, the rays and
+    every worker's hull memory are kept from one view to the next, and :meth:`preview` keeps a
+    reducer of its subsample the same way. Each result is exactly :func:`reduce`'s (or
+    :func:`preview`'s) for the same points and arguments. The reducer holds about as much memory
+    between views as one reduction needs at its peak; delete it to free that. One call at a time:
+    a second thread calling the same reducer while it works gets a ``RuntimeError``.
+
+    Args:
+        points: (N, 3) array-like of finite numbers.
+
+    Raises:
+        ValueError: bad points (a non-finite value names its row).
+        TypeError: points that are not numbers.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> i = np.arange(4000); t = i * 2.399963; z = 1 - 2 * (i + 0.5) / 4000
+        >>> r = np.sqrt(1 - z * z) * (1 + 0.05 * np.sin(7 * t))
+        >>> bumpy = np.stack([r * np.cos(t), r * np.sin(t), z], 1)
+        >>> reducer = pitsil.Reducer(bumpy)
+        >>> for a in np.radians([0, 2, 4]):
+        ...     eye = [5 * np.sin(a), 0, 5 * np.cos(a)]
+        ...     out = reducer.reduce(eye, seed=1)
+        ...     assert (out.selected == pitsil.reduce(bumpy, eye, seed=1).selected).all()
+        >>> len(reducer)
+        4000
+    """
+
+    def __init__(self, points: Any) -> None:
+        self._native = _pitsil.Reducer(_as_array(points))
+
+    def __len__(self) -> int:
+        """Number of points."""
+        return len(self._native)
+
+    def __repr__(self) -> str:
+        return f"Reducer({len(self)} points)"
+
+    def __reduce__(self) -> Tuple[Any, Tuple[np.ndarray]]:
+        # Pickled as its points; the kept work is redone at the first view after unpickling.
+        return (Reducer, (self._native.points(),))
+
+    def reduce(
+        self,
+        viewpoint: Sequence[float],
+        *,
+        gamma_v: Union[str, float] = "auto",
+        pit_e: Sequence[float] = (0.01, 0.002, 0.001),
+        tones: Sequence[float] = (1, 0.5, 0.25),
+        sil_e: Sequence[float] = (1, 0.5, 0.25),
+        sil_tones: Sequence[float] = (1, 0.5, 0.25),
+        seed: int = 0,
+        range: bool = False,
+    ) -> Reduction:
+        """:func:`reduce` of the reducer's points from ``viewpoint`` (the same arguments).
+
+        Example:
+            >>> import numpy as np, pitsil
+            >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+            >>> bool(pitsil.Reducer(cube).reduce([0.5, 0.5, 5.0], range=True).visible.all())
+            True
+        """
+        d = self._native.reduce(
+            _as_point(viewpoint, "viewpoint"),
+            *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+        )
+        return _reduction(d)
+
+    def preview(
+        self,
+        viewpoint: Sequence[float],
+        *,
+        factor: int = 16,
+        gamma_v: Union[str, float] = "auto",
+        pit_e: Sequence[float] = (0.01, 0.002, 0.001),
+        tones: Sequence[float] = (1, 0.5, 0.25),
+        sil_e: Sequence[float] = (1, 0.5, 0.25),
+        sil_tones: Sequence[float] = (1, 0.5, 0.25),
+        seed: int = 0,
+        range: bool = False,
+    ) -> Preview:
+        """:func:`preview` of the reducer's points from ``viewpoint`` (the same arguments); the
+        subsample's reducer is kept while ``factor`` and ``seed`` stay the same.
+
+        Example:
+            >>> import numpy as np, pitsil
+            >>> i = np.arange(16000); t = i * 2.399963; z = 1 - 2 * (i + 0.5) / 16000
+            >>> r = np.sqrt(1 - z * z) * (1 + 0.05 * np.sin(7 * t))
+            >>> bumpy = np.stack([r * np.cos(t), r * np.sin(t), z], 1)
+            >>> reducer = pitsil.Reducer(bumpy)
+            >>> p = reducer.preview([0, 0, 5])
+            >>> bool((p.selected == pitsil.preview(bumpy, [0, 0, 5]).selected).all())
+            True
+        """
+        d = self._native.preview(
+            _as_point(viewpoint, "viewpoint"),
+            _factor(factor),
+            *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+        )
+        return _preview(d)
 
 
 def view_point(

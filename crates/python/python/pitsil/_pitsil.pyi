@@ -44,6 +44,52 @@ def reduce(
 ) -> Dict[str, Any]:
     """The reduction's fields as a dict (see ``pitsil.reduce``)."""
 
+def preview(
+    points: npt.NDArray[np.float64],
+    viewpoint: Tuple[float, float, float],
+    factor: int,
+    gamma_v: Optional[float],
+    pit_e: List[float],
+    tones: List[float],
+    sil_e: List[float],
+    sil_tones: List[float],
+    seed: int,
+    range: bool,
+) -> Dict[str, Any]:
+    """The preview's fields as a dict, its reduction as a dict (see ``pitsil.preview``)."""
+
+class Reducer:
+    """A cloud held for reductions from successive viewpoints (see ``pitsil.Reducer``)."""
+
+    def __init__(self, points: npt.NDArray[np.float64]) -> None: ...
+    def __len__(self) -> int: ...
+    def points(self) -> npt.NDArray[np.float64]: ...
+    def reduce(
+        self,
+        viewpoint: Tuple[float, float, float],
+        gamma_v: Optional[float],
+        pit_e: List[float],
+        tones: List[float],
+        sil_e: List[float],
+        sil_tones: List[float],
+        seed: int,
+        range: bool,
+    ) -> Dict[str, Any]:
+        """The reduction's fields as a dict (see ``pitsil.Reducer.reduce``)."""
+    def preview(
+        self,
+        viewpoint: Tuple[float, float, float],
+        factor: int,
+        gamma_v: Optional[float],
+        pit_e: List[float],
+        tones: List[float],
+        sil_e: List[float],
+        sil_tones: List[float],
+        seed: int,
+        range: bool,
+    ) -> Dict[str, Any]:
+        """The preview's fields as a dict (see ``pitsil.Reducer.preview``)."""
+
 def view_point(
     positions: npt.NDArray[np.float64], azimuth: float, elevation: float, distance: float, up: str
 ) -> Tuple[float, float, float]:

@@ -1,0 +1,199 @@
+//! The reduction's bindings: `reduce`, `preview` and the `Reducer` class that keeps a cloud
+//! between views (`pitsil_core::reduce::CloudReducer`).
+
+use crate::{point3, points_of, reduce_err};
+use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2};
+use pitsil_core::progressive::Preview;
+use pitsil_core::reduce::CloudReducer;
+use pitsil_core::{GammaChoice, Level, ReduceOptions, Reduction};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+fn levels(what: &str, e: Vec<f64>, tones: Vec<f64>) -> PyResult<Vec<Level>> {
+    if e.len() != tones.len() {
+        return Err(PyValueError::new_err(format!(
+            "{what}: {} divisors but {} tones: give one tone per level",
+            e.len(),
+            tones.len()
+        )));
+    }
+    Ok(e.into_iter().zip(tones).map(|(e, t)| Level::new(e, t)).collect())
+}
+
+/// The options of the package's keyword arguments, validated.
+fn options(
+    gamma_v: Option<f64>,
+    pit_e: Vec<f64>,
+    tones: Vec<f64>,
+    sil_e: Vec<f64>,
+    sil_tones: Vec<f64>,
+    seed: u64,
+    range: bool,
+) -> PyResult<ReduceOptions> {
+    let options = ReduceOptions {
+        gamma_v: gamma_v.map_or(GammaChoice::Auto, GammaChoice::Fixed),
+        pit_levels: levels("pit_e/tones", pit_e, tones)?,
+        sil_levels: levels("sil_e/sil_tones", sil_e, sil_tones)?,
+        seed,
+        range,
+        ..ReduceOptions::default()
+    };
+    options.validate().map_err(reduce_err)?;
+    Ok(options)
+}
+
+/// A subsample factor of at least 1.
+fn factor_of(factor: usize) -> PyResult<usize> {
+    if factor == 0 {
+        return Err(PyValueError::new_err("factor must be an integer >= 1, got 0"));
+    }
+    Ok(factor)
+}
+
+/// The fields of a `Reduction` as a dict.
+fn reduction_dict<'py>(py: Python<'py>, r: Reduction) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("selected", r.selected_indices.into_pyarray(py))?;
+    d.set_item("visible", r.visible.into_pyarray(py))?;
+    d.set_item("pit_level", r.pit_level.into_pyarray(py))?;
+    d.set_item("sil_level", r.sil_level.into_pyarray(py))?;
+    d.set_item("gamma_v", r.gamma_v)?;
+    d.set_item("pit_counts", r.pit_counts)?;
+    d.set_item("sil_counts", r.sil_counts)?;
+    Ok(d)
+}
+
+/// The fields of a `Preview` as a dict (its reduction as a dict of its own).
+fn preview_dict<'py>(py: Python<'py>, p: Preview) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("subsample", p.subsample.into_pyarray(py))?;
+    d.set_item("selected", p.selected_indices.into_pyarray(py))?;
+    d.set_item("reduction", reduction_dict(py, p.reduction)?)?;
+    Ok(d)
+}
+
+/// The Katz-Tal reduction; returns a dict of the `Reduction` fields.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (points, viewpoint, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
+pub(crate) fn reduce<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    viewpoint: [f64; 3],
+    gamma_v: Option<f64>,
+    pit_e: Vec<f64>,
+    tones: Vec<f64>,
+    sil_e: Vec<f64>,
+    sil_tones: Vec<f64>,
+    seed: u64,
+    range: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let pts = points_of(&points)?;
+    let vp = point3("viewpoint", viewpoint)?;
+    let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+    let r = py
+        .detach(|| pitsil_core::reduce(&pts, vp, &o))
+        .map_err(reduce_err)?;
+    reduction_dict(py, r)
+}
+
+/// The preview of a view on the seeded 1/`factor` subsample; returns a dict of the `Preview`
+/// fields.
+#[pyfunction]
+#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (points, viewpoint, factor, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
+pub(crate) fn preview<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'py, f64>,
+    viewpoint: [f64; 3],
+    factor: usize,
+    gamma_v: Option<f64>,
+    pit_e: Vec<f64>,
+    tones: Vec<f64>,
+    sil_e: Vec<f64>,
+    sil_tones: Vec<f64>,
+    seed: u64,
+    range: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let pts = points_of(&points)?;
+    let vp = point3("viewpoint", viewpoint)?;
+    let factor = factor_of(factor)?;
+    let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+    let p = py
+        .detach(|| pitsil_core::progressive::reduce_preview(&pts, vp, &o, factor))
+        .map_err(reduce_err)?;
+    preview_dict(py, p)
+}
+
+/// One cloud reduced from successive viewpoints, with what does not depend on the view kept
+/// between calls (`pitsil.Reducer`).
+#[pyclass(module = "pitsil._pitsil")]
+pub(crate) struct Reducer {
+    inner: CloudReducer<'static>,
+}
+
+#[pymethods]
+impl Reducer {
+    #[new]
+    fn new(points: PyReadonlyArray2<'_, f64>) -> PyResult<Self> {
+        Ok(Reducer {
+            inner: CloudReducer::from_vec(points_of(&points)?),
+        })
+    }
+
+    fn __len__(&self) -> usize {
+        self.inner.points().len()
+    }
+
+    /// A copy of the points as an (N, 3) array (for pickling).
+    fn points<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let points = self.inner.points();
+        let flat: Vec<f64> = points.iter().flat_map(|p| p.to_array()).collect();
+        flat.into_pyarray(py).reshape([points.len(), 3])
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (viewpoint, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
+    fn reduce<'py>(
+        &mut self,
+        py: Python<'py>,
+        viewpoint: [f64; 3],
+        gamma_v: Option<f64>,
+        pit_e: Vec<f64>,
+        tones: Vec<f64>,
+        sil_e: Vec<f64>,
+        sil_tones: Vec<f64>,
+        seed: u64,
+        range: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let vp = point3("viewpoint", viewpoint)?;
+        let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+        let inner = &mut self.inner;
+        let r = py.detach(|| inner.reduce(vp, &o)).map_err(reduce_err)?;
+        reduction_dict(py, r)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (viewpoint, factor, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
+    fn preview<'py>(
+        &mut self,
+        py: Python<'py>,
+        viewpoint: [f64; 3],
+        factor: usize,
+        gamma_v: Option<f64>,
+        pit_e: Vec<f64>,
+        tones: Vec<f64>,
+        sil_e: Vec<f64>,
+        sil_tones: Vec<f64>,
+        seed: u64,
+        range: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let vp = point3("viewpoint", viewpoint)?;
+        let factor = factor_of(factor)?;
+        let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+        let inner = &mut self.inner;
+        let p = py.detach(|| inner.preview(vp, &o, factor)).map_err(reduce_err)?;
+        preview_dict(py, p)
+    }
+}
