@@ -1,13 +1,14 @@
 //! The cloud's noise scale relative to its sampling spacing, estimated from the cloud itself.
 //!
 //! A seeded sample of [`SAMPLE_POINTS`] points is drawn; for each, its [`NEIGHBOURS`] nearest
-//! neighbours are found on a uniform grid, and a plane is fitted to the point and its neighbours
-//! by PCA. The residual normal to that plane is `√λ₃` (`λ₃` the smallest eigenvalue of the
-//! neighbourhood's covariance): on a clean surface it is the sagitta of the curvature over the
-//! neighbourhood (a small fraction of the spacing), on a scan it is dominated by the depth noise.
-//! The local spacing is `s = √(π·d_k² / k)` (`d_k` the distance to the `k`-th neighbour: the
-//! neighbourhood is a disc of `k` points). The estimate is the ratio of the medians,
-//! `ρ = median √λ₃ / median s`.
+//! neighbours are found on a uniform grid, a plane is fitted to the point and its neighbours by
+//! PCA, and a quadric height field over that plane by least squares. The residual is the
+//! standard deviation of the heights about the quadric: on a clean surface it is the part of the
+//! shape a quadric does not fit over the neighbourhood (a small fraction of the spacing), on a
+//! scan it is dominated by the depth noise. The local spacing is `s = √(π·d_k² / k)` (`d_k` the
+//! distance to the `k`-th neighbour: the neighbourhood is a disc of `k` points). The estimate is
+//! the ratio of the medians, `ρ = median residual / median s` (for depth-quantized clouds, see
+//! below).
 //!
 //! Why the ratio matters is in [`crate::gamma`] (noise-aware pit exponents and γv).
 //!
@@ -22,6 +23,19 @@
 //! on a scanned bust whose vertices carry the scanner's noise (a cloud under ~16,000 points is
 //! too small for the test, [`COARSE_MIN_POINTS`], and counts as shape). The noise part of `ρ` is
 //! `ρ_n = ρ·w`, `w` going from 1 at `g ≤ 4` to 0 at `g ≥ 7` ([`NOISE_GROWTH`]), linear in between.
+//!
+//! # Quantized depth
+//!
+//! Depth cameras store depth in steps (the Kinect frames of PCL's samples: a step of about
+//! one spacing at 2 m). Within a step the points of a frame lie exactly on one plane of equal
+//! depth, so most neighbourhoods fit exactly and the median residual is 0, while the steps
+//! between the layers are what the strong pit levels read. When at least a quarter of the
+//! sampled neighbourhoods fit exactly (residual at most 1e−6 spacings), nine in ten of those
+//! are parallel (one camera's layers, not the faces of an exact model at angles to each other)
+//! and at least eight neighbourhoods straddle two layers, the estimate is the uniform
+//! quantization error of the step instead: `σ = Δ/√12`, with `Δ` twice the 90th percentile of
+//! the straddling residuals (an even split between two layers `Δ` apart has a residual of
+//! `Δ/2`). On those three frames `ρ` is then 0.26–0.39 instead of 0.
 //!
 //! The cost is one pass over the points (a grid key and a hash look-up each) plus the sample's
 //! neighbourhoods; no allocation per point. The sample is drawn with [`crate::rng::uniform`]
@@ -419,9 +433,10 @@ pub fn noise_ratio(points: &[DVec3]) -> f64 {
     for k in 0..slots.len() {
         start[k + 1] += start[k];
     }
-    // Per sampled point: k nearest neighbours among its 27 cells, PCA residual and spacing.
+    // Per sampled point: k nearest neighbours among its 27 cells, quadric residual over the PCA plane, and spacing.
     let mut residuals = Vec::with_capacity(sample.len());
     let mut spacings = Vec::with_capacity(sample.len());
+    let mut normals = Vec::with_capacity(sample.len());
     let mut near: Vec<(f64, u32)> = Vec::new();
     for &i in &sample {
         let p = points[i as usize];
@@ -475,6 +490,7 @@ pub fn noise_ratio(points: &[DVec3]) -> f64 {
             continue;
         };
         residuals.push(sigma);
+        normals.push(normal);
         spacings.push((std::f64::consts::PI * dk2 / NEIGHBOURS as f64).sqrt());
     }
     if residuals.len() < 8 {
@@ -486,11 +502,52 @@ pub fn noise_ratio(points: &[DVec3]) -> f64 {
     };
     let s = median(&mut spacings);
     if s > 0.0 {
-        median(&mut residuals) / s
+        match quantization_step(&residuals, &normals, s) {
+            Some(step) => step / 12f64.sqrt() / s,
+            None => median(&mut residuals) / s,
+        }
     } else {
         0.0
     }
 }
+
+/// The depth step of a depth-quantized cloud, from the residuals and normals of its sampled
+/// neighbourhoods (spacing `s`): `None` unless a quarter of them fit exactly
+/// ([`FLAT_RESIDUAL`]) with nine in ten of those parallel (the layers of equal depth of one
+/// camera) and at least eight others straddle two layers.
+fn quantization_step(residuals: &[f64], normals: &[DVec3], s: f64) -> Option<f64> {
+    let flat: Vec<DVec3> = residuals
+        .iter()
+        .zip(normals)
+        .filter(|&(&r, _)| r <= FLAT_RESIDUAL * s)
+        .map(|(_, &n)| n)
+        .collect();
+    let mut straddling: Vec<f64> = residuals
+        .iter()
+        .copied()
+        .filter(|&r| r > FLAT_RESIDUAL * s)
+        .collect();
+    if flat.len() * 4 < residuals.len() || straddling.len() < 8 {
+        return None;
+    }
+    // The most common layer normal among a few of the flat neighbourhoods'.
+    let parallel = flat
+        .iter()
+        .take(5)
+        .map(|a| flat.iter().filter(|b| a.dot(**b).abs() >= 1.0 - 1e-9).count())
+        .max()
+        .unwrap_or(0);
+    if parallel * 10 < flat.len() * 9 {
+        return None;
+    }
+    // A neighbourhood split evenly between layers a step Δ apart has a residual of Δ/2.
+    let at = (straddling.len() * 9 / 10).min(straddling.len() - 1);
+    Some(2.0 * *straddling.select_nth_unstable_by(at, f64::total_cmp).1)
+}
+
+/// Residual, in spacings, at or below which a neighbourhood fits exactly (f64 rounding; see
+/// [`quantization_step`] and the module documentation, "Quantized depth").
+const FLAT_RESIDUAL: f64 = 1e-6;
 
 #[cfg(test)]
 mod tests {
@@ -505,6 +562,76 @@ mod tests {
         for (a, b) in e.iter().zip([1.0, 3.0, 5.0]) {
             assert!((a - b).abs() < 1e-12, "{e:?}");
         }
+    }
+
+    /// A 320 x 240 depth frame of a pinhole camera (focal length 300 px) looking down +Z at a
+    /// tilted, gently bumped plane about 2 units away, depth rounded to multiples of `step`
+    /// (none when 0).
+    fn depth_frame(step: f64) -> Vec<DVec3> {
+        (0..320 * 240)
+            .map(|i| {
+                let (u, v) = ((i % 320) as f64 - 160.0, (i / 320) as f64 - 120.0);
+                let (x, y) = (u / 300.0, v / 300.0);
+                // The plane z = 2 + 0.4·X + 0.2·Y with bumps, along the pixel's ray (X = x·z).
+                let mut z = 2.0 / (1.0 - 0.4 * x - 0.2 * y) + 0.02 * (9.0 * x).sin() * (7.0 * y).cos();
+                if step > 0.0 {
+                    z = (z / step).round() * step;
+                }
+                DVec3::new(x * z, y * z, z)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_depth_quantized_frame_reads_its_step_as_noise() {
+        // Pixel spacing on the surface ≈ 2 / 300 ≈ 0.0067 (more where the plane is tilted).
+        let step = 0.006;
+        let clean = noise_ratio(&depth_frame(0.0));
+        let quantized = noise_ratio(&depth_frame(step));
+        assert!(clean < 0.02, "{clean}");
+        // σ = Δ/√12 ≈ 0.0017 ≈ 0.26 spacings; the plane's tilt and the ray spread widen the
+        // spacing, so accept a factor of two either way.
+        assert!((0.1..0.5).contains(&quantized), "{quantized}");
+        let residuals_vanish = noise_ratio(&depth_frame(step * 1e-3));
+        assert!(residuals_vanish < 0.05, "{residuals_vanish}");
+    }
+
+    #[test]
+    fn exact_planes_at_angles_are_not_quantized_depth() {
+        // Points on the faces of a unit cube: most neighbourhoods fit exactly, but their normals
+        // are three directions, not one; the edges' residuals are shape.
+        let mut r = crate::rng::SplitMix64(4);
+        let cube: Vec<DVec3> = (0..60_000)
+            .map(|_| {
+                let (a, b) = (r.next_f64(), r.next_f64());
+                let side = if r.next_f64() < 0.5 { 0.0 } else { 1.0 };
+                match (r.next_f64() * 3.0) as u32 {
+                    0 => DVec3::new(side, a, b),
+                    1 => DVec3::new(a, side, b),
+                    _ => DVec3::new(a, b, side),
+                }
+            })
+            .collect();
+        assert!(noise_ratio(&cube) < 0.01, "{}", noise_ratio(&cube));
+        let normals = [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            DVec3::X,
+            DVec3::Y,
+        ];
+        let residuals = [0.0, 0.0, 0.0, 0.0, 0.3, 0.3, 0.3, 0.3];
+        let mut many_r = residuals.repeat(4);
+        many_r.extend([0.2; 8]);
+        let mut many_n = normals.repeat(4);
+        many_n.extend([DVec3::Z; 8]);
+        assert_eq!(quantization_step(&many_r, &many_n, 1.0), None);
+        // The same residuals with parallel flat neighbourhoods are quantized depth.
+        let parallel: Vec<DVec3> = many_n.iter().map(|_| DVec3::Z).collect();
+        assert!(quantization_step(&many_r, &parallel, 1.0).is_some());
     }
 
     #[test]
