@@ -21,16 +21,14 @@ fn levels(what: &str, e: Vec<f64>, tones: Vec<f64>) -> PyResult<Vec<Level>> {
     Ok(e.into_iter().zip(tones).map(|(e, t)| Level::new(e, t)).collect())
 }
 
+/// The package's keyword arguments of a reduction, checked by `pitsil._reduce_options`, as one
+/// tuple: `(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)`.
+#[derive(FromPyObject)]
+pub(crate) struct OptionArgs(Option<f64>, Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>, u64, bool);
+
 /// The options of the package's keyword arguments, validated.
-fn options(
-    gamma_v: Option<f64>,
-    pit_e: Vec<f64>,
-    tones: Vec<f64>,
-    sil_e: Vec<f64>,
-    sil_tones: Vec<f64>,
-    seed: u64,
-    range: bool,
-) -> PyResult<ReduceOptions> {
+fn options(args: OptionArgs) -> PyResult<ReduceOptions> {
+    let OptionArgs(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range) = args;
     let options = ReduceOptions {
         gamma_v: gamma_v.map_or(GammaChoice::Auto, GammaChoice::Fixed),
         pit_levels: levels("pit_e/tones", pit_e, tones)?,
@@ -75,23 +73,15 @@ fn preview_dict<'py>(py: Python<'py>, p: Preview) -> PyResult<Bound<'py, PyDict>
 
 /// The Katz-Tal reduction; returns a dict of the `Reduction` fields.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (points, viewpoint, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
 pub(crate) fn reduce<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     viewpoint: [f64; 3],
-    gamma_v: Option<f64>,
-    pit_e: Vec<f64>,
-    tones: Vec<f64>,
-    sil_e: Vec<f64>,
-    sil_tones: Vec<f64>,
-    seed: u64,
-    range: bool,
+    options: OptionArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = points_of(&points)?;
     let vp = point3("viewpoint", viewpoint)?;
-    let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+    let o = self::options(options)?;
     let r = py
         .detach(|| pitsil_core::reduce(&pts, vp, &o))
         .map_err(reduce_err)?;
@@ -101,25 +91,17 @@ pub(crate) fn reduce<'py>(
 /// The preview of a view on the seeded 1/`factor` subsample; returns a dict of the `Preview`
 /// fields.
 #[pyfunction]
-#[allow(clippy::too_many_arguments)]
-#[pyo3(signature = (points, viewpoint, factor, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
 pub(crate) fn preview<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'py, f64>,
     viewpoint: [f64; 3],
     factor: usize,
-    gamma_v: Option<f64>,
-    pit_e: Vec<f64>,
-    tones: Vec<f64>,
-    sil_e: Vec<f64>,
-    sil_tones: Vec<f64>,
-    seed: u64,
-    range: bool,
+    options: OptionArgs,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = points_of(&points)?;
     let vp = point3("viewpoint", viewpoint)?;
     let factor = factor_of(factor)?;
-    let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+    let o = self::options(options)?;
     let p = py
         .detach(|| pitsil_core::progressive::reduce_preview(&pts, vp, &o, factor))
         .map_err(reduce_err)?;
@@ -153,45 +135,29 @@ impl Reducer {
         flat.into_pyarray(py).reshape([points.len(), 3])
     }
 
-    #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (viewpoint, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
     fn reduce<'py>(
         &mut self,
         py: Python<'py>,
         viewpoint: [f64; 3],
-        gamma_v: Option<f64>,
-        pit_e: Vec<f64>,
-        tones: Vec<f64>,
-        sil_e: Vec<f64>,
-        sil_tones: Vec<f64>,
-        seed: u64,
-        range: bool,
+        options: OptionArgs,
     ) -> PyResult<Bound<'py, PyDict>> {
         let vp = point3("viewpoint", viewpoint)?;
-        let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+        let o = self::options(options)?;
         let inner = &mut self.inner;
         let r = py.detach(|| inner.reduce(vp, &o)).map_err(reduce_err)?;
         reduction_dict(py, r)
     }
 
-    #[allow(clippy::too_many_arguments)]
-    #[pyo3(signature = (viewpoint, factor, gamma_v, pit_e, tones, sil_e, sil_tones, seed, range))]
     fn preview<'py>(
         &mut self,
         py: Python<'py>,
         viewpoint: [f64; 3],
         factor: usize,
-        gamma_v: Option<f64>,
-        pit_e: Vec<f64>,
-        tones: Vec<f64>,
-        sil_e: Vec<f64>,
-        sil_tones: Vec<f64>,
-        seed: u64,
-        range: bool,
+        options: OptionArgs,
     ) -> PyResult<Bound<'py, PyDict>> {
         let vp = point3("viewpoint", viewpoint)?;
         let factor = factor_of(factor)?;
-        let o = options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)?;
+        let o = self::options(options)?;
         let inner = &mut self.inner;
         let p = py.detach(|| inner.preview(vp, &o, factor)).map_err(reduce_err)?;
         preview_dict(py, p)

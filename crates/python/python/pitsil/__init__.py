@@ -324,7 +324,7 @@ def reduce(
     d = _pitsil.reduce(
         _as_array(points),
         _as_point(viewpoint, "viewpoint"),
-        *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+        _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
     )
     return _reduction(d)
 
@@ -479,7 +479,7 @@ def preview(
         _as_array(points),
         _as_point(viewpoint, "viewpoint"),
         _factor(factor),
-        *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+        _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
     )
     return _preview(d)
 
@@ -553,7 +553,7 @@ class Reducer:
         """
         d = self._native.reduce(
             _as_point(viewpoint, "viewpoint"),
-            *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+            _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
         )
         return _reduction(d)
 
@@ -586,7 +586,7 @@ class Reducer:
         d = self._native.preview(
             _as_point(viewpoint, "viewpoint"),
             _factor(factor),
-            *_reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+            _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
         )
         return _preview(d)
 

@@ -10,6 +10,10 @@ import numpy.typing as npt
 
 DEFAULT_VIEW_DISTANCE: float
 
+#: The keyword arguments of a reduction as ``pitsil`` checks them:
+#: ``(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range)`` (``gamma_v`` None for automatic).
+ReduceArgs = Tuple[Optional[float], List[float], List[float], List[float], List[float], int, bool]
+
 def hpr(
     points: npt.NDArray[np.float64],
     viewpoint: Tuple[float, float, float],
@@ -34,13 +38,7 @@ def hull(
 def reduce(
     points: npt.NDArray[np.float64],
     viewpoint: Tuple[float, float, float],
-    gamma_v: Optional[float],
-    pit_e: List[float],
-    tones: List[float],
-    sil_e: List[float],
-    sil_tones: List[float],
-    seed: int,
-    range: bool,
+    options: ReduceArgs,
 ) -> Dict[str, Any]:
     """The reduction's fields as a dict (see ``pitsil.reduce``)."""
 
@@ -48,13 +46,7 @@ def preview(
     points: npt.NDArray[np.float64],
     viewpoint: Tuple[float, float, float],
     factor: int,
-    gamma_v: Optional[float],
-    pit_e: List[float],
-    tones: List[float],
-    sil_e: List[float],
-    sil_tones: List[float],
-    seed: int,
-    range: bool,
+    options: ReduceArgs,
 ) -> Dict[str, Any]:
     """The preview's fields as a dict, its reduction as a dict (see ``pitsil.preview``)."""
 
@@ -67,26 +59,14 @@ class Reducer:
     def reduce(
         self,
         viewpoint: Tuple[float, float, float],
-        gamma_v: Optional[float],
-        pit_e: List[float],
-        tones: List[float],
-        sil_e: List[float],
-        sil_tones: List[float],
-        seed: int,
-        range: bool,
+        options: ReduceArgs,
     ) -> Dict[str, Any]:
         """The reduction's fields as a dict (see ``pitsil.Reducer.reduce``)."""
     def preview(
         self,
         viewpoint: Tuple[float, float, float],
         factor: int,
-        gamma_v: Optional[float],
-        pit_e: List[float],
-        tones: List[float],
-        sil_e: List[float],
-        sil_tones: List[float],
-        seed: int,
-        range: bool,
+        options: ReduceArgs,
     ) -> Dict[str, Any]:
         """The preview's fields as a dict (see ``pitsil.Reducer.preview``)."""
 
