@@ -35,7 +35,7 @@
 //! and at least eight neighbourhoods straddle two layers, the estimate is the uniform
 //! quantization error of the step instead: `σ = Δ/√12`, with `Δ` twice the 90th percentile of
 //! the straddling residuals (an even split between two layers `Δ` apart has a residual of
-//! `Δ/2`). On those three frames `ρ` is then 0.26–0.39 instead of 0.
+//! `Δ/2`). On those three frames `ρ` is 0.26–0.39 (their median residual is 0).
 //!
 //! The cost is one pass over the points (a grid key and a hash look-up each) plus the sample's
 //! neighbourhoods; no allocation per point. The sample is drawn with [`crate::rng::uniform`]
@@ -433,7 +433,8 @@ pub fn noise_ratio(points: &[DVec3]) -> f64 {
     for k in 0..slots.len() {
         start[k + 1] += start[k];
     }
-    // Per sampled point: k nearest neighbours among its 27 cells, quadric residual over the PCA plane, and spacing.
+    // Per sampled point: k nearest neighbours among its 27 cells, the residual of the quadric
+    // over their PCA plane, and the spacing.
     let mut residuals = Vec::with_capacity(sample.len());
     let mut spacings = Vec::with_capacity(sample.len());
     let mut normals = Vec::with_capacity(sample.len());
