@@ -36,8 +36,7 @@ fn reduce_err(e: ReduceError) -> PyErr {
     match e {
         ReduceError::Operator(o) => operator_err(o),
         ReduceError::BadOption(_) => PyValueError::new_err(e.to_string()),
-        // The package hands the core no cancellation token, so this is an internal failure.
-        ReduceError::Cancelled => PyRuntimeError::new_err(e.to_string()),
+        ReduceError::Cancelled => reduce::Cancelled::new_err(e.to_string()),
     }
 }
 
@@ -277,6 +276,8 @@ fn _pitsil(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reduce::reduce, m)?)?;
     m.add_function(wrap_pyfunction!(reduce::preview, m)?)?;
     m.add_class::<reduce::Reducer>()?;
+    m.add_class::<reduce::CancelToken>()?;
+    m.add("Cancelled", m.py().get_type::<reduce::Cancelled>())?;
     m.add_function(wrap_pyfunction!(view_point, m)?)?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(write, m)?)?;

@@ -3,10 +3,13 @@
 
 use crate::{point3, points_of, reduce_err};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2};
+use pitsil_core::cancel::CancelToken as CoreToken;
+use pitsil_core::progressive::reduce_preview_with;
 use pitsil_core::progressive::Preview;
-use pitsil_core::reduce::CloudReducer;
+use pitsil_core::reduce::{reduce_with, CloudReducer, Control};
 use pitsil_core::{GammaChoice, Level, ReduceOptions, Reduction};
-use pyo3::exceptions::PyValueError;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -39,6 +42,46 @@ fn options(args: OptionArgs) -> PyResult<ReduceOptions> {
     };
     options.validate().map_err(reduce_err)?;
     Ok(options)
+}
+
+create_exception!(
+    _pitsil,
+    Cancelled,
+    PyException,
+    "A reduction stopped because its CancelToken was cancelled (see ``pitsil.Cancelled``)."
+);
+
+/// A flag that stops the reductions given it (`pitsil.CancelToken`).
+#[pyclass(module = "pitsil._pitsil", frozen)]
+pub(crate) struct CancelToken(CoreToken);
+
+#[pymethods]
+impl CancelToken {
+    #[new]
+    fn new() -> Self {
+        CancelToken(CoreToken::new())
+    }
+
+    fn cancel(&self) {
+        self.0.cancel();
+    }
+
+    fn is_cancelled(&self) -> bool {
+        self.0.is_cancelled()
+    }
+}
+
+/// The core's token of an optional `CancelToken`, to move into the work that releases the GIL.
+fn token_of(cancel: Option<PyRef<'_, CancelToken>>) -> Option<CoreToken> {
+    cancel.map(|t| t.0.clone())
+}
+
+/// The `Control` of a call: no progress callback, the token if any.
+fn control(token: Option<&CoreToken>) -> Control<'_> {
+    Control {
+        cancel: token,
+        ..Control::default()
+    }
 }
 
 /// A subsample factor of at least 1.
@@ -78,12 +121,14 @@ pub(crate) fn reduce<'py>(
     points: PyReadonlyArray2<'py, f64>,
     viewpoint: [f64; 3],
     options: OptionArgs,
+    cancel: Option<PyRef<'py, CancelToken>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = points_of(&points)?;
     let vp = point3("viewpoint", viewpoint)?;
     let o = self::options(options)?;
+    let token = token_of(cancel);
     let r = py
-        .detach(|| pitsil_core::reduce(&pts, vp, &o))
+        .detach(|| reduce_with(&pts, vp, &o, &control(token.as_ref())))
         .map_err(reduce_err)?;
     reduction_dict(py, r)
 }
@@ -97,13 +142,15 @@ pub(crate) fn preview<'py>(
     viewpoint: [f64; 3],
     factor: usize,
     options: OptionArgs,
+    cancel: Option<PyRef<'py, CancelToken>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let pts = points_of(&points)?;
     let vp = point3("viewpoint", viewpoint)?;
     let factor = factor_of(factor)?;
     let o = self::options(options)?;
+    let token = token_of(cancel);
     let p = py
-        .detach(|| pitsil_core::progressive::reduce_preview(&pts, vp, &o, factor))
+        .detach(|| reduce_preview_with(&pts, vp, &o, factor, &control(token.as_ref())))
         .map_err(reduce_err)?;
     preview_dict(py, p)
 }
@@ -140,11 +187,15 @@ impl Reducer {
         py: Python<'py>,
         viewpoint: [f64; 3],
         options: OptionArgs,
+        cancel: Option<PyRef<'py, CancelToken>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let vp = point3("viewpoint", viewpoint)?;
         let o = self::options(options)?;
+        let token = token_of(cancel);
         let inner = &mut self.inner;
-        let r = py.detach(|| inner.reduce(vp, &o)).map_err(reduce_err)?;
+        let r = py
+            .detach(|| inner.reduce_with(vp, &o, &control(token.as_ref())))
+            .map_err(reduce_err)?;
         reduction_dict(py, r)
     }
 
@@ -154,12 +205,16 @@ impl Reducer {
         viewpoint: [f64; 3],
         factor: usize,
         options: OptionArgs,
+        cancel: Option<PyRef<'py, CancelToken>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let vp = point3("viewpoint", viewpoint)?;
         let factor = factor_of(factor)?;
         let o = self::options(options)?;
+        let token = token_of(cancel);
         let inner = &mut self.inner;
-        let p = py.detach(|| inner.preview(vp, &o, factor)).map_err(reduce_err)?;
+        let p = py
+            .detach(|| inner.preview_with(vp, &o, factor, &control(token.as_ref())))
+            .map_err(reduce_err)?;
         preview_dict(py, p)
     }
 }

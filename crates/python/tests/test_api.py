@@ -247,5 +247,7 @@ def test_type_stubs_cover_the_native_module():
     declared = set(re.findall(r"^(?:def|class) (\w+)", stub, re.M)) | set(re.findall(r"^(\w+): ", stub, re.M))
     native = {n for n in dir(_pitsil) if not n.startswith("_")}
     assert native == declared, (native ^ declared)
-    methods = set(re.findall(r"^    def (\w+)", stub, re.M)) - {"__init__", "__len__"}
-    assert methods == {n for n in dir(_pitsil.Reducer) if not n.startswith("_")}
+    for cls in (_pitsil.Reducer, _pitsil.CancelToken):
+        body = stub.split(f"class {cls.__name__}:")[1].split("\nclass ")[0].split("\ndef ")[0]
+        methods = set(re.findall(r"^    def (\w+)", body, re.M)) - {"__init__", "__len__"}
+        assert methods == {n for n in dir(cls) if not n.startswith("_")}, cls

@@ -1,6 +1,7 @@
 """Previews and the Reducer: the same results as reduce / preview / the CLI, checked arguments."""
 
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -133,3 +134,47 @@ def test_one_reducer_in_two_threads_answers_or_raises():
     # Each call either gives the right answer or a RuntimeError; at least one answers.
     assert True in outcomes, outcomes
     assert all(o is True or "borrow" in o.lower() for o in outcomes), outcomes
+
+
+def test_a_cancelled_token_stops_reductions_and_previews_promptly():
+    p = bumpy(400_000, seed=3)
+    reducer = pitsil.Reducer(p)
+    full = reducer.reduce(orbit(0))  # the reducer's memory is warm; its result is the reference
+    token = pitsil.CancelToken()
+    assert not token.cancelled and "False" in repr(token)
+    outcome = {}
+
+    def work():
+        t0 = time.perf_counter()
+        try:
+            reducer.reduce(orbit(1), cancel=token)
+            outcome["result"] = "finished"
+        except pitsil.Cancelled as e:
+            outcome["result"] = str(e)
+        outcome["seconds"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    uncancelled = pitsil.reduce(p, orbit(1))
+    whole = time.perf_counter() - t0
+    thread = threading.Thread(target=work)
+    thread.start()
+    time.sleep(0.02)
+    token.cancel()
+    thread.join()
+    assert token.cancelled
+    assert outcome["result"] != "finished", outcome
+    assert "cancel" in outcome["result"].lower(), outcome
+    assert outcome["seconds"] < 0.8 * whole, (outcome, whole)
+    # Every entry point raises on a cancelled token, and the reducer still works after it.
+    for call in (
+        lambda: pitsil.reduce(p[:5000], orbit(0), cancel=token),
+        lambda: pitsil.preview(p[:5000], orbit(0), cancel=token),
+        lambda: reducer.preview(orbit(0), cancel=token),
+    ):
+        with pytest.raises(pitsil.Cancelled):
+            call()
+    assert np.array_equal(reducer.reduce(orbit(1)).selected, uncancelled.selected)
+    # An uncancelled token changes nothing.
+    assert np.array_equal(reducer.reduce(orbit(0), cancel=pitsil.CancelToken()).selected, full.selected)
+    with pytest.raises(TypeError, match="CancelToken"):
+        pitsil.reduce(p[:5000], orbit(0), cancel=True)

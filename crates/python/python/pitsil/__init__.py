@@ -21,6 +21,8 @@ import numpy as np
 from . import _pitsil
 
 __all__ = [
+    "CancelToken",
+    "Cancelled",
     "Cloud",
     "Preview",
     "Reducer",
@@ -281,6 +283,7 @@ def reduce(
     sil_tones: Sequence[float] = (1, 0.5, 0.25),
     seed: int = 0,
     range: bool = False,
+    cancel: Optional[CancelToken] = None,
 ) -> Reduction:
     """The Katz & Tal reduction of ``points`` seen from ``viewpoint``: pits, silhouettes, tones.
 
@@ -299,6 +302,8 @@ def reduce(
         sil_tones: fraction of each silhouette level kept; one per silhouette level.
         seed: seed of the per-point random draws (an integer 0 <= seed < 2**64).
         range: range data (one scan from one sensor at ``viewpoint``): V is every point.
+        cancel: a :class:`CancelToken`; cancelling it (from another thread) stops the reduction
+            within a few thousand hull insertions, which then raises :class:`Cancelled`.
 
     Returns:
         A :class:`Reduction`.
@@ -307,6 +312,7 @@ def reduce(
         ValueError: bad points, bad parameters (γv >= 0, e or tone out of range, a tone list of
             another length than its divisors), or a degenerate cloud.
         TypeError: points or parameters that are not numbers.
+        Cancelled: ``cancel`` was cancelled before the reduction ended.
 
     Example:
         >>> import numpy as np, pitsil
@@ -325,8 +331,67 @@ def reduce(
         _as_array(points),
         _as_point(viewpoint, "viewpoint"),
         _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+        _native_token(cancel),
     )
     return _reduction(d)
+
+
+Cancelled = _pitsil.Cancelled
+Cancelled.__doc__ = """A reduction stopped because its :class:`CancelToken` was cancelled.
+
+Example:
+    >>> import pitsil
+    >>> issubclass(pitsil.Cancelled, Exception)
+    True
+"""
+Cancelled.__module__ = "pitsil"
+
+
+class CancelToken:
+    """A flag that stops the reductions it is given (``cancel=`` of :func:`reduce`,
+    :func:`preview` and the :class:`Reducer`'s methods), for a view the user has left.
+
+    Cancel it from another thread while the reduction runs (the GIL is released meanwhile): the
+    reduction stops before its next hull or within a few thousand insertions of the current one
+    and raises :class:`Cancelled`. A cancelled token stays cancelled; use a new one per view.
+
+    Example:
+        >>> import numpy as np, pitsil
+        >>> token = pitsil.CancelToken()
+        >>> token.cancel()
+        >>> token.cancelled
+        True
+        >>> cube = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+        >>> try:
+        ...     pitsil.reduce(cube, [0.5, 0.5, 5.0], cancel=token)
+        ... except pitsil.Cancelled:
+        ...     print("cancelled")
+        cancelled
+    """
+
+    def __init__(self) -> None:
+        self._native = _pitsil.CancelToken()
+
+    def cancel(self) -> None:
+        """Asks every reduction holding this token to stop."""
+        self._native.cancel()
+
+    @property
+    def cancelled(self) -> bool:
+        """Whether :meth:`cancel` was called."""
+        return bool(self._native.is_cancelled())
+
+    def __repr__(self) -> str:
+        return f"CancelToken(cancelled={self.cancelled})"
+
+
+def _native_token(cancel: Optional[CancelToken]) -> Any:
+    """The native token of ``cancel=`` (None for none)."""
+    if cancel is None:
+        return None
+    if not isinstance(cancel, CancelToken):
+        raise TypeError(f"cancel must be a pitsil.CancelToken or None, got {cancel!r}")
+    return cancel._native
 
 
 def _reduce_options(
@@ -448,6 +513,7 @@ def preview(
     sil_tones: Sequence[float] = (1, 0.5, 0.25),
     seed: int = 0,
     range: bool = False,
+    cancel: Optional[CancelToken] = None,
 ) -> Preview:
     """A quick preview of :func:`reduce`: the reduction of a seeded 1/``factor`` subsample.
 
@@ -480,6 +546,7 @@ def preview(
         _as_point(viewpoint, "viewpoint"),
         _factor(factor),
         _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+        _native_token(cancel),
     )
     return _preview(d)
 
@@ -542,6 +609,7 @@ class Reducer:
         sil_tones: Sequence[float] = (1, 0.5, 0.25),
         seed: int = 0,
         range: bool = False,
+        cancel: Optional[CancelToken] = None,
     ) -> Reduction:
         """:func:`reduce` of the reducer's points from ``viewpoint`` (the same arguments).
 
@@ -554,6 +622,7 @@ class Reducer:
         d = self._native.reduce(
             _as_point(viewpoint, "viewpoint"),
             _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+            _native_token(cancel),
         )
         return _reduction(d)
 
@@ -569,6 +638,7 @@ class Reducer:
         sil_tones: Sequence[float] = (1, 0.5, 0.25),
         seed: int = 0,
         range: bool = False,
+        cancel: Optional[CancelToken] = None,
     ) -> Preview:
         """:func:`preview` of the reducer's points from ``viewpoint`` (the same arguments); the
         subsample's reducer is kept while ``factor`` and ``seed`` stay the same.
@@ -587,6 +657,7 @@ class Reducer:
             _as_point(viewpoint, "viewpoint"),
             _factor(factor),
             _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
+            _native_token(cancel),
         )
         return _preview(d)
 

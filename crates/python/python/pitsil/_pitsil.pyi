@@ -39,6 +39,7 @@ def reduce(
     points: npt.NDArray[np.float64],
     viewpoint: Tuple[float, float, float],
     options: ReduceArgs,
+    cancel: Optional[CancelToken],
 ) -> Dict[str, Any]:
     """The reduction's fields as a dict (see ``pitsil.reduce``)."""
 
@@ -47,8 +48,19 @@ def preview(
     viewpoint: Tuple[float, float, float],
     factor: int,
     options: ReduceArgs,
+    cancel: Optional[CancelToken],
 ) -> Dict[str, Any]:
     """The preview's fields as a dict, its reduction as a dict (see ``pitsil.preview``)."""
+
+class Cancelled(Exception):
+    """A reduction stopped by its token (see ``pitsil.Cancelled``)."""
+
+class CancelToken:
+    """A flag that stops reductions (see ``pitsil.CancelToken``)."""
+
+    def __init__(self) -> None: ...
+    def cancel(self) -> None: ...
+    def is_cancelled(self) -> bool: ...
 
 class Reducer:
     """A cloud held for reductions from successive viewpoints (see ``pitsil.Reducer``)."""
@@ -60,6 +72,7 @@ class Reducer:
         self,
         viewpoint: Tuple[float, float, float],
         options: ReduceArgs,
+        cancel: Optional[CancelToken],
     ) -> Dict[str, Any]:
         """The reduction's fields as a dict (see ``pitsil.Reducer.reduce``)."""
     def preview(
@@ -67,6 +80,7 @@ class Reducer:
         viewpoint: Tuple[float, float, float],
         factor: int,
         options: ReduceArgs,
+        cancel: Optional[CancelToken],
     ) -> Dict[str, Any]:
         """The preview's fields as a dict (see ``pitsil.Reducer.preview``)."""
 
