@@ -4,7 +4,8 @@
 //! (`python/pitsil/__init__.py`) has already checked and converted (shape, dtype, finiteness,
 //! naming the first bad row), copies them, releases the GIL while the core works, and returns
 //! numpy arrays. Errors become Python exceptions: bad input `ValueError`, unreadable files
-//! `ValueError`/`OSError`, internal failures `RuntimeError`. Nothing here can panic on input.
+//! `ValueError`/`OSError`, a cancelled reduction `pitsil.Cancelled`, internal failures
+//! `RuntimeError`. Nothing here can panic on input.
 
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
