@@ -274,8 +274,6 @@ fn _pitsil(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tpo, m)?)?;
     m.add_function(wrap_pyfunction!(auto_gamma, m)?)?;
     m.add_function(wrap_pyfunction!(hull, m)?)?;
-    m.add_function(wrap_pyfunction!(reduce::reduce, m)?)?;
-    m.add_function(wrap_pyfunction!(reduce::preview, m)?)?;
     m.add_class::<reduce::Reducer>()?;
     m.add_class::<reduce::CancelToken>()?;
     m.add("Cancelled", m.py().get_type::<reduce::Cancelled>())?;

@@ -1,12 +1,11 @@
-//! The reduction's bindings: `reduce`, `preview` and the `Reducer` class that keeps a cloud
-//! between views (`pitsil_core::reduce::CloudReducer`).
+//! The reduction's bindings: the `Reducer` class over `pitsil_core::reduce::CloudReducer`
+//! (`pitsil.reduce` and `pitsil.preview` are a reducer's first call), and `CancelToken`.
 
 use crate::{point3, points_of, reduce_err};
 use numpy::{IntoPyArray, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pitsil_core::cancel::CancelToken as CoreToken;
-use pitsil_core::progressive::reduce_preview_with;
 use pitsil_core::progressive::Preview;
-use pitsil_core::reduce::{reduce_with, CloudReducer, Control};
+use pitsil_core::reduce::{CloudReducer, Control};
 use pitsil_core::{GammaChoice, Level, ReduceOptions, Reduction};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
@@ -112,47 +111,6 @@ fn preview_dict<'py>(py: Python<'py>, p: Preview) -> PyResult<Bound<'py, PyDict>
     d.set_item("selected", p.selected_indices.into_pyarray(py))?;
     d.set_item("reduction", reduction_dict(py, p.reduction)?)?;
     Ok(d)
-}
-
-/// The Katz-Tal reduction; returns a dict of the `Reduction` fields.
-#[pyfunction]
-pub(crate) fn reduce<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    viewpoint: [f64; 3],
-    options: OptionArgs,
-    cancel: Option<PyRef<'py, CancelToken>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let pts = points_of(&points)?;
-    let vp = point3("viewpoint", viewpoint)?;
-    let o = self::options(options)?;
-    let token = token_of(cancel);
-    let r = py
-        .detach(|| reduce_with(&pts, vp, &o, &control(token.as_ref())))
-        .map_err(reduce_err)?;
-    reduction_dict(py, r)
-}
-
-/// The preview of a view on the seeded 1/`factor` subsample; returns a dict of the `Preview`
-/// fields.
-#[pyfunction]
-pub(crate) fn preview<'py>(
-    py: Python<'py>,
-    points: PyReadonlyArray2<'py, f64>,
-    viewpoint: [f64; 3],
-    factor: usize,
-    options: OptionArgs,
-    cancel: Option<PyRef<'py, CancelToken>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let pts = points_of(&points)?;
-    let vp = point3("viewpoint", viewpoint)?;
-    let factor = factor_of(factor)?;
-    let o = self::options(options)?;
-    let token = token_of(cancel);
-    let p = py
-        .detach(|| reduce_preview_with(&pts, vp, &o, factor, &control(token.as_ref())))
-        .map_err(reduce_err)?;
-    preview_dict(py, p)
 }
 
 /// One cloud reduced from successive viewpoints, with what does not depend on the view kept

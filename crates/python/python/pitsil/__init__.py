@@ -327,8 +327,8 @@ def reduce(
         >>> bool((pitsil.reduce(bumpy, [0, 0, 5], seed=1).selected == out.selected).all())  # seeded
         True
     """
-    d = _pitsil.reduce(
-        _as_array(points),
+    # A reducer's first view is the whole reduction (pitsil_core::reduce is the same call).
+    d = _pitsil.Reducer(_as_array(points)).reduce(
         _as_point(viewpoint, "viewpoint"),
         _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),
         _native_token(cancel),
@@ -541,8 +541,7 @@ def preview(
         >>> 0.5 < p.kept_fraction() / (len(full) / len(bumpy)) < 2
         True
     """
-    d = _pitsil.preview(
-        _as_array(points),
+    d = _pitsil.Reducer(_as_array(points)).preview(
         _as_point(viewpoint, "viewpoint"),
         _factor(factor),
         _reduce_options(gamma_v, pit_e, tones, sil_e, sil_tones, seed, range),

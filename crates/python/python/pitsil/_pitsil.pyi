@@ -35,23 +35,6 @@ def hull(
 ) -> Tuple[npt.NDArray[np.uint32], Optional[npt.NDArray[np.uint32]]]:
     """Hull vertices and, when asked for, triangles (see ``pitsil.hull``)."""
 
-def reduce(
-    points: npt.NDArray[np.float64],
-    viewpoint: Tuple[float, float, float],
-    options: ReduceArgs,
-    cancel: Optional[CancelToken],
-) -> Dict[str, Any]:
-    """The reduction's fields as a dict (see ``pitsil.reduce``)."""
-
-def preview(
-    points: npt.NDArray[np.float64],
-    viewpoint: Tuple[float, float, float],
-    factor: int,
-    options: ReduceArgs,
-    cancel: Optional[CancelToken],
-) -> Dict[str, Any]:
-    """The preview's fields as a dict, its reduction as a dict (see ``pitsil.preview``)."""
-
 class Cancelled(Exception):
     """A reduction stopped by its token (see ``pitsil.Cancelled``)."""
 
