@@ -1,6 +1,9 @@
 //! Progressive reduction on the shared models: a preview of a 1/16 subsample keeps a fraction
 //! of its points within 25% of the fraction the full reduction keeps, from the default view and
-//! two others, with the default options.
+//! two others, with the default options. The TSDF fragment `open3d_frag_115.ply` is the case
+//! that needs the preview's pit levels to read the full cloud's noise
+//! (`gamma::subsample_pit_boost`): its full reduction's pits are mostly relief of 1–4 spacings,
+//! which a 1/16 subsample reads only with exponents about 6 times stronger.
 
 use pitsil_core::progressive::reduce_preview;
 use pitsil_core::{DVec3, ReduceOptions};
@@ -14,15 +17,6 @@ const MODELS: [&str; 6] = [
     "libe57_bunnyDouble.e57",
     "pmp_armadillo_low.xyz",
 ];
-
-/// The models whose 25% bound is only reported, not asserted. `open3d_frag_115.ply` (a TSDF
-/// fragment): its noise is small against its spacing (ρ ≈ 0.02), so the noise cap on the pit
-/// exponents does not bind, yet from 1.5 diagonals its two strongest pit levels read that noise
-/// (points about 1.2σ behind their neighbours drop at the strongest): the full cloud keeps
-/// 17–58%, nearly all of it pits of those levels, which its 1/16 subsample does not read (its
-/// spacing is four times larger, so a point must lie sixteen times deeper to drop; it keeps
-/// 1–16%).
-const REPORTED_ONLY: [&str; 1] = ["open3d_frag_115.ply"];
 
 /// `--view AZ,EL,1.5` of the CLI: around the bounding-box centre at 1.5 diagonals, azimuth 0 and
 /// elevation 0 looking from +Z, azimuth 90 from +X, elevation 90 from +Y.
@@ -73,7 +67,7 @@ fn a_sixteenth_preview_keeps_about_the_full_fraction() {
                 preview.kept_fraction(),
                 preview.subsample.len()
             );
-            if !REPORTED_ONLY.contains(&model) && (ratio - 1.0).abs() > 0.25 {
+            if (ratio - 1.0).abs() > 0.25 {
                 misses.push(format!("{model} view {az},{el}: ratio {ratio:.3}"));
             }
         }

@@ -508,7 +508,11 @@ async function runPreview(request) {
   const options = readOptions();
   await ensurePreviewSubsample(String(BigInt(options.seed)));
   const { indices, factor } = state.preview;
-  const r = await state.previewPool.reduce(request.viewpoint, options);
+  // The pit levels of the subsample read the full cloud's noise, as `pitsil reduce --preview`.
+  const { noiseScale } = await state.pool.loaded;
+  const n = state.cloud.positions.length / 3;
+  const subsampleOf = { noiseScale, factor: n / indices.length };
+  const r = await state.previewPool.reduce(request.viewpoint, { ...options, subsampleOf });
   const map = (sub) => {
     const out = new Uint32Array(sub.length);
     for (let k = 0; k < sub.length; k++) out[k] = indices[sub[k]];

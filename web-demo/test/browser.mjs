@@ -197,6 +197,10 @@ try {
       previews.push(r.preview.latencyMs);
       fulls.push(r.full.latencyMs);
       same(`live: full result from ${v.join(',')} equals pitsil reduce --seed ${L.seed}`, r.indices, L.cli[v.join(',')]);
+      if (L.cliPreview[v.join(',')]) {
+        const pv = await page.evaluate(() => Array.from(window.pitsil.state.lastPreview.fileSelected));
+        same(`live: preview from ${v.join(',')} equals pitsil reduce --preview ${L.previewFactor} --seed ${L.seed}`, pv, L.cliPreview[v.join(',')]);
+      }
       const st = await page.$eval('#status', (s) => ({ ...s.dataset, text: s.textContent }));
       if (st.stage !== 'full' || st.viewpoint !== v.join(',') || Number(st.selected) !== r.indices.length ||
           !(Number(st.latencyMs) > 0) || !/Full result/.test(st.text)) {

@@ -120,6 +120,12 @@ const live = { file: liveFile, n: LIVE_N, seed: '5', moves: [moveA, moveB], burs
 for (const [tag, v] of [['a', moveA], ['b', moveB], ['burst', burst[burst.length - 1]]]) {
   live.cli[v.join(',')] = cliIndices(liveFile, v.join(','), ['--seed=5'], `live-${tag}`);
 }
+// The demo's preview factor for LIVE_N points (main.js's previewFactor: 16, doubled until at
+// most 32,768 points remain) and the CLI's preview from the first move.
+let liveFactor = 16;
+while (Math.ceil(LIVE_N / liveFactor) > 32768) liveFactor *= 2;
+live.previewFactor = liveFactor;
+live.cliPreview = { [moveA.join(',')]: cliIndices(liveFile, moveA.join(','), ['--seed=5', `--preview=${liveFactor}`], 'live-a-preview') };
 
 fs.writeFileSync(path.join(outDir, 'cases.json'), JSON.stringify({
   dist: path.resolve(here, '../dist'), dataDir, screenshot: path.join(outDir, 'screenshot.png'), cases, live,

@@ -234,8 +234,9 @@ pub struct ReduceArgs {
     #[arg(long)]
     pub json: bool,
     /// Reduce only the preview subsample, 1/F of the points (the same points for every view,
-    /// drawn by --seed), with γv and levels chosen for its own density, as the web demo's
-    /// live previews: records outside it are not selected. 1 reduces the whole cloud.
+    /// drawn by --seed), with γv and levels chosen for its own density (the pit levels reading
+    /// the whole cloud's noise), as the web demo's live previews: records outside it are not
+    /// selected. 1 reduces the whole cloud.
     #[arg(long, default_value_t = 1, value_name = "F")]
     pub preview: usize,
 }

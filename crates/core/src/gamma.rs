@@ -133,6 +133,31 @@
 //! without the floor, two more clean nefertiti views miss.
 //! The pit cap (previous section) undoes the factor to recover `δ`.
 //!
+//! # Noise: previews
+//!
+//! A preview reduces a 1/`F` subsample as a cloud of its own ([`crate::progressive`]): γv
+//! follows its density, and the pit levels keep their exponents, which is right for what they
+//! are meant to read (concavities of radius below ~`|γp|·r`, resolved at either density). The
+//! noise is another matter. The subsample's spacing is `√F` times larger, so at a fixed
+//! exponent the depth `ε*` that drops a point grows `F` times, while the residual grows only
+//! `√F·ρ_sub/ρ` times (`ρ`, `ρ_sub` the two clouds' noise ratios; 1 for white noise): the
+//! subsample's levels read the noise `b = √F·ρ/ρ_sub` times less deeply than the full cloud's.
+//! On a noisy cloud whose full reduction keeps noise pits, the preview then shows far fewer: a
+//! TSDF fragment (`open3d_frag_115`, relief of 1–4 spacings) kept 0.05–0.28 of the full
+//! reduction's fraction in its 1/16 preview. So a preview's pit exponents are multiplied by
+//! `b^w` ([`subsample_pit_boost`], `w` the full cloud's
+//! [`NoiseScale::noise_weight`](crate::noise::NoiseScale::noise_weight): clean clouds get no
+//! boost), within the subsample's own noise cap ([`ReduceOptions::subsample_of`](crate::ReduceOptions::subsample_of)
+//! carries the full cloud's noise and `F`). Range data from its sensor is left out: its pits
+//! are mostly the bands beside depth edges, resolved at either density, and boosted previews of
+//! the shared range frames read them 1.2–1.3 times as often.
+//!
+//! The boost also reads more of the resolved concavities (its exponents are stronger), so a
+//! cloud whose residual counts as noise but whose pits are mostly shape gets a preview a little
+//! darker than its full result: on the scanned Nefertiti bust (growth 2.2, like the fragment's
+//! 2.7) the 1/16 preview keeps 1.2–1.3 times the full fraction, against 0.87–0.95 unboosted.
+//! Figures for the shared files are in `BENCHMARKS.md` ("Previews").
+//!
 //! ```
 //! use pitsil_core::{gamma::auto_gamma, DVec3};
 //! // 20,000 points on a unit sphere seen from 5 units away.
@@ -167,8 +192,8 @@ mod noise_aware;
 
 pub use front::{front_sampling, FrontSampling, FRONT_SLOPE, POINTS_PER_CELL};
 pub use noise_aware::{
-    noise_aware_options, noise_aware_options_with, noise_weakening, pit_noise_scale, NOISE_GAMMA_RAMP,
-    NOISE_GAMMA_WEAKENING, NOISE_PIT_K, REFERENCE_K,
+    noise_aware_options, noise_aware_options_with, noise_weakening, pit_noise_scale, subsample_pit_boost,
+    NOISE_GAMMA_RAMP, NOISE_GAMMA_WEAKENING, NOISE_PIT_K, REFERENCE_K,
 };
 
 use crate::noise::NoiseScale;

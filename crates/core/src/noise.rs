@@ -352,9 +352,21 @@ impl NoiseScale {
     /// assert!((half - 0.05).abs() < 1e-12, "{half}");
     /// ```
     pub fn noise_part(&self) -> f64 {
+        self.ratio * self.noise_weight()
+    }
+
+    /// The share `w` of the ratio that is noise: 1 at a growth up to [`NOISE_GROWTH`]`.0`, 0
+    /// from [`NOISE_GROWTH`]`.1` (and for an unknown growth), linear in between.
+    ///
+    /// ```
+    /// use pitsil_core::noise::NoiseScale;
+    /// assert_eq!(NoiseScale { ratio: 0.2, coarse_ratio: 0.06 }.noise_weight(), 1.0);
+    /// assert_eq!(NoiseScale { ratio: 0.1, coarse_ratio: 0.1375 }.noise_weight(), 0.5);
+    /// assert_eq!(NoiseScale { ratio: 0.1, coarse_ratio: 0.0 }.noise_weight(), 0.0);
+    /// ```
+    pub fn noise_weight(&self) -> f64 {
         let (lo, hi) = NOISE_GROWTH;
-        let w = ((hi - self.growth()) / (hi - lo)).clamp(0.0, 1.0);
-        self.ratio * w
+        ((hi - self.growth()) / (hi - lo)).clamp(0.0, 1.0)
     }
 }
 

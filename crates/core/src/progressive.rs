@@ -4,8 +4,9 @@
 //! The subsample is a prefix of a seeded permutation of the point indices, so it is the same
 //! for every viewpoint, thread count and platform: while a user orbits, previews of consecutive
 //! views are drawn from the same points and do not flicker. [`reduce_preview`] reduces the
-//! subsample as a cloud of its own (an automatic γv is chosen for the subsample's density), and
-//! maps its selection to the full cloud's indices; the full result is [`crate::reduce()`]'s.
+//! subsample as a cloud of its own (an automatic γv is chosen for the subsample's density, and
+//! its pit levels read the full cloud's noise: [`SubsampleOf`]), and maps its selection to the
+//! full cloud's indices; the full result is [`crate::reduce()`]'s.
 //! For the views of an orbit, [`CloudReducer::preview`](crate::reduce::CloudReducer::preview)
 //! gives the same previews from a reducer of the subsample that it keeps between views.
 //!
@@ -17,6 +18,7 @@
 //! assert_eq!(subset, preview_indices(1000, 16, 0));
 //! ```
 
+use crate::noise::NoiseScale;
 use crate::operators::OperatorError;
 use crate::reduce::{reduce_with, Control, ReduceError, ReduceOptions, Reduction};
 use crate::rng::uniform;
@@ -56,6 +58,44 @@ pub fn preview_indices(n: usize, factor: usize, seed: u64) -> Vec<u32> {
     let mut out: Vec<u32> = keyed.into_iter().map(|(_, i)| i).collect();
     out.sort_unstable();
     out
+}
+
+/// The cloud that a preview subsample was drawn from, as the subsample's pit levels read it
+/// ([`ReduceOptions::subsample_of`], [`crate::gamma::subsample_pit_boost`]).
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, progressive::SubsampleOf, DVec3};
+/// let cloud: Vec<DVec3> = (0..1600).map(|i| DVec3::new((i % 40) as f64, (i / 40) as f64, 0.0)).collect();
+/// let of = SubsampleOf::of(&cloud, 100);
+/// assert_eq!((of.noise, of.factor), (NoiseScale::of(&cloud), 16.0));
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SubsampleOf {
+    /// The full cloud's noise at two scales ([`NoiseScale::of`]).
+    pub noise: NoiseScale,
+    /// Points of the full cloud per point of the subsample (`n / m`, at least 1).
+    pub factor: f64,
+}
+
+impl SubsampleOf {
+    /// The cloud `points`, for a subsample of `m` of its points.
+    pub fn of(points: &[DVec3], m: usize) -> Self {
+        Self::measured(NoiseScale::of(points), points.len(), m)
+    }
+
+    /// A cloud of `n` points whose noise is `noise` (measured already), for a subsample of `m`
+    /// of its points.
+    ///
+    /// ```
+    /// use pitsil_core::{noise::NoiseScale, progressive::SubsampleOf};
+    /// assert_eq!(SubsampleOf::measured(NoiseScale::default(), 1000, 63).factor, 1000.0 / 63.0);
+    /// ```
+    pub fn measured(noise: NoiseScale, n: usize, m: usize) -> Self {
+        SubsampleOf {
+            noise,
+            factor: (n as f64 / m.max(1) as f64).max(1.0),
+        }
+    }
 }
 
 /// A preview: the reduction of the preview subsample, and its selection in the full cloud.
@@ -108,9 +148,11 @@ impl Preview {
 }
 
 /// The preview of the view from `viewpoint`: [`crate::reduce()`] of the subsample
-/// [`preview_indices`]`(points.len(), factor, options.seed)` with `options` (so an automatic γv
-/// and the levels tied to it are those of the subsample's own density; the tone draws are the
-/// subsample's, by position in it), its selection mapped to indices into `points`.
+/// [`preview_indices`]`(points.len(), factor, options.seed)` with `options` and
+/// [`ReduceOptions::subsample_of`] set to the cloud (so an automatic γv and the levels tied to
+/// it are those of the subsample's own density, with pit levels that read the cloud's noise,
+/// [`crate::gamma`], "Noise: previews"; the tone draws are the subsample's, by position in it),
+/// its selection mapped to indices into `points`.
 ///
 /// A `factor` of 0 or 1 previews the whole cloud (the same selection as [`crate::reduce()`]).
 ///
@@ -161,8 +203,16 @@ pub fn reduce_preview_with(
 ) -> Result<Preview, ReduceError> {
     let subsample = preview_indices(points.len(), factor, options.seed);
     let sub = subsample_points(points, &subsample);
+    let options = &with_subsample_of(options, || SubsampleOf::of(points, subsample.len()));
     let reduction = reduce_with(&sub, viewpoint, options, control);
     preview_of(subsample, reduction)
+}
+
+/// `options` for a preview subsample of the cloud `of()` (measured only when the pit levels read
+/// the noise, see [`SubsampleOf`]).
+pub(crate) fn with_subsample_of(options: &ReduceOptions, of: impl FnOnce() -> SubsampleOf) -> ReduceOptions {
+    let of = options.reads_noise().then(of);
+    options.clone().with_subsample_of(of)
 }
 
 /// The points of `points` at the indices `subsample`, in its order.

@@ -26,6 +26,20 @@ export interface ReduceOptions {
   silTones?: ArrayLike<number>;
   /** Range data, one scan from one sensor (`--range`): V is every point. */
   range?: boolean;
+  /**
+   * The points are a preview subsample of a larger cloud (the CLI's `--preview`): that cloud's
+   * `noiseScale` and `factor`, its points per subsample point (at least 1). With the automatic
+   * γv the pit levels then read that cloud's noise, as the full reduction's do.
+   */
+  subsampleOf?: SubsampleOf | null;
+}
+
+/** The cloud a preview subsample was drawn from (`ReduceOptions.subsampleOf`). */
+export interface SubsampleOf {
+  /** `noiseScale(xyz)` of the full cloud: `[ratio, coarseRatio]`. */
+  noiseScale: ArrayLike<number>;
+  /** Points of the full cloud per point of the subsample, n / m. */
+  factor: number;
 }
 
 /** The result of a reduction; indices are positions in the `xyz` given. */
@@ -174,6 +188,32 @@ export function readCloud(fileName: string, bytes: Uint8Array): LoadedCloud;
  * ```
  */
 export function previewIndices(n: number, factor: number, seed?: number | bigint | string): Uint32Array;
+/**
+ * The cloud's noise at two scales, `[ratio, coarseRatio]`, which the automatic γv and pit levels
+ * read. A preview subsample reduced on its own passes the full cloud's as `subsampleOf`.
+ *
+ * @example
+ * ```js
+ * import assert from 'node:assert/strict';
+ * import { init, noiseScale, previewIndices, reduce } from 'pitsil';
+ * await init();
+ * // A bumpy sphere of 16,000 points and its 1/16 preview, reduced on its own.
+ * const n = 16000, xyz = new Float64Array(3 * n);
+ * for (let i = 0; i < n; i++) {
+ *   const t = i * 2.399963, z = 1 - 2 * (i + 0.5) / n, r = Math.sqrt(1 - z * z) * (1 + 0.05 * Math.sin(7 * t));
+ *   xyz.set([r * Math.cos(t), r * Math.sin(t), z], 3 * i);
+ * }
+ * const sub = previewIndices(n, 16);
+ * const subXyz = new Float64Array(3 * sub.length);
+ * sub.forEach((i, k) => subXyz.set(xyz.subarray(3 * i, 3 * i + 3), 3 * k));
+ * const [ratio, coarseRatio] = noiseScale(xyz);
+ * assert.ok(ratio >= 0 && coarseRatio >= 0);
+ * const preview = reduce(subXyz, [0, 0, 5], { subsampleOf: { noiseScale: [ratio, coarseRatio], factor: n / sub.length } });
+ * assert.ok(preview.selectedIndices.length > 0);
+ * assert.throws(() => reduce(subXyz, [0, 0, 5], { subsampleOf: { noiseScale: [ratio, coarseRatio], factor: 0.5 } }), /factor of at least 1/);
+ * ```
+ */
+export function noiseScale(xyz: Xyz): [number, number];
 /**
  * The core's default options (what `pitsil reduce` uses without flags).
  *

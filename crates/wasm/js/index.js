@@ -107,6 +107,17 @@ export function previewIndices(n, factor, seed = 0) {
 }
 
 /**
+ * The cloud's noise at two scales, `[ratio, coarseRatio]`, which the automatic γv and pit levels
+ * read. A preview subsample reduced on its own (another array, another worker) reads the full
+ * cloud's: pass `{ subsampleOf: { noiseScale: noiseScale(xyz), factor: n / m } }` with its
+ * options, as the CLI's `--preview` does.
+ */
+export function noiseScale(xyz) {
+  needInit();
+  return using([() => cloudOf(xyz)], (cloud) => Array.from(cloud.noiseScale()));
+}
+
+/**
  * The core's default options, as a plain object of the shape `reduce` takes (what the CLI uses
  * without flags): `gammaV` is "auto" for the automatic choice.
  */

@@ -4,7 +4,7 @@
 import { Cloud, Options } from './pitsil.js';
 
 /** The keys of the options object of `reduce`. */
-const REDUCE_KEYS = ['seed', 'gammaV', 'pitE', 'tones', 'silE', 'silTones', 'range'];
+const REDUCE_KEYS = ['seed', 'gammaV', 'pitE', 'tones', 'silE', 'silTones', 'range', 'subsampleOf'];
 
 /** Throws unless `o` is undefined or an object whose keys are all in `keys`. */
 export function checkKeys(what, o, keys) {
@@ -97,6 +97,13 @@ export function optionsOf(options) {
     opts.setSeed(seedOf(o.seed === undefined ? 0 : o.seed));
     if (o.range !== undefined && typeof o.range !== 'boolean') throw new Error(`options.range must be true or false, not ${describe(o.range)}`);
     opts.setRange(o.range === true);
+    if (o.subsampleOf !== undefined && o.subsampleOf !== null) {
+      const of = checkKeys('options.subsampleOf', o.subsampleOf, ['noiseScale', 'factor']);
+      const ns = of.noiseScale === undefined ? undefined : numbers('subsampleOf.noiseScale', of.noiseScale);
+      if (!ns || ns.length !== 2) throw new Error(`options.subsampleOf.noiseScale must be [ratio, coarseRatio] (noiseScale() of the full cloud), not ${describe(of.noiseScale)}`);
+      if (typeof of.factor !== 'number') throw new Error(`options.subsampleOf.factor must be a number >= 1 (full points per subsample point), not ${describe(of.factor)}`);
+      opts.setSubsampleOf(ns[0], ns[1], of.factor);
+    }
     opts.validate();
     return opts;
   } catch (e) {

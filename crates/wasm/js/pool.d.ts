@@ -58,11 +58,11 @@ export class Pool {
   /** Number of workers. */
   readonly size: number;
   /** The promise of the latest `load` (null before the first). */
-  readonly loaded: Promise<{ count: number }> | null;
+  readonly loaded: Promise<{ count: number; noiseScale: [number, number] }> | null;
   /** How many workers were replaced because their reduction was cancelled. */
   readonly restarts: number;
-  /** Copies the points into every worker. */
-  load(xyz: Xyz): Promise<{ count: number }>;
+  /** Copies the points into every worker; resolves to their count and `noiseScale` (measured at load). */
+  load(xyz: Xyz): Promise<{ count: number; noiseScale: [number, number] }>;
   /** The reduction of the loaded points; equals `reduce(xyz, viewpoint, options)`. */
   reduce(
     viewpoint: Viewpoint,

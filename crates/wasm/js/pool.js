@@ -139,7 +139,8 @@ export class Pool {
 
   /**
    * Copies the points (Float64Array or Float32Array, x, y, z interleaved) into every worker;
-   * reductions after this call use them. Resolves to `{ count }`.
+   * reductions after this call use them. Resolves to `{ count, noiseScale }` (the cloud's
+   * `noiseScale`, measured by a worker at load).
    */
   load(xyz) {
     try {
@@ -155,7 +156,7 @@ export class Pool {
       try {
         const r = await Promise.all(this.#slots.map((_, i) => this.#call(i, { op: 'load', positions })));
         this.#noiseScale = r[0].noiseScale;
-        return { count: r[0].count };
+        return { count: r[0].count, noiseScale: Array.from(r[0].noiseScale) };
       } catch (e) {
         this.#positions = null;
         throw e;

@@ -5,7 +5,8 @@ use pitsil_core::{GammaChoice, Level, ReduceOptions};
 use wasm_bindgen::prelude::*;
 
 /// Options of a reduction (the CLI's `--gamma-v`, `--pit-e`, `--tones`, `--sil-e`,
-/// `--sil-tones`, `--seed`, `--range`); the core's defaults until set.
+/// `--sil-tones`, `--seed`, `--range`, and for a preview subsample the cloud it was drawn
+/// from); the core's defaults until set.
 #[wasm_bindgen]
 #[derive(Clone, Debug)]
 pub struct Options {
@@ -90,6 +91,17 @@ impl Options {
     #[wasm_bindgen(js_name = setRange)]
     pub fn set_range(&mut self, range: bool) {
         self.inner.range = range;
+    }
+
+    /// The points reduced are a preview subsample of a cloud whose noise is `[ratio,
+    /// coarse_ratio]` ([`crate::Cloud::noise_scale`] of that cloud), `factor` times as many
+    /// points (`pitsil_core::ReduceOptions::subsample_of`); [`Options::validate`] checks it.
+    #[wasm_bindgen(js_name = setSubsampleOf)]
+    pub fn set_subsample_of(&mut self, ratio: f64, coarse_ratio: f64, factor: f64) {
+        self.inner.subsample_of = Some(pitsil_core::progressive::SubsampleOf {
+            noise: pitsil_core::noise::NoiseScale { ratio, coarse_ratio },
+            factor,
+        });
     }
 
     /// γv: the number set, or `undefined` for the automatic choice.

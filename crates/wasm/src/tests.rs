@@ -166,3 +166,40 @@ fn split_equals_reduce() {
     }
     assert!(noisy_differs, "the noisy cloud should weaken the pit levels");
 }
+
+#[test]
+fn a_subsample_given_its_cloud_reduces_as_the_core_preview() {
+    // A noisy bumpy sphere: the noise does not grow with the spacing, so the preview's pit
+    // levels read the full cloud's noise.
+    let u = |i: usize| pitsil_core::rng::uniform(5, i as u64);
+    let full: Vec<DVec3> = bumpy_sphere(40_000)
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| p * (1.0 + 0.01 * (u(3 * i) + u(3 * i + 1) + u(3 * i + 2) - 1.5)))
+        .collect();
+    let vp = DVec3::new(0.3, 0.2, 5.0);
+    let mut o = Options::new();
+    o.set_seed(4);
+    let core_preview = pitsil_core::progressive::reduce_preview(&full, vp, o.core(), 16).unwrap();
+    let sub: Vec<DVec3> = core_preview.subsample.iter().map(|&i| full[i as usize]).collect();
+    let [ratio, coarse] = Cloud::from_points(full.clone()).noise_scale()[..] else {
+        panic!("two numbers")
+    };
+    let alone = Cloud::from_points(sub.clone()).try_reduce(vp, &o).unwrap();
+    o.set_subsample_of(ratio, coarse, full.len() as f64 / sub.len() as f64);
+    let mut c = Cloud::from_points(sub);
+    let whole = c.try_reduce(vp, &o).unwrap();
+    assert_eq!(whole.core(), &core_preview.reduction);
+    assert_ne!(whole.core().selected_indices, alone.core().selected_indices);
+    // The split pipeline of the pool's workers reads it too.
+    let g = core_reduce::resolve_gamma(c.points(), vp, o.core());
+    let v = c.try_visible_set(vp, g, &o).unwrap();
+    let sets: Vec<Vec<u32>> = (0..job_count(&o))
+        .map(|k| c.try_job_set(vp, g, &v, &o, k).unwrap())
+        .collect();
+    assert_eq!(c.try_combine(&o, g, &v, &sets).unwrap().core(), whole.core());
+    // A factor below 1 is refused.
+    o.set_subsample_of(ratio, coarse, 0.5);
+    let e = c.try_reduce(vp, &o).unwrap_err();
+    assert!(e.contains("factor of at least 1"), "{e}");
+}

@@ -4,6 +4,7 @@
 
 use super::AUTO_EXPONENT;
 use crate::noise::NoiseScale;
+use crate::progressive::SubsampleOf;
 use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
@@ -84,10 +85,41 @@ pub const NOISE_PIT_K: f64 = 0.1;
 /// assert!(s > 0.03 && s < 0.15, "{s}");
 /// ```
 pub fn pit_noise_scale(rho: f64, density: f64, weakest_pit: f64) -> f64 {
+    pit_scale_below(rho, density, weakest_pit, 1.0)
+}
+
+/// `min(ceiling, K·δ / (ρ·|γp|))`: [`pit_noise_scale`] with the ceiling `ceiling` instead of 1.
+fn pit_scale_below(rho: f64, density: f64, weakest_pit: f64, ceiling: f64) -> f64 {
     let delta = (density.abs() / REFERENCE_K).powf(1.0 / AUTO_EXPONENT);
-    let cap = NOISE_PIT_K * delta / rho;
-    if cap.is_finite() && cap < weakest_pit.abs() {
-        cap / weakest_pit.abs()
+    let cap = NOISE_PIT_K * delta / rho / weakest_pit.abs();
+    if cap.is_finite() {
+        cap.min(ceiling)
+    } else {
+        ceiling
+    }
+}
+
+/// The factor on the pit exponents of a subsample whose own noise ratio is `sub_ratio`, drawn
+/// from the cloud `of`, that makes its levels read the cloud's noise as the full cloud's
+/// levels read it ([`crate::gamma`], "Noise: previews"): `max(1, √F·ρ/ρ_sub)^w`, `F` the
+/// factor, `ρ` the full cloud's ratio and `w` its [`NoiseScale::noise_weight`] (1 for
+/// noise, 0 for the shape of a clean surface, which a subsample reads alike without it).
+///
+/// ```
+/// use pitsil_core::{gamma::subsample_pit_boost, noise::NoiseScale, progressive::SubsampleOf};
+/// // Noise whose residual hardly grows with the spacing (growth 2.7): at four times the
+/// // spacing the depth threshold of an exponent is 16 times deeper, the residual 2.7 times.
+/// let noisy = SubsampleOf { noise: NoiseScale { ratio: 0.0217, coarse_ratio: 0.0147 }, factor: 16.0 };
+/// let b = subsample_pit_boost(&noisy, 0.0147);
+/// assert!((b - 16.0 / 2.71).abs() < 0.05, "{b}");
+/// // A clean surface (growth 12): no boost.
+/// let clean = SubsampleOf { noise: NoiseScale { ratio: 0.01, coarse_ratio: 0.03 }, factor: 16.0 };
+/// assert_eq!(subsample_pit_boost(&clean, 0.03), 1.0);
+/// ```
+pub fn subsample_pit_boost(of: &SubsampleOf, sub_ratio: f64) -> f64 {
+    let b = of.factor.sqrt() * of.noise.ratio / sub_ratio;
+    if b.is_finite() && b > 1.0 {
+        b.powf(of.noise.noise_weight())
     } else {
         1.0
     }
@@ -113,13 +145,23 @@ pub fn noise_aware_options(points: &[DVec3], options: &ReduceOptions, gamma_v: f
 /// needed (automatic γv and at least one pit level), so that a caller holding one cloud
 /// measures it once.
 ///
+/// For a preview subsample (`options.subsample_of` set, `noise` the subsample's own) the
+/// factor may also exceed 1, up to [`subsample_pit_boost`]: the pit exponents grow so that
+/// the levels read the cloud's noise as the full cloud's levels read it (still capped by the
+/// subsample's own noise). A clean cloud's subsample gets no boost, nor does range data.
+///
 /// ```
-/// use pitsil_core::{gamma::noise_aware_options_with, noise::NoiseScale, ReduceOptions};
+/// use pitsil_core::{gamma::noise_aware_options_with, noise::NoiseScale, progressive::SubsampleOf, ReduceOptions};
 /// let o = ReduceOptions::default();
 /// assert_eq!(noise_aware_options_with(NoiseScale::default, &o, -1e-4), o);
 /// let noisy = NoiseScale { ratio: 0.2, coarse_ratio: 0.06 };
 /// assert_ne!(noise_aware_options_with(|| noisy, &o, -1.2e-5), o);
 /// assert_eq!(noise_aware_options_with(|| unreachable!(), &ReduceOptions::paper(), -1e-5), ReduceOptions::paper());
+/// // A preview subsample of a TSDF fragment (noise that hardly grows with the spacing).
+/// let sub = NoiseScale { ratio: 0.0147, coarse_ratio: 0.0 };
+/// let of = SubsampleOf { noise: NoiseScale { ratio: 0.0217, coarse_ratio: 0.0147 }, factor: 16.0 };
+/// let preview = noise_aware_options_with(|| sub, &o.clone().with_subsample_of(Some(of)), -1.4e-3);
+/// assert!(preview.pit_levels[0].e < o.pit_levels[0].e / 4.0);
 /// ```
 pub fn noise_aware_options_with(
     noise: impl FnOnce() -> NoiseScale,
@@ -135,8 +177,14 @@ pub fn noise_aware_options_with(
         let noise = noise();
         // The density γ behind γv (the noise weakening undone).
         let density = gamma_v * noise_weakening(&noise);
-        let scale = pit_noise_scale(noise.ratio, density, weakest);
-        if scale < 1.0 {
+        // Range data seen from its sensor is left out: its pits are mostly the bands beside depth
+        // edges, which a subsample resolves (boosted, it reads them 1.2-1.3 times as often).
+        let ceiling = match options.subsample_of {
+            Some(of) if !options.range => subsample_pit_boost(&of, noise.ratio),
+            _ => 1.0,
+        };
+        let scale = pit_scale_below(noise.ratio, density, weakest, ceiling);
+        if scale != 1.0 {
             for l in &mut out.pit_levels {
                 l.e /= scale;
             }

@@ -1,6 +1,8 @@
-//! The cascade's options: γv, the pit and silhouette levels, the seed, range mode.
+//! The cascade's options: γv, the pit and silhouette levels, the seed, range mode, and the
+//! cloud a preview subsample was drawn from.
 
 use super::ReduceError;
+use crate::progressive::SubsampleOf;
 
 /// One level of the cascade: the divisor `e` (pits) or `s` (silhouettes) and its tone.
 ///
@@ -105,6 +107,11 @@ pub struct ReduceOptions {
     pub range: bool,
     /// Run the independent level hulls in parallel (needs the `parallel` feature; same result).
     pub parallel: bool,
+    /// The cloud being reduced is a preview subsample of a larger cloud, this one: with the
+    /// automatic γv its pit levels read that cloud's noise
+    /// ([`crate::gamma::noise_aware_options_with`]). [`crate::progressive::reduce_preview`] and
+    /// [`CloudReducer::preview`](super::CloudReducer::preview) set it; `None` by default.
+    pub subsample_of: Option<SubsampleOf>,
 }
 
 impl Default for ReduceOptions {
@@ -116,6 +123,7 @@ impl Default for ReduceOptions {
             seed: 0,
             range: false,
             parallel: true,
+            subsample_of: None,
         }
     }
 }
@@ -197,7 +205,29 @@ impl ReduceOptions {
         self
     }
 
-    /// Checks every parameter: γv < 0, 0 < e, s ≤ 1, 0 ≤ tone ≤ 1, at most 255 levels each.
+    /// Sets the cloud that the reduced points are a preview subsample of (for a subsample
+    /// held apart from its cloud, such as in another worker; [`crate::progressive`]).
+    ///
+    /// ```
+    /// use pitsil_core::{noise::NoiseScale, progressive::SubsampleOf, ReduceOptions};
+    /// let of = SubsampleOf { noise: NoiseScale { ratio: 0.02, coarse_ratio: 0.015 }, factor: 16.0 };
+    /// assert_eq!(ReduceOptions::default().with_subsample_of(Some(of)).subsample_of, Some(of));
+    /// // A subsample has at most as many points as its cloud.
+    /// let bad = SubsampleOf { factor: 0.5, ..of };
+    /// assert!(ReduceOptions::default().with_subsample_of(Some(bad)).validate().is_err());
+    /// ```
+    pub fn with_subsample_of(mut self, of: Option<SubsampleOf>) -> Self {
+        self.subsample_of = of;
+        self
+    }
+
+    /// Whether the pit levels read the cloud's noise: an automatic γv and at least one pit level.
+    pub(crate) fn reads_noise(&self) -> bool {
+        self.gamma_v == GammaChoice::Auto && !self.pit_levels.is_empty()
+    }
+
+    /// Checks every parameter: γv < 0, 0 < e, s ≤ 1, 0 ≤ tone ≤ 1, at most 255 levels each, and
+    /// for a subsample a factor of at least 1 and a noise of finite numbers not below 0.
     ///
     /// ```
     /// use pitsil_core::{Level, ReduceOptions};
@@ -234,6 +264,14 @@ impl ReduceOptions {
                         l.tone
                     )));
                 }
+            }
+        }
+        if let Some(of) = &self.subsample_of {
+            let [r, c, f] = [of.noise.ratio, of.noise.coarse_ratio, of.factor];
+            if !([r, c].iter().all(|x| x.is_finite() && *x >= 0.0) && f.is_finite() && f >= 1.0) {
+                return Err(ReduceError::BadOption(format!(
+                    "a subsample's cloud needs a noise of two finite numbers not below 0 and a factor of at least 1, got noise [{r}, {c}] and factor {f}"
+                )));
             }
         }
         Ok(())

@@ -7,7 +7,9 @@ use crate::hull::direction_order_with;
 use crate::noise::NoiseScale;
 use crate::operators::OperatorError;
 use crate::parallel::join;
-use crate::progressive::{preview_indices, preview_of, subsample_points, Preview};
+use crate::progressive::{
+    preview_indices, preview_of, subsample_points, with_subsample_of, Preview, SubsampleOf,
+};
 use glam::DVec3;
 use std::borrow::Cow;
 
@@ -285,6 +287,16 @@ impl<'a> CloudReducer<'a> {
                 })
             }
         };
+        let points = &self.points;
+        let cached = &mut self.noise;
+        let m = preview.subsample.len();
+        let options = &with_subsample_of(options, || {
+            SubsampleOf::measured(
+                *cached.get_or_insert_with(|| NoiseScale::of(points)),
+                points.len(),
+                m,
+            )
+        });
         let reduction = preview.reducer.reduce_with(viewpoint, options, control);
         let result = preview_of(preview.subsample.clone(), reduction);
         self.preview = Some(preview);

@@ -519,8 +519,9 @@ def preview(
 
     The subsample is the same for every viewpoint (it depends on the number of points, the
     factor and the seed only), so previews of a camera's successive views do not flicker. It is
-    reduced as a cloud of its own, with the automatic γv and levels of its own density, and its
-    kept fraction is close to the full reduction's (``pitsil reduce --preview F`` gives the same
+    reduced as a cloud of its own, with the automatic γv and levels of its own density (the pit
+    levels reading the full cloud's noise, so that a noisy scan's preview shows its noise pits
+    too), and its kept fraction is close to the full reduction's (``pitsil reduce --preview F`` gives the same
     selection). The keyword arguments are :func:`reduce`'s, plus ``factor`` (an integer >= 1;
     1 previews the whole cloud).
 
