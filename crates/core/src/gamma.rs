@@ -150,7 +150,7 @@
 //! boost), within the subsample's own noise cap ([`ReduceOptions::subsample_of`](crate::ReduceOptions::subsample_of)
 //! carries the full cloud's noise and `F`). Range data from its sensor is left out: its pits
 //! are mostly the bands beside depth edges, resolved at either density, and boosted previews of
-//! the shared range frames read them 1.2–1.3 times as often.
+//! the shared range frames read them 1.1–1.25 times as often.
 //!
 //! The boost also reads more of the resolved concavities (its exponents are stronger), so a
 //! cloud whose residual counts as noise but whose pits are mostly shape gets a preview a little

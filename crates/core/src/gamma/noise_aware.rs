@@ -178,7 +178,7 @@ pub fn noise_aware_options_with(
         // The density γ behind γv (the noise weakening undone).
         let density = gamma_v * noise_weakening(&noise);
         // Range data seen from its sensor is left out: its pits are mostly the bands beside depth
-        // edges, which a subsample resolves (boosted, it reads them 1.2-1.3 times as often).
+        // edges, which a subsample resolves (boosted, it reads them 1.1-1.25 times as often).
         let ceiling = match options.subsample_of {
             Some(of) if !options.range => subsample_pit_boost(&of, noise.ratio),
             _ => 1.0,
