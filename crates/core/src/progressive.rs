@@ -79,6 +79,14 @@ pub struct SubsampleOf {
 
 impl SubsampleOf {
     /// The cloud `points`, for a subsample of `m` of its points.
+    ///
+    /// ```
+    /// use pitsil_core::{progressive::SubsampleOf, DVec3};
+    /// let cloud = vec![DVec3::ZERO; 50];
+    /// assert_eq!(SubsampleOf::of(&cloud, 10).factor, 5.0);
+    /// // Never below 1, even for more subsample points than the cloud has.
+    /// assert_eq!(SubsampleOf::of(&cloud, 80).factor, 1.0);
+    /// ```
     pub fn of(points: &[DVec3], m: usize) -> Self {
         Self::measured(NoiseScale::of(points), points.len(), m)
     }
