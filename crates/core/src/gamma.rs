@@ -145,7 +145,7 @@
 //! On a noisy cloud whose full reduction keeps noise pits, the preview then shows far fewer: a
 //! TSDF fragment (`open3d_frag_115`, relief of 1–4 spacings) kept 0.05–0.28 of the full
 //! reduction's fraction in its 1/16 preview. So a preview's pit exponents are multiplied by
-//! `b^w` ([`subsample_pit_boost`], `w` the full cloud's
+//! `min(F, b)^w` ([`subsample_pit_boost`], `F` being what white noise needs, `w` the full cloud's
 //! [`NoiseScale::noise_weight`](crate::noise::NoiseScale::noise_weight): clean clouds get no
 //! boost), within the subsample's own noise cap ([`ReduceOptions::subsample_of`](crate::ReduceOptions::subsample_of)
 //! carries the full cloud's noise and `F`). Range data from its sensor is left out: its pits

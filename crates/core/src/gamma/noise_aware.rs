@@ -101,9 +101,10 @@ fn pit_scale_below(rho: f64, density: f64, weakest_pit: f64, ceiling: f64) -> f6
 
 /// The factor on the pit exponents of a subsample whose own noise ratio is `sub_ratio`, drawn
 /// from the cloud `of`, that makes its levels read the cloud's noise as the full cloud's
-/// levels read it ([`crate::gamma`], "Noise: previews"): `max(1, √F·ρ/ρ_sub)^w`, `F` the
-/// factor, `ρ` the full cloud's ratio and `w` its [`NoiseScale::noise_weight`] (1 for
-/// noise, 0 for the shape of a clean surface, which a subsample reads alike without it).
+/// levels read it ([`crate::gamma`], "Noise: previews"): `min(F, max(1, √F·ρ/ρ_sub))^w`, `F`
+/// the factor, `ρ` the full cloud's ratio and `w` its [`NoiseScale::noise_weight`] (1 for
+/// noise, 0 for the shape of a clean surface, which a subsample reads alike without it). `F`
+/// bounds it: white noise, whose residual does not grow with the spacing at all, needs `F`.
 ///
 /// ```
 /// use pitsil_core::{gamma::subsample_pit_boost, noise::NoiseScale, progressive::SubsampleOf};
@@ -115,9 +116,17 @@ fn pit_scale_below(rho: f64, density: f64, weakest_pit: f64, ceiling: f64) -> f6
 /// // A clean surface (growth 12): no boost.
 /// let clean = SubsampleOf { noise: NoiseScale { ratio: 0.01, coarse_ratio: 0.03 }, factor: 16.0 };
 /// assert_eq!(subsample_pit_boost(&clean, 0.03), 1.0);
+/// // A subsample that seems to have almost no residual: at most F; none when unmeasured.
+/// assert_eq!(subsample_pit_boost(&noisy, 1e-300), 16.0);
+/// assert_eq!(subsample_pit_boost(&noisy, 0.0), 1.0);
 /// ```
 pub fn subsample_pit_boost(of: &SubsampleOf, sub_ratio: f64) -> f64 {
-    let b = of.factor.sqrt() * of.noise.ratio / sub_ratio;
+    // A subsample too small to measure (ratio 0) gets none.
+    if sub_ratio.is_nan() || sub_ratio <= 0.0 {
+        return 1.0;
+    }
+    // At most F: white noise (a residual that does not grow at all) needs exactly that.
+    let b = (of.factor.sqrt() * of.noise.ratio / sub_ratio).min(of.factor);
     if b.is_finite() && b > 1.0 {
         b.powf(of.noise.noise_weight())
     } else {
