@@ -209,23 +209,26 @@ try {
     }
     // Ten moves 50 ms apart, timed in the page; then the full result must be the last one's.
     const since = await drawCount(page);
+    // Each move records how many results had been drawn before it: a draw's position in
+    // `draws` then says exactly which moves came before it (timestamps do not: the page's clock
+    // is coarse, and a draw and the next move can share one tick).
     const moves = await page.evaluate(async (vs) => {
-      const times = [];
+      const before = [];
       for (const v of vs) {
-        times.push(performance.now());
+        before.push(window.pitsil.draws.length);
         window.pitsil.moveCamera(v);
         await new Promise((r) => setTimeout(r, 50));
       }
-      return times;
+      return before;
     }, L.burst);
     const last = L.burst[L.burst.length - 1];
     await waitDrawn(page, last, 'full', since, 300000);
     await page.waitForTimeout(500); // anything late would be drawn by now
     const draws = (await page.evaluate(() => window.pitsil.draws)).slice(since);
     const keys = L.burst.map((v) => v.join(','));
-    const stale = draws.filter((d) => {
+    const stale = draws.filter((d, j) => {
       const k = keys.indexOf(d.viewpoint);
-      const newest = moves.filter((t) => t <= d.t).length - 1;
+      const newest = moves.filter((drawn) => drawn <= since + j).length - 1;
       return k !== newest;
     });
     if (stale.length) notOk('live: no result of an older viewpoint is drawn', JSON.stringify(stale));
