@@ -355,6 +355,21 @@ impl NoiseScale {
         self.ratio * self.noise_weight()
     }
 
+    /// Whether both ratios are finite numbers not below 0 (what a measurement gives; a scale
+    /// handed in from elsewhere is checked with this).
+    ///
+    /// ```
+    /// use pitsil_core::noise::NoiseScale;
+    /// assert!(NoiseScale { ratio: 0.2, coarse_ratio: 0.0 }.is_valid());
+    /// assert!(!NoiseScale { ratio: f64::NAN, coarse_ratio: 0.1 }.is_valid());
+    /// assert!(!NoiseScale { ratio: 0.2, coarse_ratio: -1.0 }.is_valid());
+    /// ```
+    pub fn is_valid(&self) -> bool {
+        [self.ratio, self.coarse_ratio]
+            .iter()
+            .all(|x| x.is_finite() && *x >= 0.0)
+    }
+
     /// The share `w` of the ratio that is noise: 1 at a growth up to [`NOISE_GROWTH`]`.0`, 0
     /// from [`NOISE_GROWTH`]`.1` (and for an unknown growth), linear in between.
     ///

@@ -112,7 +112,7 @@ impl Cloud {
     /// ```
     pub fn set_noise(&mut self, scale: &[f64]) -> Result<(), String> {
         match *scale {
-            [ratio, coarse_ratio] if [ratio, coarse_ratio].iter().all(|x| x.is_finite() && *x >= 0.0) => {
+            [ratio, coarse_ratio] if (NoiseScale { ratio, coarse_ratio }).is_valid() => {
                 self.noise = Some(NoiseScale { ratio, coarse_ratio });
                 Ok(())
             }

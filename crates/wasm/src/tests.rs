@@ -16,6 +16,17 @@ fn bumpy_sphere(n: usize) -> Vec<DVec3> {
         .collect()
 }
 
+/// [`bumpy_sphere`] with each point scaled by `1 + amplitude·(u1 + u2 + u3 − 1.5)`, three
+/// seeded uniform draws per point (radial noise of at most 1.5·`amplitude`).
+fn noisy_bumpy_sphere(n: usize, amplitude: f64, seed: u64) -> Vec<DVec3> {
+    let u = |i: usize| pitsil_core::rng::uniform(seed, i as u64);
+    bumpy_sphere(n)
+        .into_iter()
+        .enumerate()
+        .map(|(i, p)| p * (1.0 + amplitude * (u(3 * i) + u(3 * i + 1) + u(3 * i + 2) - 1.5)))
+        .collect()
+}
+
 #[test]
 fn levels_need_one_tone_each() {
     let mut o = Options::new();
@@ -119,12 +130,7 @@ fn loaded_cloud_drops_non_finite_records_like_the_cli() {
 #[test]
 fn split_equals_reduce() {
     let clean = bumpy_sphere(3000);
-    let u = |i: usize| pitsil_core::rng::uniform(3, i as u64);
-    let noisy: Vec<DVec3> = bumpy_sphere(30_000)
-        .into_iter()
-        .enumerate()
-        .map(|(i, p)| p * (1.0 + 0.02 * (u(3 * i) + u(3 * i + 1) + u(3 * i + 2) - 1.5)))
-        .collect();
+    let noisy = noisy_bumpy_sphere(30_000, 0.02, 3);
     let vp = DVec3::new(0.3, 0.2, 5.0);
     let mut fixed = Options::new();
     fixed.set_gamma_v(Some(-1e-4));
@@ -171,12 +177,7 @@ fn split_equals_reduce() {
 fn a_subsample_given_its_cloud_reduces_as_the_core_preview() {
     // A noisy bumpy sphere: the noise does not grow with the spacing, so the preview's pit
     // levels read the full cloud's noise.
-    let u = |i: usize| pitsil_core::rng::uniform(5, i as u64);
-    let full: Vec<DVec3> = bumpy_sphere(40_000)
-        .into_iter()
-        .enumerate()
-        .map(|(i, p)| p * (1.0 + 0.01 * (u(3 * i) + u(3 * i + 1) + u(3 * i + 2) - 1.5)))
-        .collect();
+    let full = noisy_bumpy_sphere(40_000, 0.01, 5);
     let vp = DVec3::new(0.3, 0.2, 5.0);
     let mut o = Options::new();
     o.set_seed(4);

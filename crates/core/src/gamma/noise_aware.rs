@@ -5,7 +5,7 @@
 use super::AUTO_EXPONENT;
 use crate::noise::NoiseScale;
 use crate::progressive::SubsampleOf;
-use crate::reduce::{GammaChoice, ReduceOptions, AUTO_PIT_GAMMA};
+use crate::reduce::{ReduceOptions, AUTO_PIT_GAMMA};
 use glam::DVec3;
 
 /// `K·D^{−1/2}` at the benchmark's standard views (`D ≈ 0.2`): the constant that turns an
@@ -178,10 +178,8 @@ pub fn noise_aware_options_with(
     gamma_v: f64,
 ) -> ReduceOptions {
     let mut out = options.clone();
-    let Some(weakest_e) = options.pit_levels.iter().map(|l| l.e).reduce(f64::max) else {
-        return out;
-    };
-    if options.gamma_v == GammaChoice::Auto {
+    let weakest_e = options.pit_levels.iter().map(|l| l.e).reduce(f64::max);
+    if let (true, Some(weakest_e)) = (options.reads_noise(), weakest_e) {
         let weakest = AUTO_PIT_GAMMA * 0.01 / weakest_e;
         let noise = noise();
         // The density γ behind γv (the noise weakening undone).

@@ -268,7 +268,7 @@ impl ReduceOptions {
         }
         if let Some(of) = &self.subsample_of {
             let [r, c, f] = [of.noise.ratio, of.noise.coarse_ratio, of.factor];
-            if !([r, c].iter().all(|x| x.is_finite() && *x >= 0.0) && f.is_finite() && f >= 1.0) {
+            if !(of.noise.is_valid() && f.is_finite() && f >= 1.0) {
                 return Err(ReduceError::BadOption(format!(
                     "a subsample's cloud needs a noise of two finite numbers not below 0 and a factor of at least 1, got noise [{r}, {c}] and factor {f}"
                 )));
