@@ -156,7 +156,7 @@
 //! cloud whose residual counts as noise but whose pits are mostly shape gets a preview a little
 //! darker than its full result: on the scanned Nefertiti bust (growth 2.2, like the fragment's
 //! 2.7) the 1/16 preview keeps 1.2–1.3 times the full fraction, against 0.87–0.95 unboosted.
-//! Figures for the shared files are in `BENCHMARKS.md` ("Previews").
+//! Figures for the shared files are in `BENCHMARKS.md` ("Previews of the shared files").
 //!
 //! ```
 //! use pitsil_core::{gamma::auto_gamma, DVec3};
