@@ -283,12 +283,33 @@ impl Scores {
     /// assert_eq!((s.precision, s.recall, s.predicted_fraction), (0.5, 0.5, 0.5));
     /// ```
     pub fn of(predicted: &[u32], truth: &[bool]) -> Self {
+        Self::counting(predicted, truth, None)
+    }
+
+    /// Scores of `predicted` against `truth` over the points where `counted` is true only
+    /// (the predicted fraction is of the counted points too).
+    ///
+    /// ```
+    /// use pitsil_benches::accuracy::Scores;
+    /// let truth = [true, false, true, false];
+    /// let s = Scores::of_where(&[0, 1], &truth, &[true, true, false, false]);
+    /// assert_eq!((s.precision, s.recall, s.predicted_fraction), (0.5, 1.0, 1.0));
+    /// ```
+    pub fn of_where(predicted: &[u32], truth: &[bool], counted: &[bool]) -> Self {
+        Self::counting(predicted, truth, Some(counted))
+    }
+
+    fn counting(predicted: &[u32], truth: &[bool], counted: Option<&[bool]>) -> Self {
         let mut mask = vec![false; truth.len()];
         for &i in predicted {
             mask[i as usize] = true;
         }
-        let (mut tp, mut fp, mut fneg) = (0usize, 0usize, 0usize);
-        for (&p, &t) in mask.iter().zip(truth) {
+        let (mut tp, mut fp, mut fneg, mut total) = (0usize, 0usize, 0usize, 0usize);
+        for (k, (&p, &t)) in mask.iter().zip(truth).enumerate() {
+            if counted.is_some_and(|c| !c[k]) {
+                continue;
+            }
+            total += 1;
             match (p, t) {
                 (true, true) => tp += 1,
                 (true, false) => fp += 1,
@@ -308,7 +329,7 @@ impl Scores {
             precision,
             recall,
             f1,
-            predicted_fraction: ratio(tp + fp, truth.len()),
+            predicted_fraction: ratio(tp + fp, total),
         }
     }
 }

@@ -9,6 +9,7 @@ pub mod accuracy;
 pub mod mesh;
 pub mod raycast;
 pub mod sampling;
+pub mod thickness;
 
 use pitsil_core::inversion::{invert_point, Inversion};
 use pitsil_core::DVec3;

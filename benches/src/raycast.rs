@@ -200,12 +200,57 @@ impl Bvh {
         t_max: f64,
         skip: impl Fn(&[u32; 3]) -> bool,
     ) -> bool {
+        self.hit(origin, dir, t_max, skip, true).is_some()
+    }
+
+    /// The smallest `t`, `0 < t < t_max`, at which the ray `origin + t·dir` hits a triangle
+    /// (given by its vertex indices) for which `skip` is false, if any.
+    ///
+    /// ```
+    /// use pitsil_benches::mesh::Mesh;
+    /// use pitsil_benches::raycast::Bvh;
+    /// use pitsil_core::DVec3;
+    /// // Two unit squares, in the planes z = 0 and z = 0.5.
+    /// let c = [DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), DVec3::Y];
+    /// let lift = DVec3::new(0.0, 0.0, 0.5);
+    /// let sheets = Mesh {
+    ///     vertices: c.iter().copied().chain(c.iter().map(|&p| p + lift)).collect(),
+    ///     triangles: vec![[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]],
+    /// };
+    /// let bvh = Bvh::new(&sheets);
+    /// let (o, d) = (DVec3::new(0.25, 0.1, 1.0), DVec3::new(0.0, 0.0, -1.0));
+    /// assert_eq!(bvh.first_hit_except(o, d, 10.0, |_| false), Some(0.5));
+    /// // Skipping the upper sheet, the lower one is hit.
+    /// assert_eq!(bvh.first_hit_except(o, d, 10.0, |ids| ids[0] >= 4), Some(1.0));
+    /// assert_eq!(bvh.first_hit_except(o, d, 0.4, |_| false), None);
+    /// ```
+    pub fn first_hit_except(
+        &self,
+        origin: DVec3,
+        dir: DVec3,
+        t_max: f64,
+        skip: impl Fn(&[u32; 3]) -> bool,
+    ) -> Option<f64> {
+        self.hit(origin, dir, t_max, skip, false)
+    }
+
+    /// The traversal behind both queries: the nearest hit below `t_max` (shrinking `t_max` as
+    /// hits are found), or the first one found when `any`.
+    fn hit(
+        &self,
+        origin: DVec3,
+        dir: DVec3,
+        mut t_max: f64,
+        skip: impl Fn(&[u32; 3]) -> bool,
+        any: bool,
+    ) -> Option<f64> {
         if self.tris.is_empty() {
-            return false;
+            return None;
         }
         let inv = DVec3::ONE / dir;
         let mut stack = [0u32; 64];
         let mut sp = 1;
+        let mut found = None;
         while sp > 0 {
             sp -= 1;
             let node = self.nodes[stack[sp] as usize];
@@ -220,7 +265,11 @@ impl Bvh {
                     }
                     if let Some(t) = ray_triangle(origin, dir, &self.tris[k]) {
                         if t > 0.0 && t < t_max {
-                            return true;
+                            if any {
+                                return Some(t);
+                            }
+                            t_max = t;
+                            found = Some(t);
                         }
                     }
                 }
@@ -230,7 +279,7 @@ impl Bvh {
                 sp += 2;
             }
         }
-        false
+        found
     }
 }
 
