@@ -114,24 +114,47 @@
 //! part `ρ_n` of the noise ratio ([`crate::noise::NoiseScale::noise_part`]: the part of the
 //! residual that does not grow with the spacing, 0 on clean meshes), the automatic γv is
 //!
-//! `γv = γ_density / w(ρ_n)`, `w` = 1 up to `ρ_n = 0.05`, rising linearly to 1.4 at
-//! `ρ_n = 0.09`, 1.4 beyond ([`noise_weakening`], [`NOISE_GAMMA_RAMP`],
-//! [`NOISE_GAMMA_WEAKENING`]):
+//! `γv = γ_density / w`, `w = 1 + (w(ρ_n) − 1)·(1 + g(b))/2`, with `w(ρ_n)` = 1 up to
+//! `ρ_n = 0.05`, rising linearly to 1.4 at `ρ_n = 0.09`, 1.4 beyond ([`noise_weakening`],
+//! [`NOISE_GAMMA_RAMP`], [`NOISE_GAMMA_WEAKENING`]), and the thin gate `g(b)` = 1 up to
+//! `b = 0.11`, falling linearly to 0 at `b = 0.15` ([`view_noise_weakening`], [`THIN_GATE`],
+//! [`THIN_GATE_KEEPS`]), where `b` is the view's near-behind fraction
+//! ([`FrontSampling::near_behind`]: the points 2–10% of the diagonal behind the surface in front
+//! of them, the far sides of arms, legs and walls).
 //!
-//! the benchmark meshes sampled at 200k points with σ = 0.02% of the diagonal (`ρ_n` ≈ 0.1)
-//! and at 1M points (`ρ_n` ≈ 0.2) get γv 0.71 times the density value; clean meshes, and the
-//! scanned nefertiti bust (`ρ_n` = 0.047, whose best γ is not weaker), keep it. Fitted on the
-//! dense γ grid of the extended benchmark (`visibility_accuracy --extended --full-grid --csv`,
-//! F1 interpolated between grid values): on the 780 noisy 200k-point cases it puts 771 within
-//! 0.02 F1 of the best fixed γ against 751 without it (worst −0.028 against −0.046), the 780
-//! clean cases unchanged (767). A factor that keeps growing with `ρ_n` (`1 + A·ρ_n`) does no
-//! better at 200k and goes too far at 1M (the elephant's best γ is near the density value
-//! there). On these noisy samples, which all saturate the ramp, the best uniform factor (0.7)
-//! does as well; what the noise part adds is that clean clouds keep the density value (0.7 on the
-//! clean cases too would cost them). The best factor differs per mesh (the smooth busts and the
-//! rocker arm want 0.6, the elephant and the dragons 1), which a global estimate does not see;
-//! without the floor, two more clean nefertiti views miss.
-//! The pit cap (previous section) undoes the factor to recover `δ`.
+//! The benchmark meshes sampled at 200k points with σ = 0.02% of the diagonal (`ρ_n` ≈ 0.1)
+//! and at 1M points (`ρ_n` ≈ 0.2) get γv 0.71 times the density value where they have few thin
+//! parts (the busts, `b` ≈ 0.08–0.16), 0.83 times where they have many (armadillo, elephant,
+//! horse, dragons, the rocker arm: `b` ≈ 0.11–0.29, median 0.20–0.21). Clean meshes keep the
+//! density value, and so does the scanned nefertiti bust (`ρ_n` = 0.047, whose best γ is not
+//! weaker).
+//!
+//! Fitted on the dense γ grid of the extended benchmark (`visibility_accuracy --extended
+//! --full-grid --csv`, F1 interpolated between grid values; 780 noisy 200k-point cases):
+//! - The weakening is there for the noise dips. Without it 751 cases are within 0.02 F1 of the
+//!   best fixed γ, with all of it everywhere 771 (worst −0.028 against −0.046).
+//! - But it lets the far sides of thin parts leak through their near sides. On the thin points
+//!   alone (`benches/src/thickness.rs`) only 543 cases met the target on both all points and
+//!   thin points.
+//! - With the gate: 773 on all points (worst −0.036) and 640 on both. Withdrawing all of the
+//!   weakening past the gate gives 718 on both but 767 on all points, and the noisy rocker arm
+//!   from the side misses (its walls, seen edge-on, want the weakening). Gates from 0.10–0.14 to
+//!   0.13–0.17 give 772–773 and 624–643.
+//! - Measured directly by the benchmark (not interpolated): 773 of 780 against 771 (worst −0.035
+//!   against −0.027), and on the thin parts 658 of 777 against 571.
+//!
+//! `b` is measured behind the farthest of the nearest points of a cell and its eight
+//! neighbours, so that a surface seen at a grazing angle does not count as behind itself. It
+//! then moves little with the density: each mesh's median over the 78 views moves by at most 0.04
+//! between its own vertices (10k–437k) and 1M samples. The rim of any closed surface counts,
+//! though: a sphere gives 0.09–0.13. A factor that keeps growing with `ρ_n` (`1 + A·ρ_n`) does
+//! no better at 200k and goes too far at 1M (the elephant's best γ is near the density value
+//! there). Without the floor on `ρ_n`, two more clean nefertiti views miss.
+//!
+//! The pit cap (previous section) undoes the full factor `w(ρ_n)` to recover `δ`, gate or not. A
+//! view past the gate therefore reads a `δ` up to `(1.4/1.2)^{3/5}` = 1.10 times its own, and its
+//! pits are capped up to 1.10 times more loosely. The 1M-point noisy samples keep the 25% bound
+//! against their 1/16 subsamples with it (density invariance, noisy section).
 //!
 //! # Noise: previews
 //!
@@ -190,10 +213,11 @@
 mod front;
 mod noise_aware;
 
-pub use front::{front_sampling, FrontSampling, FRONT_SLOPE, POINTS_PER_CELL};
+pub use front::{front_sampling, FrontSampling, FRONT_SLOPE, NEAR_BEHIND, POINTS_PER_CELL};
 pub use noise_aware::{
     noise_aware_options, noise_aware_options_with, noise_weakening, pit_noise_scale, subsample_pit_boost,
-    NOISE_GAMMA_RAMP, NOISE_GAMMA_WEAKENING, NOISE_PIT_K, REFERENCE_K,
+    view_noise_weakening, NOISE_GAMMA_RAMP, NOISE_GAMMA_WEAKENING, NOISE_PIT_K, REFERENCE_K, THIN_GATE,
+    THIN_GATE_KEEPS,
 };
 
 use crate::noise::NoiseScale;
@@ -203,7 +227,7 @@ use glam::DVec3;
 ///
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, AUTO_EXPONENT, AUTO_K, DEPTH_EXPONENT};
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.25 };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.25, near_behind: 0.0 };
 /// let expect = -AUTO_K * s.spacing().powf(AUTO_EXPONENT) * s.depth_range.powf(-DEPTH_EXPONENT);
 /// assert!((gamma_of_sampling(&s) / expect - 1.0).abs() < 1e-12);
 /// ```
@@ -214,7 +238,7 @@ pub const AUTO_K: f64 = 3.2;
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, AUTO_EXPONENT};
 /// // Four times the front points halve the spacing: γv shrinks by 2^(5/3).
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.25 };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.25, near_behind: 0.0 };
 /// let dense = FrontSampling { front_points: 40_000, ..s };
 /// let ratio = gamma_of_sampling(&s) / gamma_of_sampling(&dense);
 /// assert!((ratio - 2f64.powf(AUTO_EXPONENT)).abs() < 1e-9);
@@ -226,7 +250,7 @@ pub const AUTO_EXPONENT: f64 = 5.0 / 3.0;
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, DEPTH_EXPONENT};
 /// // Four times the log-depth range: γv half as strong.
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.1 };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.1, near_behind: 0.0 };
 /// let deep = FrontSampling { depth_range: 0.4, ..s };
 /// let ratio = gamma_of_sampling(&s) / gamma_of_sampling(&deep);
 /// assert!((ratio - 4f64.powf(DEPTH_EXPONENT)).abs() < 1e-9);
@@ -237,7 +261,7 @@ pub const DEPTH_EXPONENT: f64 = 0.5;
 ///
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, DEPTH_RANGE_MIN};
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: DEPTH_RANGE_MIN };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: DEPTH_RANGE_MIN, near_behind: 0.0 };
 /// let flat = FrontSampling { depth_range: 0.001, ..s };
 /// assert_eq!(gamma_of_sampling(&flat), gamma_of_sampling(&s));
 /// ```
@@ -247,7 +271,7 @@ pub const DEPTH_RANGE_MIN: f64 = 0.05;
 ///
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, DEPTH_RANGE_MAX};
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: DEPTH_RANGE_MAX };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: DEPTH_RANGE_MAX, near_behind: 0.0 };
 /// let deep = FrontSampling { depth_range: 3.0, ..s };
 /// assert_eq!(gamma_of_sampling(&deep), gamma_of_sampling(&s));
 /// ```
@@ -258,7 +282,7 @@ pub const DEPTH_RANGE_MAX: f64 = 1.0;
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, GAMMA_MIN};
 /// // Ten points over a hemisphere: far too sparse for the formula, clamped.
-/// let sparse = FrontSampling { solid_angle: 6.0, front_points: 10, points: 10, depth_range: 0.2 };
+/// let sparse = FrontSampling { solid_angle: 6.0, front_points: 10, points: 10, depth_range: 0.2, near_behind: 0.0 };
 /// assert_eq!(gamma_of_sampling(&sparse), GAMMA_MIN);
 /// ```
 pub const GAMMA_MIN: f64 = -1e-1;
@@ -267,7 +291,7 @@ pub const GAMMA_MIN: f64 = -1e-1;
 ///
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling, GAMMA_MAX};
-/// let dense = FrontSampling { solid_angle: 1e-6, front_points: 100_000_000, points: 100_000_000, depth_range: 0.2 };
+/// let dense = FrontSampling { solid_angle: 1e-6, front_points: 100_000_000, points: 100_000_000, depth_range: 0.2, near_behind: 0.0 };
 /// assert_eq!(gamma_of_sampling(&dense), GAMMA_MAX);
 /// ```
 pub const GAMMA_MAX: f64 = -1e-6;
@@ -310,8 +334,10 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
 /// assert!((g / density_gamma(&pts, eye) - 1.0 / 1.4).abs() < 1e-12);
 /// ```
 pub fn auto_gamma_with(points: &[DVec3], viewpoint: DVec3, noise: &NoiseScale) -> f64 {
-    let g = density_gamma(points, viewpoint) / noise_weakening(noise);
-    g.clamp(GAMMA_MIN, GAMMA_MAX)
+    match front_sampling(points, viewpoint) {
+        Some(s) => (gamma_of_sampling(&s) / view_noise_weakening(noise, &s)).clamp(GAMMA_MIN, GAMMA_MAX),
+        None => GAMMA_FALLBACK,
+    }
 }
 
 /// γv from the front angular density alone, `−K·δ^{5/3}·D^{−1/2}` (the module documentation,
@@ -333,7 +359,7 @@ pub fn density_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
 ///
 /// ```
 /// use pitsil_core::gamma::{gamma_of_sampling, FrontSampling};
-/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
+/// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3, near_behind: 0.0 };
 /// let g = gamma_of_sampling(&s);
 /// assert!(g < -1e-5 && g > -1e-3, "{g}");
 /// ```

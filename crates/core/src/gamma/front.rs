@@ -25,6 +25,24 @@ pub const POINTS_PER_CELL: f64 = 16.0;
 /// ```
 pub const FRONT_SLOPE: f64 = 2.0;
 
+/// The depth band, as fractions of the cloud's bounding-box diagonal, behind the surface in front
+/// of a point in which [`FrontSampling::near_behind`] counts it.
+///
+/// ```
+/// use pitsil_core::{gamma::front_sampling, DVec3};
+/// // Two 100 x 100 sheets of side 1, 0.05 apart (3.5% of the diagonal): the far one is near
+/// // behind. A single sheet seen at 70° from its normal has hardly anything behind it (cells
+/// // along its edges, which miss a neighbour).
+/// let sheets: Vec<DVec3> = (0..20_000)
+///     .map(|i| DVec3::new((i % 100) as f64 * 0.01, (i / 100 % 100) as f64 * 0.01, -0.05 * (i / 10_000) as f64))
+///     .collect();
+/// let s = front_sampling(&sheets, DVec3::new(0.5, 0.5, 10.0)).unwrap();
+/// assert!(s.near_behind > 0.4 && s.near_behind < 0.6, "{s:?}");
+/// let grazing = front_sampling(&sheets[..10_000], DVec3::new(0.5, -9.0, 3.5)).unwrap();
+/// assert!(grazing.near_behind < 0.05, "{grazing:?}");
+/// ```
+pub const NEAR_BEHIND: (f64, f64) = (0.02, 0.10);
+
 /// One point in the cube-map frame: face, gnomonic coordinates and distance.
 #[derive(Clone, Copy)]
 struct Dir {
@@ -90,6 +108,11 @@ pub struct FrontSampling {
     pub points: usize,
     /// Log-depth range `D = ln(r_max / r_min)` of the distances from the viewpoint.
     pub depth_range: f64,
+    /// Fraction of the points lying [`NEAR_BEHIND`] behind the surface in front of them (the
+    /// farthest of the nearest points of their direction cell and its eight neighbours, so that
+    /// a surface seen at a grazing angle does not count as behind itself): the far sides of
+    /// thin parts (arms, legs, walls) seen through their near sides.
+    pub near_behind: f64,
 }
 
 impl FrontSampling {
@@ -97,7 +120,7 @@ impl FrontSampling {
     ///
     /// ```
     /// use pitsil_core::gamma::FrontSampling;
-    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3 };
+    /// let s = FrontSampling { solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3, near_behind: 0.0 };
     /// assert!((s.spacing() - 0.002).abs() < 1e-12);
     /// ```
     pub fn spacing(&self) -> f64 {
@@ -123,15 +146,18 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
     if !viewpoint.is_finite() {
         return None;
     }
-    // Relative vectors, their mean direction.
+    // Relative vectors, their mean direction, and the bounding box of the points used.
     let mut mean = DVec3::ZERO;
     let mut count = 0usize;
+    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
     for &p in points {
         let v = p - viewpoint;
         let r = v.length();
         if r > 0.0 && r.is_finite() {
             mean += v / r;
             count += 1;
+            lo = lo.min(p);
+            hi = hi.max(p);
         }
     }
     if count < 4 {
@@ -155,6 +181,7 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
         })
         .collect();
     let n = dirs.len() as f64;
+    let diagonal = (hi - lo).length();
     let (r_min, r_max) = dirs
         .iter()
         .fold((f64::INFINITY, 0f64), |(lo, hi), d| (lo.min(d.r), hi.max(d.r)));
@@ -197,6 +224,8 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
     order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
     let mut solid_angle = 0.0;
     let mut front = 0usize;
+    // (key, nearest distance, first and past-the-end index into `order`) of each cell, by key.
+    let mut cells: Vec<(u64, f64, usize, usize)> = Vec::new();
     let mut start = 0;
     while start < order.len() {
         let key = order[start].0;
@@ -213,12 +242,58 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
         let h_theta = h / s.powf(0.75);
         let limit = order[start].1 * (1.0 + FRONT_SLOPE * h_theta);
         front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
+        cells.push((key, order[start].1, start, end));
         start = end;
     }
+    let band = (NEAR_BEHIND.0 * diagonal, NEAR_BEHIND.1 * diagonal);
     Some(FrontSampling {
         solid_angle,
         front_points: front,
         points: dirs.len(),
         depth_range: (r_max / r_min).ln(),
+        near_behind: near_behind_count(&order, &cells, band) as f64 / n,
     })
+}
+
+/// The points of `order` (sorted by cell key, then distance) lying between `band.0` and `band.1`
+/// behind the farthest nearest point of their cell and its eight neighbours (`cells` as built
+/// by [`front_sampling`], sorted by key; neighbours across cube faces are not looked up).
+///
+/// The neighbours' keys differ from a cell's by ±1 (same row) and ±2^28 ± 1 (the rows beside):
+/// the cell indices lie far from both ends of their 28 bits ([`cell_key`]), so no borrow or carry
+/// crosses fields. The rows beside are found by two cursors that only move forward, since the
+/// keys they look for grow with the cell's.
+fn near_behind_count(
+    order: &[(u64, f64, u32)],
+    cells: &[(u64, f64, usize, usize)],
+    band: (f64, f64),
+) -> usize {
+    const ROW: u64 = 1 << 28;
+    let mut count = 0;
+    let (mut below, mut above) = (0usize, 0usize);
+    for (c, &(key, nearest, start, end)) in cells.iter().enumerate() {
+        let mut surface = nearest;
+        if c > 0 && cells[c - 1].0 == key - 1 {
+            surface = surface.max(cells[c - 1].1);
+        }
+        if c + 1 < cells.len() && cells[c + 1].0 == key + 1 {
+            surface = surface.max(cells[c + 1].1);
+        }
+        for (cursor, first) in [(&mut below, key - ROW - 1), (&mut above, key + ROW - 1)] {
+            while *cursor < cells.len() && cells[*cursor].0 < first {
+                *cursor += 1;
+            }
+            for &(k, r, ..) in &cells[*cursor..] {
+                if k > first + 2 {
+                    break;
+                }
+                surface = surface.max(r);
+            }
+        }
+        count += order[start..end]
+            .iter()
+            .filter(|e| e.1 - surface > band.0 && e.1 - surface < band.1)
+            .count();
+    }
+    count
 }

@@ -183,8 +183,9 @@ def auto_gamma(points: Any, viewpoint: Sequence[float]) -> float:
 
     This is ``−3.2·δ^(5/3)·D^(−1/2)`` for the angular spacing δ of the front surface and the
     log-depth range D of the cloud (D clamped to [0.05, 1], the result to [−0.1, −1e−6]),
-    divided by up to 1.4 when the cloud's residual at its spacing is noise (``pitsil_core::gamma``,
-    "Noise: γv"): the value :func:`hpr` and :func:`reduce` use by default.
+    divided by up to 1.4 when the cloud's residual at its spacing is noise, by up to 1.2 where
+    thin parts lie close behind the front (``pitsil_core::gamma``, "Noise: γv"): the value
+    :func:`hpr` and :func:`reduce` use by default.
 
     Example:
         >>> import numpy as np, pitsil
