@@ -219,15 +219,17 @@ fn render(rows: &[Row], notes: &[String]) -> String {
          Target: auto F1 ≥ best fixed F1 − {TARGET}.\n"
     );
     let _ = writeln!(s, "### F1\n");
-    let mut head = String::from("| model | view | n | GT visible | auto γ |");
-    let mut rule = String::from("|---|---|---:|---:|---:|");
-    for g in SWEEP {
-        let _ = write!(head, " {g:.0e} |");
-        rule.push_str("---:|");
-    }
-    head.push_str(" SF | auto | best fixed | auto − best | target |");
-    rule.push_str("---:|---:|---:|---:|---|");
-    let _ = writeln!(s, "{head}\n{rule}");
+    s.push_str(&sweep_header(
+        (
+            "| model | view | n | GT visible | auto γ |",
+            "|---|---|---:|---:|---:|",
+        ),
+        "---:|",
+        (
+            " SF | auto | best fixed | auto − best | target |",
+            "---:|---:|---:|---:|---|",
+        ),
+    ));
     let mut met = 0;
     let mut worst = f64::INFINITY;
     for r in rows {
@@ -266,15 +268,11 @@ fn render(rows: &[Row], notes: &[String]) -> String {
         rows.len()
     );
     let _ = writeln!(s, "### Precision / recall / F1 / predicted-visible fraction\n");
-    let mut head = String::from("| model | view |");
-    let mut rule = String::from("|---|---|");
-    for g in SWEEP {
-        let _ = write!(head, " {g:.0e} |");
-        rule.push_str("---|");
-    }
-    head.push_str(" SF | auto |");
-    rule.push_str("---|---|");
-    let _ = writeln!(s, "{head}\n{rule}");
+    s.push_str(&sweep_header(
+        ("| model | view |", "|---|---|"),
+        "---|",
+        (" SF | auto |", "---|---|"),
+    ));
     for r in rows {
         let _ = write!(s, "| {} | {} |", r.model, r.view);
         for sc in &r.scores {
@@ -304,6 +302,17 @@ fn render(rows: &[Row], notes: &[String]) -> String {
         let _ = writeln!(s, "{n}");
     }
     s
+}
+
+/// A table's header and rule lines: the `lead` columns, one column per γ of the sweep (each
+/// with the rule cell `cell`), then the `tail` columns; each part as (header, rule).
+fn sweep_header(lead: (&str, &str), cell: &str, tail: (&str, &str)) -> String {
+    let (mut head, mut rule) = (lead.0.to_string(), lead.1.to_string());
+    for g in SWEEP {
+        let _ = write!(head, " {g:.0e} |");
+        rule.push_str(cell);
+    }
+    format!("{head}{}\n{rule}{}\n", tail.0, tail.1)
 }
 
 /// The thin-part table of the standard views: F1 over the thin points only.
