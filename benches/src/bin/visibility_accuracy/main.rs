@@ -43,6 +43,34 @@ const TARGET: f64 = 0.02;
 /// Views with fewer visible thin points than this are left out of the thin-part scores.
 const MIN_THIN_VISIBLE: usize = 50;
 
+/// Cases counted against the target, how many met it, and the worst gap (auto − best).
+struct Tally {
+    met: usize,
+    counted: usize,
+    worst: f64,
+}
+
+impl Default for Tally {
+    fn default() -> Self {
+        Tally {
+            met: 0,
+            counted: 0,
+            worst: f64::INFINITY,
+        }
+    }
+}
+
+impl Tally {
+    /// Counts a case whose automatic γ is `gap` F1 from the best; whether it meets the target.
+    fn add(&mut self, gap: f64) -> bool {
+        let ok = gap >= -TARGET;
+        self.met += ok as usize;
+        self.counted += 1;
+        self.worst = self.worst.min(gap);
+        ok
+    }
+}
+
 /// The command line (see the module docs).
 struct Args {
     only: Option<Vec<String>>,

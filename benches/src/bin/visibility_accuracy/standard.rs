@@ -1,7 +1,7 @@
 //! The four standard views of every mesh: the fixed γ sweep, spherical flipping and the
 //! automatic γ, on all points and on the thin points.
 
-use crate::{thin_mask, thin_points_note, Args, MIN_THIN_VISIBLE, TARGET};
+use crate::{thin_mask, thin_points_note, Args, Tally, MIN_THIN_VISIBLE, TARGET};
 use pitsil_benches::accuracy::{
     centre_and_diagonal, data_dir, models, replace_section, views, Scores, VIEW_DISTANCE,
 };
@@ -230,15 +230,12 @@ fn render(rows: &[Row], notes: &[String]) -> String {
             "---:|---:|---:|---:|---|",
         ),
     ));
-    let mut met = 0;
-    let mut worst = f64::INFINITY;
+    let mut tally = Tally::default();
     for r in rows {
         let (bg, bf) = best_fixed(r);
         let auto = f1(&r.scores[SWEEP.len() + 1]);
         let d = auto - bf;
-        let ok = d >= -TARGET;
-        met += ok as usize;
-        worst = worst.min(d);
+        let ok = tally.add(d);
         let _ = write!(
             s,
             "| {} | {} | {} | {:.1}% | {:.2e} |",
@@ -264,8 +261,8 @@ fn render(rows: &[Row], notes: &[String]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nTarget met on {met} of {} model/view pairs; worst auto − best fixed: {worst:+.3}.\n",
-        rows.len()
+        "\nTarget met on {} of {} model/view pairs; worst auto − best fixed: {:+.3}.\n",
+        tally.met, tally.counted, tally.worst
     );
     let _ = writeln!(s, "### Precision / recall / F1 / predicted-visible fraction\n");
     s.push_str(&sweep_header(
@@ -329,7 +326,7 @@ fn render_standard_thin(rows: &[Row]) -> String {
          |---|---|---:|---:|---:|---:|---:|---|",
         thin_points_note()
     );
-    let (mut met, mut counted, mut worst) = (0, 0, f64::INFINITY);
+    let mut tally = Tally::default();
     for r in rows.iter().filter(|r| r.thin_visible >= MIN_THIN_VISIBLE) {
         let (bg, _) = best_fixed(r);
         let k = SWEEP.iter().position(|&g| g == bg);
@@ -340,10 +337,7 @@ fn render_standard_thin(rows: &[Row]) -> String {
         );
         let auto = f1(&r.thin_scores[SWEEP.len() + 1]);
         let d = auto - at_best;
-        let ok = d >= -TARGET;
-        met += ok as usize;
-        counted += 1;
-        worst = worst.min(d);
+        let ok = tally.add(d);
         let _ = writeln!(
             s,
             "| {} | {} | {} | {auto:.3} | {at_best:.3} ({bg:.0e}) | {thin_best:.3} ({thin_g:.0e}) | {d:+.3} | {} |",
@@ -355,7 +349,8 @@ fn render_standard_thin(rows: &[Row]) -> String {
     }
     let _ = writeln!(
         s,
-        "\nThin-part target met on {met} of {counted} model/view pairs; worst auto − best fixed: {worst:+.3}."
+        "\nThin-part target met on {} of {} model/view pairs; worst auto − best fixed: {:+.3}.",
+        tally.met, tally.counted, tally.worst
     );
     s
 }
