@@ -138,7 +138,7 @@
 //!   thin points.
 //! - With the gate: 773 on all points (worst −0.036) and 640 on both. Withdrawing all of the
 //!   weakening past the gate gives 718 on both but 767 on all points, and the noisy rocker arm
-//!   from the side misses (its walls, seen edge-on, want the weakening). Gates from 0.10–0.14 to
+//!   from the side misses (its views want the weakening although its walls are thin). Gates from 0.10–0.14 to
 //!   0.13–0.17 give 772–773 and 624–643.
 //! - Measured directly by the benchmark (not interpolated): 773 of 780 against 771 (worst −0.035
 //!   against −0.027), and on the thin parts 658 of 777 against 571.
