@@ -297,3 +297,64 @@ fn near_behind_count(
     }
     count
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The count with every neighbour looked up by binary search.
+    fn near_behind_by_search(
+        order: &[(u64, f64, u32)],
+        cells: &[(u64, f64, usize, usize)],
+        band: (f64, f64),
+    ) -> usize {
+        let mut count = 0;
+        for &(key, nearest, start, end) in cells {
+            let mut surface = nearest;
+            for di in [-1i64, 0, 1] {
+                for dj in [-1i64, 0, 1] {
+                    let k = (key as i64 + di * (1 << 28) + dj) as u64;
+                    if let Ok(c) = cells.binary_search_by_key(&k, |c| c.0) {
+                        surface = surface.max(cells[c].1);
+                    }
+                }
+            }
+            count += order[start..end]
+                .iter()
+                .filter(|e| e.1 - surface > band.0 && e.1 - surface < band.1)
+                .count();
+        }
+        count
+    }
+
+    #[test]
+    fn cursors_find_the_neighbours_a_search_finds() {
+        // Points scattered over a 12 x 12 block of cells on two faces, some cells empty.
+        let mut order: Vec<(u64, f64, u32)> = (0..5_000u64)
+            .map(|i| {
+                let u = |k| crate::rng::uniform(3, 4 * i + k);
+                let (face, ci, cj) = ((u(0) * 2.0) as u64, (u(1) * 12.0) as u64, (u(2) * 12.0) as u64);
+                let key = (face << 56) | ((ci + (1 << 27)) << 28) | (cj + (1 << 27));
+                (key, 1.0 + u(3), i as u32)
+            })
+            .filter(|e| (e.0 & 7) != 3)
+            .collect();
+        order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let mut cells = Vec::new();
+        let mut start = 0;
+        while start < order.len() {
+            let end = start
+                + order[start..]
+                    .iter()
+                    .take_while(|e| e.0 == order[start].0)
+                    .count();
+            cells.push((order[start].0, order[start].1, start, end));
+            start = end;
+        }
+        for band in [(0.0, 0.2), (0.1, 0.5), (0.3, 1.0)] {
+            let fast = near_behind_count(&order, &cells, band);
+            assert_eq!(fast, near_behind_by_search(&order, &cells, band), "{band:?}");
+            assert!(fast > 0, "{band:?}");
+        }
+    }
+}
