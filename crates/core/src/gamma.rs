@@ -334,7 +334,8 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
 /// assert!((g / density_gamma(&pts, eye) - 1.0 / 1.4).abs() < 1e-12);
 /// ```
 pub fn auto_gamma_with(points: &[DVec3], viewpoint: DVec3, noise: &NoiseScale) -> f64 {
-    match front_sampling(points, viewpoint) {
+    // The near-behind fraction only matters where there is a weakening to gate.
+    match front::sample_front(points, viewpoint, noise_weakening(noise) > 1.0) {
         Some(s) => (gamma_of_sampling(&s) / view_noise_weakening(noise, &s)).clamp(GAMMA_MIN, GAMMA_MAX),
         None => GAMMA_FALLBACK,
     }
@@ -349,7 +350,7 @@ pub fn auto_gamma_with(points: &[DVec3], viewpoint: DVec3, noise: &NoiseScale) -
 /// assert!(density_gamma(&pts, DVec3::new(5.0, 5.0, 5.0)) < 0.0);
 /// ```
 pub fn density_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
-    match front_sampling(points, viewpoint) {
+    match front::sample_front(points, viewpoint, false) {
         Some(s) => gamma_of_sampling(&s),
         None => GAMMA_FALLBACK,
     }

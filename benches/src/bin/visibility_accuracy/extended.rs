@@ -85,6 +85,7 @@ pub(crate) fn run(args: &Args) {
             keep.iter().map(|&i| all[i]).collect()
         };
         let thin = &thin;
+        let thin_points = (thin.iter().filter(|&&t| t).count(), cloud.len());
         let views = extended_views(&mesh.vertices);
         let mut done: Vec<Case> = views
             .par_iter()
@@ -136,7 +137,7 @@ pub(crate) fn run(args: &Args) {
                     auto,
                     best_gamma,
                     best_f1,
-                    thin_points: (thin.iter().filter(|&&t| t).count(), cloud.len()),
+                    thin_points,
                     thin_visible: gt.iter().zip(thin).filter(|&(&g, &t)| g && t).count(),
                     auto_thin: thin_score(auto_gamma),
                     thin_at_best: thin_score(best_gamma).f1,

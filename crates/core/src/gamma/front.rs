@@ -143,6 +143,12 @@ impl FrontSampling {
 /// assert_eq!(front_sampling(&pts[..3], DVec3::ZERO), None);
 /// ```
 pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSampling> {
+    sample_front(points, viewpoint, true)
+}
+
+/// [`front_sampling`], measuring [`FrontSampling::near_behind`] only when `near_behind` is set
+/// (0 otherwise): the automatic γv of a clean cloud does not read it.
+pub(super) fn sample_front(points: &[DVec3], viewpoint: DVec3, near_behind: bool) -> Option<FrontSampling> {
     if !viewpoint.is_finite() {
         return None;
     }
@@ -242,7 +248,9 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
         let h_theta = h / s.powf(0.75);
         let limit = order[start].1 * (1.0 + FRONT_SLOPE * h_theta);
         front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
-        cells.push((key, order[start].1, start, end));
+        if near_behind {
+            cells.push((key, order[start].1, start, end));
+        }
         start = end;
     }
     let band = (NEAR_BEHIND.0 * diagonal, NEAR_BEHIND.1 * diagonal);
@@ -251,7 +259,11 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
         front_points: front,
         points: dirs.len(),
         depth_range: (r_max / r_min).ln(),
-        near_behind: near_behind_count(&order, &cells, band) as f64 / n,
+        near_behind: if near_behind {
+            near_behind_count(&order, &cells, band) as f64 / n
+        } else {
+            0.0
+        },
     })
 }
 
