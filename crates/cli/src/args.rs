@@ -119,7 +119,8 @@ pub struct VisibleArgs {
     #[command(flatten)]
     /// Viewpoint.
     pub view: ViewArgs,
-    /// Exponential inversion γ < 0 (paper Eq. 1); default: automatic from the angular density.
+    /// Exponential inversion γ < 0 (paper Eq. 1); default: automatic from the angular density, the
+    /// visible set `reduce` takes (on a noisy cloud γv varies over the directions).
     #[arg(long, value_name = "G", allow_hyphen_values = true, conflicts_with = "radius")]
     pub gamma: Option<f64>,
     /// Use Katz 2007 spherical flipping with this radius instead (what Open3D and CloudCompare do)

@@ -107,54 +107,58 @@
 //! (`ρ` = 0.20) the pit exponents shrink ~17-fold. The noise also weakens γv itself (next
 //! section); the cap is computed from the density γ, before that.
 //!
-//! # Noise: γv
+//! # Noise: γv and its field
 //!
 //! On noisy samples the best γ is weaker than the density formula above gives: noise dips are
 //! dropped from `V` (recall falls) before the leaks behind thin parts are stopped. With the noise
 //! part `ρ_n` of the noise ratio ([`crate::noise::NoiseScale::noise_part`]: the part of the
 //! residual that does not grow with the spacing, 0 on clean meshes), the automatic γv is
 //!
-//! `γv = γ_density / w`, `w = 1 + (w(ρ_n) − 1)·(1 + g(b))/2`, with `w(ρ_n)` = 1 up to
-//! `ρ_n = 0.05`, rising linearly to 1.4 at `ρ_n = 0.09`, 1.4 beyond ([`noise_weakening`],
-//! [`NOISE_GAMMA_RAMP`], [`NOISE_GAMMA_WEAKENING`]), and the thin gate `g(b)` = 1 up to
-//! `b = 0.11`, falling linearly to 0 at `b = 0.15` ([`view_noise_weakening`], [`THIN_GATE`],
-//! [`THIN_GATE_KEEPS`]), where `b` is the view's near-behind fraction
-//! ([`FrontSampling::near_behind`]: the points 2–10% of the diagonal behind the surface in front
-//! of them, the far sides of arms, legs and walls).
+//! `γv = γ_density / w`, with `w` = 1 up to `ρ_n = 0.05`, rising linearly to 1.4 at
+//! `ρ_n = 0.09`, 1.4 beyond ([`noise_weakening`], [`NOISE_GAMMA_RAMP`], [`NOISE_GAMMA_WEAKENING`]).
 //!
-//! The benchmark meshes sampled at 200k points with σ = 0.02% of the diagonal (`ρ_n` ≈ 0.1)
-//! and at 1M points (`ρ_n` ≈ 0.2) get γv 0.71 times the density value where they have few thin
-//! parts (the busts, `b` ≈ 0.08–0.16), 0.83 times where they have many (armadillo, elephant,
-//! horse, dragons, the rocker arm: `b` ≈ 0.11–0.29, median 0.20–0.21). Clean meshes keep the
-//! density value, and so does the scanned nefertiti bust (`ρ_n` = 0.047, whose best γ is not
-//! weaker).
+//! The benchmark meshes sampled at 200k points with σ = 0.02% of the diagonal (`ρ_n` ≈ 0.1) and
+//! at 1M points (`ρ_n` ≈ 0.2) get `w` = 1.4. Clean meshes keep the density value, and so does
+//! the scanned nefertiti bust (`ρ_n` = 0.047, whose best γ is not weaker).
 //!
-//! Fitted on the dense γ grid of the extended benchmark (`visibility_accuracy --extended
-//! --full-grid --csv`, F1 interpolated between grid values; 780 noisy 200k-point cases):
-//! - The weakening is there for the noise dips. Without it 751 cases are within 0.02 F1 of the
-//!   best fixed γ, with all of it everywhere 771 (worst −0.028 against −0.046).
-//! - But it lets the far sides of thin parts leak through their near sides. On the thin points
-//!   alone (`benches/src/thickness.rs`) only 543 cases met the target on both all points and
-//!   thin points.
-//! - With the gate: 773 on all points (worst −0.036) and 640 on both. Withdrawing all of the
-//!   weakening past the gate gives 718 on both but 767 on all points, and the noisy rocker arm
-//!   from the side misses (its views want the weakening although its walls are thin). Gates from 0.10–0.14 to
-//!   0.13–0.17 give 772–773 and 624–643.
-//! - Measured directly by the benchmark (not interpolated): 773 of 780 against 771 (worst −0.035
-//!   against −0.027), and on the thin parts 658 of 777 against 571.
+//! The weakening is for the noise dips, but it also lets the far sides of thin parts leak
+//! through their near sides. So the hull of `V` withdraws it in the directions where thin parts
+//! are seen: it takes γv times a factor `m(θ)` that varies over the directions `θ` from the
+//! viewpoint ([`GammaField`]),
+//!
+//! `m(θ) = w / (1 + (w − 1)·g(b(θ)))`, from 1 (all of the weakening) to `w` (none of it),
+//!
+//! with `g` falling from 1 to 0 as `b(θ)` rises from 0.15 to 0.25 ([`THIN_GATE`]). `b(θ)` is the
+//! local near-behind fraction: the share of the points lying 2–10% of the diagonal behind the
+//! surface in front of them ([`FrontSampling::near_behind`]; the far sides of arms, legs and
+//! walls), counted on coarse cube-map cells ([`FIELD_CELLS_ACROSS`] = 16 across the view),
+//! averaged over each cell and its eight neighbours and interpolated bilinearly. The hull reads
+//! `m(θ)·(ln r − ln r_ref)` in place of `ln r` (`r_ref` the median distance), so where `m` is
+//! constant it is the exponential inversion with exponent `γv·m`. [`crate::reduce()`] and
+//! [`crate::reduce::auto_visible`] take `V` so; the pit and silhouette hulls keep γv.
+//!
+//! The factor must vary slowly. Measured on the clean maxplanck, rocker and nefertiti meshes
+//! from the 78 extended viewpoints, giving each thin point (`benches/src/thickness.rs`) the γ
+//! best on the thin points and the other points the γ best on all points (an oracle) puts only
+//! 154 of 234 cases within 0.02 F1 of the best fixed γ; the same two values blended by the thin
+//! fraction of the coarse cells, as the field blends, put 234 of 234 there and meet the thin
+//! points' target in 176 of 176. Cells 8 or 32 across instead of 16 do worse.
+//!
+//! The gate and the cell size were chosen on the noisy extended benchmark (`visibility_accuracy
+//! --extended --noise normal:0.0002 --points 200000`; the table is in `benches/ACCURACY.md`).
+//! Against one γv per view that withdrew half of the weakening past a view-wide near-behind
+//! fraction of 0.11–0.15, the field keeps the cases within 0.02 F1 of the best fixed γ at 773 of
+//! 780 (worst −0.031 against −0.035) and raises those that meet the target on the thin points
+//! alone from 658 to 710 of 777. Gates that start lower do more for the thin parts (0.10–0.20:
+//! 724) but cost the busts, which want the weakening (768 of 780).
 //!
 //! `b` is measured behind the farthest of the nearest points of a cell and its eight
-//! neighbours, so that a surface seen at a grazing angle does not count as behind itself. It
-//! then moves little with the density: each mesh's median over the 78 views moves by at most 0.04
-//! between its own vertices (10k–437k) and 1M samples. The rim of any closed surface counts,
-//! though: a sphere gives 0.09–0.13. A factor that keeps growing with `ρ_n` (`1 + A·ρ_n`) does
-//! no better at 200k and goes too far at 1M (the elephant's best γ is near the density value
-//! there). Without the floor on `ρ_n`, two more clean nefertiti views miss.
-//!
-//! The pit cap (previous section) undoes the full factor `w(ρ_n)` to recover `δ`, gate or not. A
-//! view past the gate therefore reads a `δ` up to `(1.4/1.2)^{3/5}` = 1.10 times its own, and its
-//! pits are capped up to 1.10 times more loosely. The 1M-point noisy samples keep the 25% bound
-//! against their 1/16 subsamples with it (density invariance, noisy section).
+//! neighbours, so that a surface seen at a grazing angle does not count as behind itself. Over a
+//! whole view it moves little with the density: each mesh's median over the 78 views moves by
+//! at most 0.04 between its own vertices (10k–437k) and 1M samples. A factor on γv that keeps
+//! growing with `ρ_n` (`1 + A·ρ_n`) does no better at 200k and goes too far at 1M (the
+//! elephant's best γ is near the density value there). Without the floor on `ρ_n`, two more
+//! clean nefertiti views miss.
 //!
 //! # Noise: previews
 //!
@@ -210,14 +214,15 @@
 //! assert!(auto_gamma(&[DVec3::ONE; 10], DVec3::ONE) < 0.0);
 //! ```
 
+mod field;
 mod front;
 mod noise_aware;
 
+pub use field::{GammaField, FIELD_CELLS_ACROSS, THIN_GATE};
 pub use front::{front_sampling, FrontSampling, FRONT_SLOPE, NEAR_BEHIND, POINTS_PER_CELL};
 pub use noise_aware::{
     noise_aware_options, noise_aware_options_with, noise_weakening, pit_noise_scale, subsample_pit_boost,
-    view_noise_weakening, NOISE_GAMMA_RAMP, NOISE_GAMMA_WEAKENING, NOISE_PIT_K, REFERENCE_K, THIN_GATE,
-    THIN_GATE_KEEPS,
+    NOISE_GAMMA_RAMP, NOISE_GAMMA_WEAKENING, NOISE_PIT_K, REFERENCE_K,
 };
 
 use crate::noise::NoiseScale;
@@ -334,11 +339,43 @@ pub fn auto_gamma(points: &[DVec3], viewpoint: DVec3) -> f64 {
 /// assert!((g / density_gamma(&pts, eye) - 1.0 / 1.4).abs() < 1e-12);
 /// ```
 pub fn auto_gamma_with(points: &[DVec3], viewpoint: DVec3, noise: &NoiseScale) -> f64 {
-    // The near-behind fraction only matters where there is a weakening to gate.
-    match front::sample_front(points, viewpoint, noise_weakening(noise) > 1.0) {
-        Some(s) => (gamma_of_sampling(&s) / view_noise_weakening(noise, &s)).clamp(GAMMA_MIN, GAMMA_MAX),
+    match front::sample_front(points, viewpoint, false) {
+        Some(s) => weakened(&s, noise),
         None => GAMMA_FALLBACK,
     }
+}
+
+/// [`auto_gamma_with`] and the [`GammaField`] that varies it over the directions (`None` on a
+/// clean cloud), from one pass over the points. [`crate::reduce()`] takes its visible set with
+/// both.
+///
+/// ```
+/// use pitsil_core::{gamma::{auto_gamma_field, auto_gamma_with}, noise::NoiseScale, DVec3};
+/// let pts: Vec<DVec3> = (0..4_000).map(|i| DVec3::new((i % 64) as f64, (i / 64) as f64, 0.0)).collect();
+/// let eye = DVec3::new(32.0, 32.0, 100.0);
+/// let noisy = NoiseScale { ratio: 0.2, coarse_ratio: 0.05 };
+/// let (g, field) = auto_gamma_field(&pts, eye, &noisy);
+/// assert_eq!(g, auto_gamma_with(&pts, eye, &noisy));
+/// assert!(field.is_some());
+/// assert_eq!(auto_gamma_field(&pts, eye, &NoiseScale::default()).1, None);
+/// ```
+pub fn auto_gamma_field(points: &[DVec3], viewpoint: DVec3, noise: &NoiseScale) -> (f64, Option<GammaField>) {
+    let weakening = noise_weakening(noise);
+    if weakening <= 1.0 {
+        return (auto_gamma_with(points, viewpoint, noise), None);
+    }
+    match front::ViewCells::of(points, viewpoint) {
+        Some(cells) => (
+            weakened(&cells.sampling, noise),
+            GammaField::of_cells(&cells, weakening),
+        ),
+        None => (GAMMA_FALLBACK, None),
+    }
+}
+
+/// The density γ of `s` divided by the noise weakening, clamped.
+fn weakened(s: &FrontSampling, noise: &NoiseScale) -> f64 {
+    (gamma_of_sampling(s) / noise_weakening(noise)).clamp(GAMMA_MIN, GAMMA_MAX)
 }
 
 /// γv from the front angular density alone, `−K·δ^{5/3}·D^{−1/2}` (the module documentation,

@@ -23,7 +23,8 @@ pub use combine::{combine, Reduction};
 pub(crate) use combine::{combine_with, SetMembers};
 pub use error::ReduceError;
 pub use jobs::{
-    cascade_jobs, checked_job_gamma, job_gamma, resolve_gamma, resolve_gamma_with, run_job, visible_mask,
+    auto_visible, auto_visible_with, cascade_jobs, checked_job_gamma, job_gamma, resolve_gamma,
+    resolve_gamma_with, resolve_view_gamma_with, run_job, visible_field, visible_mask, visible_mask_with,
     CascadeJob, AUTO_PIT_GAMMA, PIT_GAMMA_MARGIN,
 };
 pub use options::{GammaChoice, Level, ReduceOptions, DEFAULT_SIL_LEVELS, PAPER_GAMMA_V, PAPER_PIT_LEVELS};

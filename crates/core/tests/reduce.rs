@@ -214,6 +214,15 @@ fn the_pieces_equal_the_whole_on_a_noisy_cloud() {
         "the test cloud must be noisy enough for the cap"
     );
     assert_eq!(from_pieces(&pts, c, g, &o), whole);
+    // V is the hull varied by the γ field, which differs from plain HPR with γv here: the
+    // pieces must vary it the same way.
+    let field = pitsil_core::reduce::visible_field(&pts, c, &o, || pitsil_core::noise::NoiseScale::of(&pts));
+    assert!(field.is_some());
+    let plain = pitsil_core::hpr(&pts, c, pitsil_core::Inversion::Exponential { gamma: g }).unwrap();
+    let v: Vec<u32> = (0..pts.len() as u32)
+        .filter(|&i| whole.visible[i as usize])
+        .collect();
+    assert_ne!(v, plain, "the field must change V on the test cloud");
 }
 
 #[test]

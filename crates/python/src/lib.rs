@@ -86,7 +86,8 @@ fn indices<'py>(py: Python<'py>, v: Vec<u32>) -> Bound<'py, PyArray1<u32>> {
 }
 
 /// Visible indices (hidden point removal) from `viewpoint`: exponential inversion with `gamma`,
-/// spherical flipping with `radius`, or the automatic γv when both are None.
+/// spherical flipping with `radius`, or, when both are None, the visible set `reduce` takes with
+/// the automatic γv (`pitsil_core::reduce::auto_visible`).
 #[pyfunction]
 #[pyo3(signature = (points, viewpoint, gamma=None, radius=None))]
 fn hpr<'py>(
@@ -102,15 +103,11 @@ fn hpr<'py>(
         return Err(PyValueError::new_err("give gamma or radius, not both"));
     }
     let v = py
-        .detach(|| {
-            let inversion = match (radius, gamma) {
-                (Some(radius), _) => Inversion::SphericalFlip { radius },
-                (None, Some(gamma)) => Inversion::Exponential { gamma },
-                (None, None) => Inversion::Exponential {
-                    gamma: pitsil_core::gamma::auto_gamma(&pts, vp),
-                },
-            };
-            pitsil_core::hpr(&pts, vp, inversion)
+        .detach(|| match (radius, gamma) {
+            (Some(radius), _) => pitsil_core::hpr(&pts, vp, Inversion::SphericalFlip { radius }),
+            (None, Some(gamma)) => pitsil_core::hpr(&pts, vp, Inversion::Exponential { gamma }),
+            // The visible set `reduce` takes (on a noisy cloud, varied by the γ field).
+            (None, None) => pitsil_core::reduce::auto_visible(&pts, vp).map(|(_, v)| v),
         })
         .map_err(operator_err)?;
     Ok(indices(py, v))

@@ -160,8 +160,13 @@ impl Cloud {
     ) -> Result<Vec<u32>, String> {
         options.core().validate().map_err(|e| e.to_string())?;
         self.try_prepare_view(viewpoint)?;
+        // The field `reduce` varies the automatic γv by (measured again here: this step may run
+        // in another worker than the one that resolved γv).
+        let (points, cached) = (&self.points, &mut self.noise);
+        let field =
+            core_reduce::visible_field(points, viewpoint, options.core(), || noise_of(points, cached));
         self.view
-            .visible_set(&mut self.ctx, gamma_v, options.core())
+            .visible_set(&mut self.ctx, gamma_v, field.as_ref(), options.core())
             .map_err(|e| e.to_string())
     }
 
@@ -270,11 +275,12 @@ impl Cloud {
             (None, Some(radius)) => Inversion::SphericalFlip { radius },
             (Some(gamma), None) => Inversion::Exponential { gamma },
             (None, None) => {
-                // The noise measured at load (or by an earlier call), else now, once.
+                // The noise measured at load (or by an earlier call), else now, once; the visible
+                // set `reduce` takes (on a noisy cloud, varied by the γ field).
                 let noise = noise_of(&self.points, &mut self.noise);
-                Inversion::Exponential {
-                    gamma: pitsil_core::gamma::auto_gamma_with(&self.points, viewpoint, &noise),
-                }
+                return pitsil_core::reduce::auto_visible_with(&self.points, viewpoint, &noise)
+                    .map(|(_, v)| v)
+                    .map_err(|e| e.to_string());
             }
         };
         pitsil_core::hpr(&self.points, viewpoint, inversion).map_err(|e| e.to_string())
@@ -320,7 +326,9 @@ impl Cloud {
 
     /// Hidden point removal from `(x, y, z)`, as `pitsil visible`: Katz 2007 spherical flipping
     /// when `radius` is given, else the exponential inversion of exponent `gamma` (< 0), automatic
-    /// from the angular density when `gamma` is `undefined`. The visible points' indices, ascending.
+    /// from the angular density when `gamma` is `undefined` (then the visible set `reduce` takes:
+    /// on a noisy cloud, γv varied over the directions, `pitsil_core::gamma::GammaField`). The
+    /// visible points' indices, ascending.
     pub fn visible(
         &mut self,
         x: f64,

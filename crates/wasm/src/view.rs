@@ -10,6 +10,7 @@
 //! these sets equals [`pitsil_core::reduce()`]. (The core's cascade runs its hulls on the
 //! distinct points; a hull reports every exact duplicate of a vertex, so the sets are the same.)
 
+use pitsil_core::gamma::GammaField;
 use pitsil_core::hull::direction_order;
 use pitsil_core::inversion::{log_polar_of_indices, LogPolar};
 use pitsil_core::operators::{OperatorContext, OperatorError};
@@ -165,6 +166,17 @@ impl ViewRays {
         gamma: f64,
         subset: Option<&[u32]>,
     ) -> Result<Vec<u32>, OperatorError> {
+        self.hull_on(&self.rays, ctx, gamma, subset)
+    }
+
+    /// [`ViewRays::hull`] of `rays` (these rays, or these rays with a field applied).
+    fn hull_on(
+        &self,
+        rays: &[LogPolar],
+        ctx: &mut OperatorContext,
+        gamma: f64,
+        subset: Option<&[u32]>,
+    ) -> Result<Vec<u32>, OperatorError> {
         // A subset is read in direction order, as the whole cloud is.
         let positions: Option<Vec<u32>> = subset.map(|s| {
             let mut p: Vec<u32> = s.iter().map(|&i| self.position[i as usize]).collect();
@@ -176,7 +188,7 @@ impl ViewRays {
             self.order[k as usize]
         };
         let set = ctx
-            .hull_of_log_polar(&self.rays, gamma, positions.as_deref())
+            .hull_of_log_polar(rays, gamma, positions.as_deref())
             .map_err(|e| match e {
                 OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
                     index: point_at(index as u32) as usize,
@@ -188,8 +200,9 @@ impl ViewRays {
         Ok(out)
     }
 
-    /// `V` (ascending indices): the hull of every point with exponent `gamma_v`, or every point
-    /// in range mode.
+    /// `V` (ascending indices): the hull of every point with exponent `gamma_v`, varied by
+    /// `field` when given (the automatic γv on a noisy cloud,
+    /// [`pitsil_core::reduce::visible_field`]), or every point in range mode.
     ///
     /// ```
     /// use pitsil_core::{operators::OperatorContext, DVec3, ReduceOptions};
@@ -197,18 +210,26 @@ impl ViewRays {
     /// let mut view = pitsil_wasm::view::ViewRays::default();
     /// view.fill(&pts, DVec3::splat(5.0));
     /// let range = ReduceOptions::default().with_range(true);
-    /// assert_eq!(view.visible_set(&mut OperatorContext::new(), -1e-3, &range).unwrap(), vec![0, 1, 2, 3, 4]);
+    /// assert_eq!(view.visible_set(&mut OperatorContext::new(), -1e-3, None, &range).unwrap(), vec![0, 1, 2, 3, 4]);
     /// ```
     pub fn visible_set(
         &self,
         ctx: &mut OperatorContext,
         gamma_v: f64,
+        field: Option<&GammaField>,
         options: &ReduceOptions,
     ) -> Result<Vec<u32>, OperatorError> {
         if options.range {
             return Ok((0..self.position.len() as u32).collect());
         }
-        self.hull(ctx, gamma_v, None)
+        match field {
+            Some(field) => {
+                let mut varied = self.rays.clone();
+                field.apply(&mut varied);
+                self.hull_on(&varied, ctx, gamma_v, None)
+            }
+            None => self.hull(ctx, gamma_v, None),
+        }
     }
 
     /// The hull set (ascending indices) of `job` with the noise-aware `options` (those
@@ -226,7 +247,7 @@ impl ViewRays {
     /// let mut view = pitsil_wasm::view::ViewRays::default();
     /// view.fill(&pts, c);
     /// let mut ctx = OperatorContext::new();
-    /// let v = view.visible_set(&mut ctx, -1e-3, &o).unwrap();
+    /// let v = view.visible_set(&mut ctx, -1e-3, None, &o).unwrap();
     /// let sil = view.job_set(&mut ctx, -1e-3, &v, &o, CascadeJob::Sil(0)).unwrap();
     /// assert!(!sil.is_empty() && sil.iter().all(|i| v.binary_search(i).is_ok()));
     /// // A silhouette exponent outside (0, 1) is an error, not a hull.

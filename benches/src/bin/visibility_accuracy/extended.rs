@@ -1,14 +1,14 @@
 //! The 78 extended viewpoints of every mesh: the automatic γ against the best of the dense γ
 //! grid, on all points and on the thin points, and the `--csv` rows.
 
-use crate::{thin_mask, thin_points_note, Args, MIN_THIN_VISIBLE, TARGET};
+use crate::{auto_visible, thin_mask, thin_points_note, Args, MIN_THIN_VISIBLE, TARGET};
 use pitsil_benches::accuracy::{
     best_on_grid, cleaned_models, dense_gamma_grid, extended_views, replace_section, subsample_indices,
     Scores, EXTENDED_DISTANCES,
 };
 use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
 use pitsil_benches::sampling::{sample_surface, Noise};
-use pitsil_core::gamma::{auto_gamma_with, front_sampling, FrontSampling};
+use pitsil_core::gamma::{front_sampling, FrontSampling};
 use pitsil_core::{hpr, DVec3, Inversion};
 use rayon::prelude::*;
 use std::cell::RefCell;
@@ -109,8 +109,8 @@ pub(crate) fn run(args: &Args) {
                 };
                 let score = |g: f64| Scores::of(&visible(g), &gt);
                 let thin_score = |g: f64| Scores::of_where(&visible(g), &gt, thin);
-                let auto_gamma = auto_gamma_with(cloud, c, &noise);
-                let auto = score(auto_gamma);
+                let (auto_gamma, auto_set) = auto_visible(cloud, c, &noise);
+                let auto = Scores::of(&auto_set, &gt);
                 let (best_gamma, best_f1, _) = best_on_grid(|g| score(g).f1, auto_gamma);
                 let (best_thin_gamma, best_thin_f1, _) = best_on_grid(|g| thin_score(g).f1, auto_gamma);
                 let (curve, thin_curve) = if full_grid {
@@ -139,7 +139,7 @@ pub(crate) fn run(args: &Args) {
                     best_f1,
                     thin_points,
                     thin_visible: gt.iter().zip(thin).filter(|&(&g, &t)| g && t).count(),
-                    auto_thin: thin_score(auto_gamma),
+                    auto_thin: Scores::of_where(&auto_set, &gt, thin),
                     thin_at_best: thin_score(best_gamma).f1,
                     best_thin_f1,
                     best_thin_gamma,

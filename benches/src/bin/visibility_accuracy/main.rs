@@ -139,6 +139,17 @@ fn thin_mask(mesh: &Mesh, bvh: &Bvh, sample: Option<&SurfaceSample>) -> Vec<bool
     }
 }
 
+/// The automatic γv of `points` seen from `c` and the visible set `reduce` takes with it
+/// ([`pitsil_core::reduce::auto_visible_with`]; empty if the hull fails).
+fn auto_visible(
+    points: &[pitsil_core::DVec3],
+    c: pitsil_core::DVec3,
+    noise: &pitsil_core::noise::NoiseScale,
+) -> (f64, Vec<u32>) {
+    pitsil_core::reduce::auto_visible_with(points, c, noise)
+        .unwrap_or_else(|_| (pitsil_core::gamma::auto_gamma_with(points, c, noise), Vec::new()))
+}
+
 /// What the thin-part tables count.
 fn thin_points_note() -> String {
     format!(

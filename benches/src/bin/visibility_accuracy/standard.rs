@@ -1,14 +1,13 @@
 //! The four standard views of every mesh: the fixed γ sweep, spherical flipping and the
 //! automatic γ, on all points and on the thin points.
 
-use crate::{thin_mask, thin_points_note, Args, Tally, MIN_THIN_VISIBLE, TARGET};
+use crate::{auto_visible, thin_mask, thin_points_note, Args, Tally, MIN_THIN_VISIBLE, TARGET};
 use pitsil_benches::accuracy::{
     centre_and_diagonal, data_dir, models, replace_section, views, Scores, VIEW_DISTANCE,
 };
 use pitsil_benches::mesh::{load, CleanStats};
 use pitsil_benches::raycast::{ground_truth, sample_ground_truth, Bvh};
 use pitsil_benches::sampling::{sample_surface, Noise};
-use pitsil_core::gamma::auto_gamma;
 use pitsil_core::{hpr, Inversion};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -104,15 +103,14 @@ pub(crate) fn run(args: &Args) {
                 let v = view.replace('/', "-");
                 std::fs::write(d.join(format!("{}.{v}.gt", model.name)), bytes).expect("dump");
             }
-            let g_auto = auto_gamma(points, c);
+            let (g_auto, auto_set) = auto_visible(points, c, &pitsil_core::noise::NoiseScale::of(points));
             let mut inversions: Vec<Inversion> = SWEEP
                 .iter()
                 .map(|&gamma| Inversion::Exponential { gamma })
                 .collect();
             inversions.push(Inversion::SphericalFlip { radius: 100.0 * diag });
-            inversions.push(Inversion::Exponential { gamma: g_auto });
             let t2 = Instant::now();
-            let visible: Vec<Option<Vec<u32>>> = inversions
+            let mut visible: Vec<Option<Vec<u32>>> = inversions
                 .iter()
                 .map(|&inv| match hpr(points, c, inv) {
                     Ok(v) => Some(v),
@@ -122,6 +120,8 @@ pub(crate) fn run(args: &Args) {
                     }
                 })
                 .collect();
+            // The automatic γv's set last.
+            visible.push(Some(auto_set));
             let scores = visible
                 .iter()
                 .map(|v| v.as_ref().map(|v| Scores::of(v, &gt)))

@@ -86,16 +86,18 @@ pub fn visible(a: VisibleArgs) -> Result<(), CliError> {
             ),
         );
     }
-    let inversion = match (a.radius, a.gamma) {
-        (Some(radius), _) => Inversion::SphericalFlip { radius },
-        (None, Some(gamma)) => Inversion::Exponential { gamma },
-        (None, None) => Inversion::Exponential {
-            gamma: pitsil_core::gamma::auto_gamma(pts, vp),
-        },
-    };
     let t = Instant::now();
     let stage = Stage::start(show_progress(&a.input), "hidden point removal");
-    let v = pitsil_core::hpr(pts, vp, inversion).map_err(|e| operator_error(inp, e, pts))?;
+    let hpr_with = |inv: Inversion| pitsil_core::hpr(pts, vp, inv).map(|v| (inv, v));
+    let (inversion, v) = match (a.radius, a.gamma) {
+        (Some(radius), _) => hpr_with(Inversion::SphericalFlip { radius }),
+        (None, Some(gamma)) => hpr_with(Inversion::Exponential { gamma }),
+        // The visible set `reduce` takes (on a noisy cloud, varied by the γ field).
+        (None, None) => {
+            pitsil_core::reduce::auto_visible(pts, vp).map(|(gamma, v)| (Inversion::Exponential { gamma }, v))
+        }
+    }
+    .map_err(|e| operator_error(inp, e, pts))?;
     stage.done();
     let secs = t.elapsed().as_secs_f64();
     let file_v = loaded.to_file_indices(&v);

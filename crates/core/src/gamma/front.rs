@@ -43,15 +43,6 @@ pub const FRONT_SLOPE: f64 = 2.0;
 /// ```
 pub const NEAR_BEHIND: (f64, f64) = (0.02, 0.10);
 
-/// One point in the cube-map frame: face, gnomonic coordinates and distance.
-#[derive(Clone, Copy)]
-struct Dir {
-    face: u8,
-    x: f64,
-    y: f64,
-    r: f64,
-}
-
 /// Orthonormal frame whose third axis is `axis` (a unit vector).
 fn frame(axis: DVec3) -> [DVec3; 3] {
     let helper = if axis.x.abs() < 0.6 { DVec3::X } else { DVec3::Y };
@@ -61,7 +52,7 @@ fn frame(axis: DVec3) -> [DVec3; 3] {
 }
 
 /// Cube-map coordinates of the direction `v` (any length > 0) in `frame`.
-fn cube_map(v: DVec3, f: &[DVec3; 3]) -> (u8, f64, f64) {
+pub(super) fn cube_map(v: DVec3, f: &[DVec3; 3]) -> (u8, f64, f64) {
     let a = [v.dot(f[0]), v.dot(f[1]), v.dot(f[2])];
     // Dominant axis k and its sign pick the face; the other two give the gnomonic coordinates.
     let k = if a[2].abs() >= a[0].abs() && a[2].abs() >= a[1].abs() {
@@ -147,143 +138,192 @@ pub fn front_sampling(points: &[DVec3], viewpoint: DVec3) -> Option<FrontSamplin
 }
 
 /// [`front_sampling`], measuring [`FrontSampling::near_behind`] only when `near_behind` is set
-/// (0 otherwise): the automatic γv of a clean cloud does not read it.
+/// (0 otherwise): the automatic γv does not read it.
 pub(super) fn sample_front(points: &[DVec3], viewpoint: DVec3, near_behind: bool) -> Option<FrontSampling> {
-    if !viewpoint.is_finite() {
-        return None;
+    let cells = ViewCells::of(points, viewpoint)?;
+    let mut sampling = cells.sampling;
+    if near_behind {
+        let behind = cells.near_behind_marks().iter().filter(|&&b| b).count();
+        sampling.near_behind = behind as f64 / cells.dirs.len() as f64;
     }
-    // Relative vectors, their mean direction, and the bounding box of the points used.
-    let mut mean = DVec3::ZERO;
-    let mut count = 0usize;
-    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
-    for &p in points {
-        let v = p - viewpoint;
-        let r = v.length();
-        if r > 0.0 && r.is_finite() {
-            mean += v / r;
-            count += 1;
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
-    }
-    if count < 4 {
-        return None;
-    }
-    let axis = if mean.length() > 1e-3 * count as f64 {
-        mean.normalize()
-    } else {
-        DVec3::Z
-    };
-    let f = frame(axis);
-    let dirs: Vec<Dir> = points
-        .iter()
-        .filter_map(|&p| {
-            let v = p - viewpoint;
-            let r = v.length();
-            (r > 0.0 && r.is_finite()).then(|| {
-                let (face, x, y) = cube_map(v, &f);
-                Dir { face, x, y, r }
-            })
-        })
-        .collect();
-    let n = dirs.len() as f64;
-    let diagonal = (hi - lo).length();
-    let (r_min, r_max) = dirs
-        .iter()
-        .fold((f64::INFINITY, 0f64), |(lo, hi), d| (lo.min(d.r), hi.max(d.r)));
-
-    // Initial cell size from the cone the cloud fills (solid angle 2π(1 − cos θmax)), refined so
-    // that occupied cells hold POINTS_PER_CELL points on average.
-    let cos_max = points
-        .iter()
-        .filter_map(|&p| {
-            let v = p - viewpoint;
-            let r = v.length();
-            (r > 0.0 && r.is_finite()).then(|| v.dot(axis) / r)
-        })
-        .fold(1.0f64, f64::min);
-    let cone = (2.0 * std::f64::consts::PI * (1.0 - cos_max)).max(1e-12);
-    let mut h = (cone * POINTS_PER_CELL / n).sqrt().clamp(1e-7, 0.5);
-    let mut keys: Vec<u64> = Vec::with_capacity(dirs.len());
-    for _ in 0..6 {
-        keys.clear();
-        keys.extend(dirs.iter().map(|d| cell_key(d, h)));
-        keys.sort_unstable();
-        let mut cells = 1usize;
-        for w in keys.windows(2) {
-            cells += (w[0] != w[1]) as usize;
-        }
-        let avg = n / cells as f64;
-        let ratio = POINTS_PER_CELL / avg;
-        if (ratio - 1.0).abs() < 0.1 {
-            break;
-        }
-        h = (h * ratio.sqrt().clamp(0.25, 4.0)).clamp(1e-7, 0.5);
-    }
-
-    // Depth buffer per cell: sort by (cell, distance); the first point of a cell is its nearest.
-    let mut order: Vec<(u64, f64, u32)> = dirs
-        .iter()
-        .enumerate()
-        .map(|(i, d)| (cell_key(d, h), d.r, i as u32))
-        .collect();
-    order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let mut solid_angle = 0.0;
-    let mut front = 0usize;
-    // (key, nearest distance, first and past-the-end index into `order`) of each cell, by key.
-    let mut cells: Vec<(u64, f64, usize, usize)> = Vec::new();
-    let mut start = 0;
-    while start < order.len() {
-        let key = order[start].0;
-        let mut end = start + 1;
-        while end < order.len() && order[end].0 == key {
-            end += 1;
-        }
-        // Cell centre in gnomonic coordinates.
-        let ci = ((key >> 28) & ((1 << 28) - 1)) as i64 - (1 << 27);
-        let cj = (key & ((1 << 28) - 1)) as i64 - (1 << 27);
-        let (cx, cy) = ((ci as f64 + 0.5) * h, (cj as f64 + 0.5) * h);
-        let s = 1.0 + cx * cx + cy * cy;
-        solid_angle += h * h / (s * s.sqrt());
-        let h_theta = h / s.powf(0.75);
-        let limit = order[start].1 * (1.0 + FRONT_SLOPE * h_theta);
-        front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
-        if near_behind {
-            cells.push((key, order[start].1, start, end));
-        }
-        start = end;
-    }
-    let band = (NEAR_BEHIND.0 * diagonal, NEAR_BEHIND.1 * diagonal);
-    Some(FrontSampling {
-        solid_angle,
-        front_points: front,
-        points: dirs.len(),
-        depth_range: (r_max / r_min).ln(),
-        near_behind: if near_behind {
-            near_behind_count(&order, &cells, band) as f64 / n
-        } else {
-            0.0
-        },
-    })
+    Some(sampling)
 }
 
-/// The points of `order` (sorted by cell key, then distance) lying between `band.0` and `band.1`
-/// behind the farthest nearest point of their cell and its eight neighbours (`cells` as built
-/// by [`front_sampling`], sorted by key; neighbours across cube faces are not looked up).
+/// The directions of one view binned on the cube map: what [`FrontSampling`] is measured from,
+/// and what the γ field ([`super::field`]) reads the near-behind points from.
+pub(super) struct ViewCells {
+    /// The cube map's frame: its third axis is the mean direction to the points.
+    pub frame: [DVec3; 3],
+    /// The usable points (finite, away from the viewpoint), in input order.
+    pub dirs: Vec<Dir>,
+    /// `(cell key, distance, index into dirs)`, sorted by key, then distance.
+    order: Vec<(u64, f64, u32)>,
+    /// `(key, nearest distance, first and past-the-end index into order)` of each occupied
+    /// cell, by key.
+    cells: Vec<(u64, f64, usize, usize)>,
+    /// The bounding-box diagonal of the usable points.
+    diagonal: f64,
+    /// The measurements, with `near_behind` left at 0.
+    pub sampling: FrontSampling,
+}
+
+/// One point in the cube-map frame: face, gnomonic coordinates and distance.
+#[derive(Clone, Copy)]
+pub(super) struct Dir {
+    pub face: u8,
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+}
+
+impl ViewCells {
+    /// The cells of `points` seen from `viewpoint`, `None` as for [`front_sampling`].
+    pub fn of(points: &[DVec3], viewpoint: DVec3) -> Option<ViewCells> {
+        if !viewpoint.is_finite() {
+            return None;
+        }
+        // Relative vectors, their mean direction, and the bounding box of the points used.
+        let mut mean = DVec3::ZERO;
+        let mut count = 0usize;
+        let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for &p in points {
+            let v = p - viewpoint;
+            let r = v.length();
+            if r > 0.0 && r.is_finite() {
+                mean += v / r;
+                count += 1;
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+        }
+        if count < 4 {
+            return None;
+        }
+        let axis = if mean.length() > 1e-3 * count as f64 {
+            mean.normalize()
+        } else {
+            DVec3::Z
+        };
+        let f = frame(axis);
+        let dirs: Vec<Dir> = points
+            .iter()
+            .filter_map(|&p| {
+                let v = p - viewpoint;
+                let r = v.length();
+                (r > 0.0 && r.is_finite()).then(|| {
+                    let (face, x, y) = cube_map(v, &f);
+                    Dir { face, x, y, r }
+                })
+            })
+            .collect();
+        let n = dirs.len() as f64;
+        let (r_min, r_max) = dirs
+            .iter()
+            .fold((f64::INFINITY, 0f64), |(lo, hi), d| (lo.min(d.r), hi.max(d.r)));
+
+        // Initial cell size from the cone the cloud fills (solid angle 2π(1 − cos θmax)), refined
+        // so that occupied cells hold POINTS_PER_CELL points on average.
+        let cos_max = points
+            .iter()
+            .filter_map(|&p| {
+                let v = p - viewpoint;
+                let r = v.length();
+                (r > 0.0 && r.is_finite()).then(|| v.dot(axis) / r)
+            })
+            .fold(1.0f64, f64::min);
+        let cone = (2.0 * std::f64::consts::PI * (1.0 - cos_max)).max(1e-12);
+        let mut h = (cone * POINTS_PER_CELL / n).sqrt().clamp(1e-7, 0.5);
+        let mut keys: Vec<u64> = Vec::with_capacity(dirs.len());
+        for _ in 0..6 {
+            keys.clear();
+            keys.extend(dirs.iter().map(|d| cell_key(d, h)));
+            keys.sort_unstable();
+            let mut cells = 1usize;
+            for w in keys.windows(2) {
+                cells += (w[0] != w[1]) as usize;
+            }
+            let avg = n / cells as f64;
+            let ratio = POINTS_PER_CELL / avg;
+            if (ratio - 1.0).abs() < 0.1 {
+                break;
+            }
+            h = (h * ratio.sqrt().clamp(0.25, 4.0)).clamp(1e-7, 0.5);
+        }
+
+        // Depth buffer per cell: sort by (cell, distance); the first point of a cell is its
+        // nearest.
+        let mut order: Vec<(u64, f64, u32)> = dirs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (cell_key(d, h), d.r, i as u32))
+            .collect();
+        order.sort_unstable_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+        let mut solid_angle = 0.0;
+        let mut front = 0usize;
+        let mut cells: Vec<(u64, f64, usize, usize)> = Vec::new();
+        let mut start = 0;
+        while start < order.len() {
+            let key = order[start].0;
+            let mut end = start + 1;
+            while end < order.len() && order[end].0 == key {
+                end += 1;
+            }
+            // Cell centre in gnomonic coordinates.
+            let ci = ((key >> 28) & ((1 << 28) - 1)) as i64 - (1 << 27);
+            let cj = (key & ((1 << 28) - 1)) as i64 - (1 << 27);
+            let (cx, cy) = ((ci as f64 + 0.5) * h, (cj as f64 + 0.5) * h);
+            let s = 1.0 + cx * cx + cy * cy;
+            solid_angle += h * h / (s * s.sqrt());
+            let h_theta = h / s.powf(0.75);
+            let limit = order[start].1 * (1.0 + FRONT_SLOPE * h_theta);
+            front += order[start..end].iter().take_while(|e| e.1 <= limit).count();
+            cells.push((key, order[start].1, start, end));
+            start = end;
+        }
+        let sampling = FrontSampling {
+            solid_angle,
+            front_points: front,
+            points: dirs.len(),
+            depth_range: (r_max / r_min).ln(),
+            near_behind: 0.0,
+        };
+        Some(ViewCells {
+            frame: f,
+            dirs,
+            order,
+            cells,
+            diagonal: (hi - lo).length(),
+            sampling,
+        })
+    }
+
+    /// Whether each point of `dirs` lies [`NEAR_BEHIND`] behind the surface in front of it (see
+    /// [`FrontSampling::near_behind`]).
+    pub fn near_behind_marks(&self) -> Vec<bool> {
+        let band = (NEAR_BEHIND.0 * self.diagonal, NEAR_BEHIND.1 * self.diagonal);
+        let mut marks = vec![false; self.dirs.len()];
+        for (&(.., start, end), surface) in self.cells.iter().zip(neighbour_surfaces(&self.cells)) {
+            for e in &self.order[start..end] {
+                marks[e.2 as usize] = e.1 - surface > band.0 && e.1 - surface < band.1;
+            }
+        }
+        marks
+    }
+}
+
+/// The surface in front of each cell of `cells` (sorted by key, as built by [`ViewCells::of`]):
+/// the farthest nearest point of the cell and its eight neighbours (neighbours across cube faces
+/// are not looked up).
 ///
 /// The neighbours' keys differ from a cell's by ±1 (same row) and ±2^28 ± 1 (the rows beside):
 /// the cell indices lie far from both ends of their 28 bits ([`cell_key`]), so no borrow or carry
 /// crosses fields. The rows beside are found by two cursors that only move forward, since the
 /// keys they look for grow with the cell's.
-fn near_behind_count(
-    order: &[(u64, f64, u32)],
-    cells: &[(u64, f64, usize, usize)],
-    band: (f64, f64),
-) -> usize {
+fn neighbour_surfaces(cells: &[(u64, f64, usize, usize)]) -> Vec<f64> {
     const ROW: u64 = 1 << 28;
-    let mut count = 0;
     let (mut below, mut above) = (0usize, 0usize);
-    for (c, &(key, nearest, start, end)) in cells.iter().enumerate() {
+    let mut out = Vec::with_capacity(cells.len());
+    for (c, &(key, nearest, ..)) in cells.iter().enumerate() {
         let mut surface = nearest;
         if c > 0 && cells[c - 1].0 == key - 1 {
             surface = surface.max(cells[c - 1].1);
@@ -302,41 +342,32 @@ fn near_behind_count(
                 surface = surface.max(r);
             }
         }
-        count += order[start..end]
-            .iter()
-            .filter(|e| e.1 - surface > band.0 && e.1 - surface < band.1)
-            .count();
+        out.push(surface);
     }
-    count
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The count with every neighbour looked up by binary search.
-    fn near_behind_by_search(
-        order: &[(u64, f64, u32)],
-        cells: &[(u64, f64, usize, usize)],
-        band: (f64, f64),
-    ) -> usize {
-        let mut count = 0;
-        for &(key, nearest, start, end) in cells {
-            let mut surface = nearest;
-            for di in [-1i64, 0, 1] {
-                for dj in [-1i64, 0, 1] {
-                    let k = (key as i64 + di * (1 << 28) + dj) as u64;
-                    if let Ok(c) = cells.binary_search_by_key(&k, |c| c.0) {
-                        surface = surface.max(cells[c].1);
+    /// The surfaces with every neighbour looked up by binary search.
+    fn surfaces_by_search(cells: &[(u64, f64, usize, usize)]) -> Vec<f64> {
+        cells
+            .iter()
+            .map(|&(key, nearest, ..)| {
+                let mut surface = nearest;
+                for di in [-1i64, 0, 1] {
+                    for dj in [-1i64, 0, 1] {
+                        let k = (key as i64 + di * (1 << 28) + dj) as u64;
+                        if let Ok(c) = cells.binary_search_by_key(&k, |c| c.0) {
+                            surface = surface.max(cells[c].1);
+                        }
                     }
                 }
-            }
-            count += order[start..end]
-                .iter()
-                .filter(|e| e.1 - surface > band.0 && e.1 - surface < band.1)
-                .count();
-        }
-        count
+                surface
+            })
+            .collect()
     }
 
     #[test]
@@ -363,10 +394,10 @@ mod tests {
             cells.push((order[start].0, order[start].1, start, end));
             start = end;
         }
-        for band in [(0.0, 0.2), (0.1, 0.5), (0.3, 1.0)] {
-            let fast = near_behind_count(&order, &cells, band);
-            assert_eq!(fast, near_behind_by_search(&order, &cells, band), "{band:?}");
-            assert!(fast > 0, "{band:?}");
-        }
+        let fast = neighbour_surfaces(&cells);
+        assert_eq!(fast, surfaces_by_search(&cells));
+        // The neighbours count: most surfaces lie behind their own cell's nearest point.
+        let raised = fast.iter().zip(&cells).filter(|(s, c)| **s > c.1).count();
+        assert!(raised > cells.len() / 2, "{raised} of {}", cells.len());
     }
 }

@@ -1,8 +1,8 @@
 //! Noise-aware parameters: the pit exponents capped and γv weakened for a noisy cloud, from its
 //! [`NoiseScale`] (derived in [`crate::gamma`]'s documentation,
-//! "Noise: the pit exponents" and "Noise: γv").
+//! "Noise: the pit exponents" and "Noise: γv and its field").
 
-use super::{FrontSampling, AUTO_EXPONENT};
+use super::AUTO_EXPONENT;
 use crate::noise::NoiseScale;
 use crate::progressive::SubsampleOf;
 use crate::reduce::{ReduceOptions, AUTO_PIT_GAMMA};
@@ -31,7 +31,7 @@ pub const REFERENCE_K: f64 = 7.0;
 /// ```
 pub const NOISE_GAMMA_RAMP: (f64, f64) = (0.05, 0.09);
 
-/// The largest divisor of the automatic γv for noise ([`crate::gamma`], "Noise: γv").
+/// The largest divisor of the automatic γv for noise ([`crate::gamma`], "Noise: γv and its field").
 ///
 /// ```
 /// use pitsil_core::{gamma::{noise_weakening, NOISE_GAMMA_WEAKENING}, noise::NoiseScale};
@@ -54,50 +54,6 @@ pub fn noise_weakening(noise: &NoiseScale) -> f64 {
     let (lo, hi) = NOISE_GAMMA_RAMP;
     let t = ((noise.noise_part() - lo) / (hi - lo)).clamp(0.0, 1.0);
     1.0 + (NOISE_GAMMA_WEAKENING - 1.0) * t
-}
-
-/// The near-behind fractions ([`FrontSampling::near_behind`]) across which half the noise
-/// weakening of γv is withdrawn ([`THIN_GATE_KEEPS`] stays): all of it applies up to the first,
-/// half from the second on. Above the second, the far sides of thin parts lie close behind their
-/// near sides, and a weaker γv lets them leak through ([`crate::gamma`], "Noise: γv").
-///
-/// ```
-/// use pitsil_core::gamma::THIN_GATE;
-/// assert!(THIN_GATE.0 < THIN_GATE.1);
-/// ```
-pub const THIN_GATE: (f64, f64) = (0.11, 0.15);
-
-/// The share of the noise weakening of γv that stays past the [`THIN_GATE`].
-///
-/// ```
-/// use pitsil_core::gamma::THIN_GATE_KEEPS;
-/// assert!(THIN_GATE_KEEPS > 0.0 && THIN_GATE_KEEPS < 1.0);
-/// ```
-pub const THIN_GATE_KEEPS: f64 = 0.5;
-
-/// The divisor of the automatic γv from one viewpoint: [`noise_weakening`] for the cloud's
-/// noise, of which `1 −` [`THIN_GATE_KEEPS`] is withdrawn linearly as the view's near-behind
-/// fraction rises through [`THIN_GATE`].
-///
-/// ```
-/// use pitsil_core::{gamma::{view_noise_weakening, FrontSampling}, noise::NoiseScale};
-/// let noisy = NoiseScale { ratio: 0.2, coarse_ratio: 0.06 };
-/// let view = |near_behind| FrontSampling {
-///     solid_angle: 0.04, front_points: 10_000, points: 20_000, depth_range: 0.3, near_behind,
-/// };
-/// // A bust, its back far behind its face: all the weakening.
-/// assert_eq!(view_noise_weakening(&noisy, &view(0.1)), 1.4);
-/// // Arms and legs, their far sides close behind: half of it.
-/// assert!((view_noise_weakening(&noisy, &view(0.2)) - 1.2).abs() < 1e-12);
-/// let between = view_noise_weakening(&noisy, &view(0.13));
-/// assert!((between - 1.3).abs() < 1e-12, "{between}");
-/// // A clean cloud is never weakened.
-/// assert_eq!(view_noise_weakening(&NoiseScale::default(), &view(0.1)), 1.0);
-/// ```
-pub fn view_noise_weakening(noise: &NoiseScale, view: &FrontSampling) -> f64 {
-    let (lo, hi) = THIN_GATE;
-    let open = ((hi - view.near_behind) / (hi - lo)).clamp(0.0, 1.0);
-    1.0 + (noise_weakening(noise) - 1.0) * (THIN_GATE_KEEPS + (1.0 - THIN_GATE_KEEPS) * open)
 }
 
 /// The constant `K` of the noise cap on the pit exponents, `|γp| ≤ K·δ/ρ` for the weakest
@@ -312,35 +268,5 @@ mod tests {
             // Its residual is shape: γv is the density formula's.
             assert_eq!(g, density_gamma(&clean, c), "{n} points");
         }
-    }
-
-    #[test]
-    fn noisy_thin_parts_get_half_the_weakening() {
-        // A noisy slab: two 1 x 1 sheets 0.05 apart, 20k points each, noise 0.2 of the spacing.
-        let mut r = crate::rng::SplitMix64(5);
-        let mut normal = || {
-            let (u1, u2) = (r.next_f64(), r.next_f64());
-            (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-        };
-        let slab: Vec<DVec3> = (0..40_000)
-            .map(|i| {
-                let (x, y) = (crate::rng::uniform(9, 2 * i), crate::rng::uniform(9, 2 * i + 1));
-                DVec3::new(x, y, -0.05 * (i % 2) as f64 + 0.0014 * normal())
-            })
-            .collect();
-        let noise = NoiseScale::of(&slab);
-        assert!(noise_weakening(&noise) > 1.3, "{noise:?}");
-        // Seen face-on, the far sheet lies close behind the near one: γv is weakened half as
-        // much, so that the far sheet does not leak through.
-        let c = DVec3::new(0.5, 0.5, 3.0);
-        let s = super::super::front_sampling(&slab, c).unwrap();
-        assert!(s.near_behind > THIN_GATE.1, "{s:?}");
-        let half = 1.0 + (noise_weakening(&noise) - 1.0) * THIN_GATE_KEEPS;
-        assert!((auto_gamma(&slab, c) / density_gamma(&slab, c) - 1.0 / half).abs() < 1e-12);
-        // The near sheet alone is weakened.
-        let sheet: Vec<DVec3> = slab.iter().copied().step_by(2).collect();
-        let weakened = auto_gamma(&sheet, c) / density_gamma(&sheet, c);
-        assert!((weakened - 1.0 / noise_weakening(&NoiseScale::of(&sheet))).abs() < 1e-12);
-        assert!(weakened < 0.8, "{weakened}");
     }
 }

@@ -13,6 +13,7 @@ use super::{
     cascade_jobs, checked_job_gamma, combine_with, CascadeJob, Control, ReduceError, ReduceOptions,
     Reduction, SetMembers,
 };
+use crate::gamma::GammaField;
 use crate::inversion::{log_polar_of_indices, LogPolar};
 use crate::operators::{OperatorContext, OperatorError};
 use crate::parallel::{self, join, workers};
@@ -44,6 +45,9 @@ pub(crate) struct ViewRays {
     order: Vec<u32>,
     /// Position of each input point (of its distinct point).
     position: Vec<u32>,
+    /// The rays with the view's γ field applied ([`GammaField::apply`]), which the hull of `V`
+    /// reads; empty when the view has no field.
+    varied: Vec<LogPolar>,
 }
 
 impl ViewRays {
@@ -63,13 +67,15 @@ impl ViewRays {
     /// about it ([`crate::hull::direction_order_with`]; the buffers are reused), the per-point
     /// work on the thread pool when `parallel`. The order keeps the first occurrence of each
     /// distinct point: the sort is stable and first occurrences come in the order of the distinct
-    /// points, so this is the direction order of the distinct points.
+    /// points, so this is the direction order of the distinct points. With a `field` (of these
+    /// points and `viewpoint`), the rays of `V`'s hull are also filled.
     pub fn fill(
         &mut self,
         points: &[DVec3],
         distinct: &Distinct,
         viewpoint: DVec3,
         order: Vec<u32>,
+        field: Option<&GammaField>,
         parallel: bool,
     ) {
         self.order = order;
@@ -79,6 +85,11 @@ impl ViewRays {
         parallel::for_chunks(&mut self.rays, parallel, |start, rays| {
             log_polar_of_indices(points, &order[start..][..rays.len()], viewpoint, rays);
         });
+        self.varied.clear();
+        if let Some(field) = field {
+            self.varied.extend_from_slice(&self.rays);
+            parallel::for_chunks(&mut self.varied, parallel, |_, r| field.apply(r));
+        }
         // Every position is written below: resized, not cleared.
         self.position.resize(points.len(), 0);
         for (k, &i) in order.iter().enumerate() {
@@ -110,7 +121,8 @@ impl ViewRays {
 type HullSet = Result<Vec<u32>, OperatorError>;
 
 /// The cascade of `options` on `rays` (made by [`ViewRays::fill`] for these points and
-/// `viewpoint`), with γv already resolved.
+/// `viewpoint`, with the field that varies γv in the hull of `V`,
+/// [`crate::reduce::visible_field`]), with γv already resolved.
 pub(crate) fn run(
     points_len: usize,
     rays: &ViewRays,
@@ -121,15 +133,16 @@ pub(crate) fn run(
 ) -> Result<Reduction, ReduceError> {
     let jobs = cascade_jobs(options);
     let n = rays.rays.len();
-    // One hull: the cancellation check before it, the progress tick after it.
-    let hull = |gamma: f64, subset: Option<&[u32]>| -> HullSet {
+    // One hull of `on` (the rays, or the rays with the field applied): the cancellation check
+    // before it, the progress tick after it.
+    let hull_of = |on: &[LogPolar], gamma: f64, subset: Option<&[u32]>| -> HullSet {
         if control.cancel.is_some_and(|c| c.is_cancelled()) {
             return Err(OperatorError::Hull(HullError::Cancelled));
         }
         let set = workspaces.with(|ctx| {
             // Checked inside the hull too, every few thousand insertions.
             ctx.set_cancel(control.cancel.cloned());
-            ctx.hull_of_log_polar(&rays.rays, gamma, subset)
+            ctx.hull_of_log_polar(on, gamma, subset)
         })?;
         (control.on_hull)();
         Ok(match subset {
@@ -137,6 +150,7 @@ pub(crate) fn run(
             None => set,
         })
     };
+    let hull = |gamma: f64, subset: Option<&[u32]>| hull_of(&rays.rays, gamma, subset);
     let job = |v: Option<&[u32]>, job: CascadeJob| -> HullSet {
         let g = checked_job_gamma(gamma_v, options, job)?;
         match job {
@@ -155,7 +169,10 @@ pub(crate) fn run(
             (control.on_hull)();
             return Ok((None, run_jobs(sils, options.parallel, &|j| job(None, j))));
         }
-        let mut v = hull(gamma_v, None)?;
+        let mut v = match rays.varied.is_empty() {
+            true => hull(gamma_v, None)?,
+            false => hull_of(&rays.varied, gamma_v, None)?,
+        };
         // The silhouette hulls read V in direction order.
         v.sort_unstable();
         let sets = run_jobs(sils, options.parallel, &|j| job(Some(&v), j));

@@ -3,9 +3,9 @@
 //! [`super::combine`] their sets.
 
 use super::{GammaChoice, ReduceOptions};
-use crate::gamma::auto_gamma_with;
+use crate::gamma::{auto_gamma_field, auto_gamma_with, GammaField};
 use crate::hull::direction_order;
-use crate::inversion::Inversion;
+use crate::inversion::{log_polar_of_indices, Inversion, LogPolar};
 use crate::noise::NoiseScale;
 use crate::operators::{OperatorContext, OperatorError};
 use glam::DVec3;
@@ -164,7 +164,59 @@ pub fn resolve_gamma_with(
     }
 }
 
-/// `V` as a mask: `HPR_γv(P)`, or every point in range mode.
+/// The [`GammaField`] that [`reduce()`](crate::reduce()) varies the automatic γv by in the hull
+/// of `V`: `None` for a fixed γv, in range mode (`V` is every point) and on a clean cloud.
+/// `noise` is called only when a field may be needed.
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, reduce::visible_field, DVec3, GammaChoice, ReduceOptions};
+/// let pts: Vec<DVec3> = (0..4_000).map(|i| DVec3::new((i % 64) as f64, (i / 64) as f64, 0.0)).collect();
+/// let (eye, noisy) = (DVec3::new(32.0, 32.0, 100.0), NoiseScale { ratio: 0.2, coarse_ratio: 0.05 });
+/// let auto = ReduceOptions::default();
+/// assert!(visible_field(&pts, eye, &auto, || noisy).is_some());
+/// assert_eq!(visible_field(&pts, eye, &auto, NoiseScale::default), None);
+/// let fixed = auto.with_gamma_v(GammaChoice::Fixed(-1e-4));
+/// assert_eq!(visible_field(&pts, eye, &fixed, || unreachable!()), None);
+/// ```
+pub fn visible_field(
+    points: &[DVec3],
+    viewpoint: DVec3,
+    options: &ReduceOptions,
+    noise: impl FnOnce() -> NoiseScale,
+) -> Option<GammaField> {
+    match options.gamma_v {
+        GammaChoice::Auto if !options.range => GammaField::of(points, viewpoint, &noise()),
+        _ => None,
+    }
+}
+
+/// [`resolve_gamma_with`] and [`visible_field`] together, from one pass over the points for the
+/// automatic γv ([`auto_gamma_field`]).
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, reduce::*, DVec3, ReduceOptions};
+/// let pts: Vec<DVec3> = (0..4_000).map(|i| DVec3::new((i % 64) as f64, (i / 64) as f64, 0.0)).collect();
+/// let (eye, noisy) = (DVec3::new(32.0, 32.0, 100.0), NoiseScale { ratio: 0.2, coarse_ratio: 0.05 });
+/// let o = ReduceOptions::default();
+/// let (g, field) = resolve_view_gamma_with(&pts, eye, &o, || noisy);
+/// assert_eq!(g, resolve_gamma_with(&pts, eye, &o, || noisy));
+/// assert_eq!(field, visible_field(&pts, eye, &o, || noisy));
+/// ```
+pub fn resolve_view_gamma_with(
+    points: &[DVec3],
+    viewpoint: DVec3,
+    options: &ReduceOptions,
+    noise: impl FnOnce() -> NoiseScale,
+) -> (f64, Option<GammaField>) {
+    match options.gamma_v {
+        GammaChoice::Fixed(g) => (g, None),
+        GammaChoice::Auto if options.range => (auto_gamma_with(points, viewpoint, &noise()), None),
+        GammaChoice::Auto => auto_gamma_field(points, viewpoint, &noise()),
+    }
+}
+
+/// `V` as a mask: `HPR_γv(P)` (with the automatic γv, varied by its [`visible_field`]), or every
+/// point in range mode.
 ///
 /// ```
 /// use pitsil_core::{reduce::visible_mask, operators::OperatorContext, DVec3, ReduceOptions};
@@ -179,17 +231,114 @@ pub fn visible_mask(
     gamma_v: f64,
     options: &ReduceOptions,
 ) -> Result<Vec<bool>, OperatorError> {
+    visible_mask_with(ctx, points, viewpoint, gamma_v, options, || {
+        NoiseScale::of(points)
+    })
+}
+
+/// [`visible_mask`] with the cloud's [`NoiseScale`] from `noise` (called only for the automatic
+/// γv).
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, reduce::visible_mask_with, operators::OperatorContext, DVec3, ReduceOptions};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let o = ReduceOptions::default();
+/// let v = visible_mask_with(&mut OperatorContext::new(), &pts, DVec3::splat(3.0), -0.1, &o, NoiseScale::default).unwrap();
+/// assert_eq!(v, vec![true; 4]);
+/// ```
+pub fn visible_mask_with(
+    ctx: &mut OperatorContext,
+    points: &[DVec3],
+    viewpoint: DVec3,
+    gamma_v: f64,
+    options: &ReduceOptions,
+    noise: impl FnOnce() -> NoiseScale,
+) -> Result<Vec<bool>, OperatorError> {
     if options.range {
         return Ok(vec![true; points.len()]);
     }
     let order = direction_order(points, viewpoint);
-    let inversion = Inversion::Exponential { gamma: gamma_v };
-    let v = ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order))?;
+    // Non-finite points are named by the plain hull's check.
+    let field = match points.iter().all(|p| p.is_finite()) {
+        true => visible_field(points, viewpoint, options, noise),
+        false => None,
+    };
+    let v = match field {
+        None => {
+            let inversion = Inversion::Exponential { gamma: gamma_v };
+            ctx.hull_of_images_ordered(points, viewpoint, inversion, Some(&order))?
+        }
+        Some(field) => {
+            let mut rays = vec![LogPolar::default(); order.len()];
+            log_polar_of_indices(points, &order, viewpoint, &mut rays);
+            field.apply(&mut rays);
+            let at = |k: usize| order[k];
+            ctx.hull_of_log_polar(&rays, gamma_v, None)
+                .map_err(|e| match e {
+                    OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
+                        index: at(index) as usize,
+                    },
+                    e => e,
+                })?
+                .into_iter()
+                .map(|k| at(k as usize))
+                .collect()
+        }
+    };
     let mut mask = vec![false; points.len()];
     for i in v {
         mask[i as usize] = true;
     }
     Ok(mask)
+}
+
+/// Hidden point removal with the automatic γv, as [`reduce()`](crate::reduce()) takes `V`: γv
+/// and the visible indices (ascending), the hull varied by the [`GammaField`] on a noisy cloud.
+/// The errors are [`crate::hpr`]'s.
+///
+/// ```
+/// use pitsil_core::{gamma::auto_gamma, hpr, reduce::auto_visible, DVec3, Inversion};
+/// let pts: Vec<DVec3> = (0..2000)
+///     .map(|i| { let t = i as f64 * 2.4; let z = 1.0 - i as f64 / 1000.0; let r = (1.0 - z * z).sqrt();
+///                DVec3::new(r * t.cos(), r * t.sin(), z) })
+///     .collect();
+/// let c = DVec3::new(0.0, 0.0, 4.0);
+/// let (g, v) = auto_visible(&pts, c).unwrap();
+/// assert_eq!(g, auto_gamma(&pts, c));
+/// // A clean cloud: plain HPR with that γv.
+/// assert_eq!(v, hpr(&pts, c, Inversion::Exponential { gamma: g }).unwrap());
+/// ```
+pub fn auto_visible(points: &[DVec3], viewpoint: DVec3) -> Result<(f64, Vec<u32>), OperatorError> {
+    auto_visible_with(points, viewpoint, &NoiseScale::of(points))
+}
+
+/// [`auto_visible`] with the cloud's [`NoiseScale`] already measured.
+///
+/// ```
+/// use pitsil_core::{noise::NoiseScale, reduce::{auto_visible, auto_visible_with}, DVec3};
+/// let pts = vec![DVec3::X, DVec3::Y, DVec3::Z, DVec3::ONE];
+/// let c = DVec3::splat(3.0);
+/// assert_eq!(auto_visible_with(&pts, c, &NoiseScale::of(&pts)), auto_visible(&pts, c));
+/// ```
+pub fn auto_visible_with(
+    points: &[DVec3],
+    viewpoint: DVec3,
+    noise: &NoiseScale,
+) -> Result<(f64, Vec<u32>), OperatorError> {
+    let options = ReduceOptions::default();
+    let gamma = auto_gamma_with(points, viewpoint, noise);
+    let mask = visible_mask_with(
+        &mut OperatorContext::new(),
+        points,
+        viewpoint,
+        gamma,
+        &options,
+        || *noise,
+    )?;
+    Ok((
+        gamma,
+        (0..mask.len() as u32).filter(|&i| mask[i as usize]).collect(),
+    ))
 }
 
 /// Runs one job: the indices (into `points`, ascending) of its operator's hull set.

@@ -2,7 +2,7 @@
 
 use super::cascade::{self, ViewRays, Workspaces};
 use super::distinct::Distinct;
-use super::{check_finite, resolve_gamma_with, Control, ReduceError, ReduceOptions, Reduction};
+use super::{check_finite, resolve_view_gamma_with, Control, ReduceError, ReduceOptions, Reduction};
 use crate::hull::direction_order_with;
 use crate::noise::NoiseScale;
 use crate::operators::OperatorError;
@@ -191,10 +191,10 @@ impl<'a> CloudReducer<'a> {
             Some(_) => None,
         };
         let cached = &mut self.noise;
-        let (gamma_v, (merged, order)) = join(
+        let ((gamma_v, field), (merged, order)) = join(
             parallel,
             || {
-                resolve_gamma_with(points, viewpoint, options, || {
+                resolve_view_gamma_with(points, viewpoint, options, || {
                     *cached.get_or_insert_with(|| NoiseScale::of(points))
                 })
             },
@@ -210,7 +210,8 @@ impl<'a> CloudReducer<'a> {
         let cached = &mut self.noise;
         let noise = || *cached.get_or_insert_with(|| NoiseScale::of(points));
         let options = &crate::gamma::noise_aware_options_with(noise, options, gamma_v);
-        self.rays.fill(points, distinct, viewpoint, order, parallel);
+        self.rays
+            .fill(points, distinct, viewpoint, order, field.as_ref(), parallel);
         cascade::run(
             points.len(),
             &self.rays,

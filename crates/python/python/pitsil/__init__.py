@@ -124,7 +124,9 @@ def hpr(
         viewpoint: the eye, three numbers.
         gamma: exponent of the inversion, a number < 0 (Katz & Tal 2013, Eq. 1). ``None`` (with
             no ``radius``) uses the automatic γv derived from the angular density of the front
-            surface, as ``pitsil visible`` does without ``--gamma``.
+            surface, as ``pitsil visible`` does without ``--gamma``: the visible set
+            :func:`reduce` takes (on a noisy cloud, γv varied over the directions so that the
+            far sides of thin parts do not leak through, see :func:`auto_gamma`).
         radius: use Katz 2007 spherical flipping with this radius instead, with Open3D's
             meaning of R (``PointCloud.hidden_point_removal(camera, radius)``).
 
@@ -183,9 +185,11 @@ def auto_gamma(points: Any, viewpoint: Sequence[float]) -> float:
 
     This is ``−3.2·δ^(5/3)·D^(−1/2)`` for the angular spacing δ of the front surface and the
     log-depth range D of the cloud (D clamped to [0.05, 1], the result to [−0.1, −1e−6]),
-    divided by up to 1.4 when the cloud's residual at its spacing is noise, by up to 1.2 where
-    thin parts lie close behind the front (``pitsil_core::gamma``, "Noise: γv"): the value
-    :func:`hpr` and :func:`reduce` use by default.
+    divided by up to 1.4 when the cloud's residual at its spacing is noise
+    (``pitsil_core::gamma``, "Noise: γv and its field"): the value :func:`hpr` and
+    :func:`reduce` use by default. On a noisy cloud their visible set withdraws that division
+    in the directions where thin parts lie close behind the front, so that their far sides do
+    not leak through.
 
     Example:
         >>> import numpy as np, pitsil
