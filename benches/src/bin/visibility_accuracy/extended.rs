@@ -36,6 +36,9 @@ struct Case {
     curve: Vec<f64>,
     /// F1 on the thin points on every value of the dense grid (`--full-grid` only).
     thin_curve: Vec<f64>,
+    /// Points HPR keeps on every value of the dense grid (`--full-grid` only): what a fit can
+    /// read without the ground truth.
+    kept_curve: Vec<usize>,
     /// Thin points ([`pitsil_benches::thickness`]) of the cloud, and of the cloud's points.
     thin_points: (usize, usize),
     /// Thin points visible in the ground truth.
@@ -113,13 +116,15 @@ pub(crate) fn run(args: &Args) {
                 let auto = Scores::of(&auto_set, &gt);
                 let (best_gamma, best_f1, _) = best_on_grid(|g| score(g).f1, auto_gamma);
                 let (best_thin_gamma, best_thin_f1, _) = best_on_grid(|g| thin_score(g).f1, auto_gamma);
-                let (curve, thin_curve) = if full_grid {
-                    dense_gamma_grid()
-                        .into_iter()
-                        .map(|g| (score(g).f1, thin_score(g).f1))
-                        .unzip()
+                let (curve, thin_curve, kept_curve) = if full_grid {
+                    let grid = dense_gamma_grid();
+                    (
+                        grid.iter().map(|&g| score(g).f1).collect(),
+                        grid.iter().map(|&g| thin_score(g).f1).collect(),
+                        grid.iter().map(|&g| visible(g).len()).collect(),
+                    )
                 } else {
-                    (Vec::new(), Vec::new())
+                    (Vec::new(), Vec::new(), Vec::new())
                 };
                 let (lo, hi) = cloud.iter().fold((f64::INFINITY, 0f64), |(lo, hi), p| {
                     let r = (*p - c).length();
@@ -131,6 +136,7 @@ pub(crate) fn run(args: &Args) {
                     noise,
                     curve,
                     thin_curve,
+                    kept_curve,
                     model: model.name.to_string(),
                     view: view.clone(),
                     auto_gamma,
@@ -317,19 +323,20 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
     if header {
         out.push_str(
             "model,view,auto_gamma,auto_precision,auto_recall,auto_f1,best_gamma,best_f1,\
-             solid_angle,front_points,points,depth_range,noise_ratio,noise_part,curve,\
-             thin_visible,thin_curve\n",
+             solid_angle,front_points,points,near_behind,depth_range,noise_ratio,noise_part,curve,\
+             thin_visible,thin_curve,kept_curve\n",
         );
     }
     for c in cases {
-        let (omega, nf, n) = c
-            .sampling
-            .map_or((f64::NAN, 0, 0), |s| (s.solid_angle, s.front_points, s.points));
+        let (omega, nf, n, behind) = c.sampling.map_or((f64::NAN, 0, 0, f64::NAN), |s| {
+            (s.solid_angle, s.front_points, s.points, s.near_behind)
+        });
         let curve: Vec<String> = c.curve.iter().map(|f| format!("{f:.4}")).collect();
         let thin_curve: Vec<String> = c.thin_curve.iter().map(|f| format!("{f:.4}")).collect();
+        let kept_curve: Vec<String> = c.kept_curve.iter().map(|k| k.to_string()).collect();
         let _ = writeln!(
             out,
-            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{:.5},{:.5},{:.5},{},{},{}",
+            "{},{},{:.4e},{:.4},{:.4},{:.4},{:.4e},{:.4},{omega:.6e},{nf},{n},{behind:.5},{:.5},{:.5},{:.5},{},{},{},{}",
             c.model,
             c.view,
             c.auto_gamma,
@@ -343,7 +350,8 @@ fn csv_rows(cases: &[Case], header: bool) -> String {
             c.noise.noise_part(),
             curve.join(";"),
             c.thin_visible,
-            thin_curve.join(";")
+            thin_curve.join(";"),
+            kept_curve.join(";")
         );
     }
     out

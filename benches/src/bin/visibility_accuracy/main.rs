@@ -21,8 +21,8 @@
 //!
 //! `--extended` runs the 78 viewpoints of [`pitsil_benches::accuracy::extended_views`] instead,
 //! against the best of the dense γ grid; `--csv FILE` writes one row per case (the sampling
-//! measurements, and with `--full-grid` the F1 on all points and on the thin points at every grid
-//! value), `--fraction F` runs on a seeded random subsample.
+//! measurements, and with `--full-grid` the F1 on all points and on the thin points and the number
+//! of points kept at every grid value), `--fraction F` runs on a seeded random subsample.
 //!
 //! The standard views are in [`standard`], the extended ones in [`extended`]; both also score the
 //! thin parts ([`pitsil_benches::thickness`]) on their own.
