@@ -7,6 +7,7 @@
 //!
 //! A point equal to `C` is never selected. Results are indices in input order, ascending.
 
+use crate::gamma::GammaField;
 use crate::hull::{direction_order, HullBuilder, HullError, ScanBlocks};
 use crate::inversion::{invert_point, Inversion, LogPolar};
 use glam::DVec3;
@@ -266,7 +267,60 @@ impl OperatorContext {
         gamma: f64,
         subset: Option<&[u32]>,
     ) -> Result<Vec<u32>, OperatorError> {
-        let len = subset.map_or(rays.len(), <[u32]>::len);
+        match subset {
+            Some(s) => self.hull_of_ray_images(s.len(), |k| rays[s[k] as usize], |r| r.image(gamma)),
+            None => self.hull_of_ray_images(rays.len(), |k| rays[k], |r| r.image(gamma)),
+        }
+    }
+
+    /// [`OperatorContext::hull_of_log_polar`] of every ray with γ varied over the directions by
+    /// `field`: each image is `u·exp(γ·field.log_distance(ray))`, computed as the hull reads it,
+    /// so the varied rays are never stored (the same set as the plain hull of the rays after
+    /// [`GammaField::apply`]).
+    ///
+    /// ```
+    /// use pitsil_core::{gamma::GammaField, inversion::LogPolar, noise::NoiseScale, operators::OperatorContext, DVec3};
+    /// let pts: Vec<DVec3> = (0..4_000)
+    ///     .map(|i| DVec3::new((i % 64) as f64, (i / 64) as f64, ((i % 13) as f64 * 0.7).sin()))
+    ///     .collect();
+    /// let eye = DVec3::new(32.0, 32.0, 100.0);
+    /// let field = GammaField::of(&pts, eye, &NoiseScale { ratio: 0.2, coarse_ratio: 0.05 }).unwrap();
+    /// let rays: Vec<LogPolar> = pts.iter().map(|&p| LogPolar::of(p, eye)).collect();
+    /// let mut ctx = OperatorContext::new();
+    /// let mut varied = ctx.hull_of_log_polar_varied(&rays, -0.01, &field).unwrap();
+    /// let mut applied = rays.clone();
+    /// field.apply(&mut applied);
+    /// let mut plain = ctx.hull_of_log_polar(&applied, -0.01, None).unwrap();
+    /// (varied.sort_unstable(), plain.sort_unstable());
+    /// assert_eq!(varied, plain);
+    /// ```
+    pub fn hull_of_log_polar_varied(
+        &mut self,
+        rays: &[LogPolar],
+        gamma: f64,
+        field: &GammaField,
+    ) -> Result<Vec<u32>, OperatorError> {
+        self.hull_of_ray_images(
+            rays.len(),
+            |k| rays[k],
+            |r| {
+                LogPolar {
+                    dir: r.dir,
+                    ln_r: field.log_distance(r),
+                }
+                .image(gamma)
+            },
+        )
+    }
+
+    /// The hull of the centre and the images `image(ray(k))` for `k < len`: the positions `k`
+    /// whose images are vertices, rays at the centre (zero direction) never among them.
+    fn hull_of_ray_images(
+        &mut self,
+        len: usize,
+        ray: impl Fn(usize) -> LogPolar,
+        image: impl Fn(LogPolar) -> DVec3,
+    ) -> Result<Vec<u32>, OperatorError> {
         // The viewpoint itself, at the origin, goes first; each block of images is scanned for
         // the hull while it is in cache.
         self.images.clear();
@@ -277,14 +331,7 @@ impl OperatorContext {
         for start in (0..len).step_by(ScanBlocks::BLOCK) {
             let end = (start + ScanBlocks::BLOCK).min(len);
             let at = self.images.len();
-            match subset {
-                Some(s) => self
-                    .images
-                    .extend(s[start..end].iter().map(|&k| rays[k as usize].image(gamma))),
-                None => self
-                    .images
-                    .extend(rays[start..end].iter().map(|r| r.image(gamma))),
-            }
+            self.images.extend((start..end).map(|k| image(ray(k))));
             scan.add(&self.images[at..]);
         }
         // The hull's scan finds the first non-finite image (the centre, image 0, is finite).
@@ -297,11 +344,10 @@ impl OperatorContext {
             }
             built => built?,
         };
-        let ray = |k: u32| subset.map_or(k, |s| s[k as usize]) as usize;
         Ok(hull
             .vertices
             .into_iter()
-            .filter(|&k| k > 0 && rays[ray(k - 1)].dir != DVec3::ZERO)
+            .filter(|&k| k > 0 && ray(k as usize - 1).dir != DVec3::ZERO)
             .map(|k| k - 1)
             .collect())
     }

@@ -166,16 +166,17 @@ impl ViewRays {
         gamma: f64,
         subset: Option<&[u32]>,
     ) -> Result<Vec<u32>, OperatorError> {
-        self.hull_on(&self.rays, ctx, gamma, subset)
+        self.hull_on(ctx, gamma, subset, None)
     }
 
-    /// [`ViewRays::hull`] of `rays` (these rays, or these rays with a field applied).
+    /// [`ViewRays::hull`], of every ray varied by `field` when one is given (then `subset` is
+    /// `None`).
     fn hull_on(
         &self,
-        rays: &[LogPolar],
         ctx: &mut OperatorContext,
         gamma: f64,
         subset: Option<&[u32]>,
+        field: Option<&GammaField>,
     ) -> Result<Vec<u32>, OperatorError> {
         // A subset is read in direction order, as the whole cloud is.
         let positions: Option<Vec<u32>> = subset.map(|s| {
@@ -187,14 +188,16 @@ impl ViewRays {
             let k = positions.as_ref().map_or(k, |p| p[k as usize]);
             self.order[k as usize]
         };
-        let set = ctx
-            .hull_of_log_polar(rays, gamma, positions.as_deref())
-            .map_err(|e| match e {
-                OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
-                    index: point_at(index as u32) as usize,
-                },
-                e => e,
-            })?;
+        let set = match field {
+            Some(field) => ctx.hull_of_log_polar_varied(&self.rays, gamma, field),
+            None => ctx.hull_of_log_polar(&self.rays, gamma, positions.as_deref()),
+        };
+        let set = set.map_err(|e| match e {
+            OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
+                index: point_at(index as u32) as usize,
+            },
+            e => e,
+        })?;
         let mut out: Vec<u32> = set.into_iter().map(point_at).collect();
         out.sort_unstable();
         Ok(out)
@@ -222,14 +225,7 @@ impl ViewRays {
         if options.range {
             return Ok((0..self.position.len() as u32).collect());
         }
-        match field {
-            Some(field) => {
-                let mut varied = self.rays.clone();
-                field.apply(&mut varied);
-                self.hull_on(&varied, ctx, gamma_v, None)
-            }
-            None => self.hull(ctx, gamma_v, None),
-        }
+        self.hull_on(ctx, gamma_v, None, field)
     }
 
     /// The hull set (ascending indices) of `job` with the noise-aware `options` (those

@@ -45,9 +45,6 @@ pub(crate) struct ViewRays {
     order: Vec<u32>,
     /// Position of each input point (of its distinct point).
     position: Vec<u32>,
-    /// The rays with the view's γ field applied ([`GammaField::apply`]), which the hull of `V`
-    /// reads; empty when the view has no field.
-    varied: Vec<LogPolar>,
 }
 
 impl ViewRays {
@@ -67,15 +64,13 @@ impl ViewRays {
     /// about it ([`crate::hull::direction_order_with`]; the buffers are reused), the per-point
     /// work on the thread pool when `parallel`. The order keeps the first occurrence of each
     /// distinct point: the sort is stable and first occurrences come in the order of the distinct
-    /// points, so this is the direction order of the distinct points. With a `field` (of these
-    /// points and `viewpoint`), the rays of `V`'s hull are also filled.
+    /// points, so this is the direction order of the distinct points.
     pub fn fill(
         &mut self,
         points: &[DVec3],
         distinct: &Distinct,
         viewpoint: DVec3,
         order: Vec<u32>,
-        field: Option<&GammaField>,
         parallel: bool,
     ) {
         self.order = order;
@@ -85,11 +80,6 @@ impl ViewRays {
         parallel::for_chunks(&mut self.rays, parallel, |start, rays| {
             log_polar_of_indices(points, &order[start..][..rays.len()], viewpoint, rays);
         });
-        self.varied.clear();
-        if let Some(field) = field {
-            self.varied.extend_from_slice(&self.rays);
-            parallel::for_chunks(&mut self.varied, parallel, |_, r| field.apply(r));
-        }
         // Every position is written below: resized, not cleared.
         self.position.resize(points.len(), 0);
         for (k, &i) in order.iter().enumerate() {
@@ -121,28 +111,32 @@ impl ViewRays {
 type HullSet = Result<Vec<u32>, OperatorError>;
 
 /// The cascade of `options` on `rays` (made by [`ViewRays::fill`] for these points and
-/// `viewpoint`, with the field that varies γv in the hull of `V`,
-/// [`crate::reduce::visible_field`]), with γv already resolved.
+/// `viewpoint`), with γv already resolved and `field` the view's variation of it in the hull of
+/// `V` ([`crate::reduce::visible_field`]).
 pub(crate) fn run(
     points_len: usize,
     rays: &ViewRays,
     gamma_v: f64,
+    field: Option<&GammaField>,
     options: &ReduceOptions,
     workspaces: &Workspaces,
     control: &Control,
 ) -> Result<Reduction, ReduceError> {
     let jobs = cascade_jobs(options);
     let n = rays.rays.len();
-    // One hull of `on` (the rays, or the rays with the field applied): the cancellation check
-    // before it, the progress tick after it.
-    let hull_of = |on: &[LogPolar], gamma: f64, subset: Option<&[u32]>| -> HullSet {
+    // One hull of the rays (of `subset`, or of all of them varied by `field`): the cancellation
+    // check before it, the progress tick after it.
+    let hull_of = |gamma: f64, subset: Option<&[u32]>, field: Option<&GammaField>| -> HullSet {
         if control.cancel.is_some_and(|c| c.is_cancelled()) {
             return Err(OperatorError::Hull(HullError::Cancelled));
         }
         let set = workspaces.with(|ctx| {
             // Checked inside the hull too, every few thousand insertions.
             ctx.set_cancel(control.cancel.cloned());
-            ctx.hull_of_log_polar(on, gamma, subset)
+            match field {
+                Some(field) => ctx.hull_of_log_polar_varied(&rays.rays, gamma, field),
+                None => ctx.hull_of_log_polar(&rays.rays, gamma, subset),
+            }
         })?;
         (control.on_hull)();
         Ok(match subset {
@@ -150,7 +144,7 @@ pub(crate) fn run(
             None => set,
         })
     };
-    let hull = |gamma: f64, subset: Option<&[u32]>| hull_of(&rays.rays, gamma, subset);
+    let hull = |gamma: f64, subset: Option<&[u32]>| hull_of(gamma, subset, None);
     let job = |v: Option<&[u32]>, job: CascadeJob| -> HullSet {
         let g = checked_job_gamma(gamma_v, options, job)?;
         match job {
@@ -169,10 +163,7 @@ pub(crate) fn run(
             (control.on_hull)();
             return Ok((None, run_jobs(sils, options.parallel, &|j| job(None, j))));
         }
-        let mut v = match rays.varied.is_empty() {
-            true => hull(gamma_v, None)?,
-            false => hull_of(&rays.varied, gamma_v, None)?,
-        };
+        let mut v = hull_of(gamma_v, None, field)?;
         // The silhouette hulls read V in direction order.
         v.sort_unstable();
         let sets = run_jobs(sils, options.parallel, &|j| job(Some(&v), j));

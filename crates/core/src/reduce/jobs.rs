@@ -271,9 +271,8 @@ pub fn visible_mask_with(
         Some(field) => {
             let mut rays = vec![LogPolar::default(); order.len()];
             log_polar_of_indices(points, &order, viewpoint, &mut rays);
-            field.apply(&mut rays);
             let at = |k: usize| order[k];
-            ctx.hull_of_log_polar(&rays, gamma_v, None)
+            ctx.hull_of_log_polar_varied(&rays, gamma_v, &field)
                 .map_err(|e| match e {
                     OperatorError::ImageOutOfRange { index } => OperatorError::ImageOutOfRange {
                         index: at(index) as usize,

@@ -210,12 +210,12 @@ impl<'a> CloudReducer<'a> {
         let cached = &mut self.noise;
         let noise = || *cached.get_or_insert_with(|| NoiseScale::of(points));
         let options = &crate::gamma::noise_aware_options_with(noise, options, gamma_v);
-        self.rays
-            .fill(points, distinct, viewpoint, order, field.as_ref(), parallel);
+        self.rays.fill(points, distinct, viewpoint, order, parallel);
         cascade::run(
             points.len(),
             &self.rays,
             gamma_v,
+            field.as_ref(),
             options,
             &self.workspaces,
             control,
