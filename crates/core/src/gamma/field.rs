@@ -319,6 +319,13 @@ mod tests {
         };
         let (near_plain, far_plain) = count(&rays);
         let (near_field, far_field) = count(&with_field);
+        // The hull that applies the field as it reads each ray keeps the same set, on a field
+        // that varies (1 over the single sheet, w over the slab).
+        let mut applied = ctx.hull_of_log_polar(&with_field, gamma, None).unwrap();
+        let mut varied = ctx.hull_of_log_polar_varied(&rays, gamma, &field).unwrap();
+        applied.sort_unstable();
+        varied.sort_unstable();
+        assert_eq!(varied, applied);
         assert!(
             far_field * 2 < far_plain,
             "far sheet: {far_field} with the field, {far_plain} without"
